@@ -1,0 +1,92 @@
+// graindem: command-line client. `run --local` runs a scene in-process (no server) through the
+// same job layer the server uses; `demo` runs the built-in settling sphere bed.
+#include <spdlog/spdlog.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+
+#include "engine/scenes/scene_runner.h"
+#include "engine/scenes/sphere_bed.h"
+#include "server/jobs/scene_from_proto.h"
+
+namespace {
+
+int ExitCodeFor(const graindem::Status& s) {
+  using graindem::StatusCode;
+  switch (s.code()) {
+    case StatusCode::kInvalidArgument: return 2;
+    case StatusCode::kNotFound: return 3;
+    case StatusCode::kFailedPrecondition: return 4;  // e.g. numerical blow-up
+    case StatusCode::kCancelled: return 5;
+    default: return 1;
+  }
+}
+
+void PrintSummary(const char* what, const graindem::RunSummary& s, const std::string& out) {
+  std::printf(
+      "%s: %d bodies, %d walls, %lld steps of %.3g s (%.3f of the Rayleigh time %.3g s), "
+      "t = %.4g s, kinetic energy %.3e J -> %.3e J, %.2f s wall (%.3g sphere-steps/s, kernel "
+      "%s)%s%s\n",
+      what, s.bodies, s.walls, static_cast<long long>(s.steps), s.time_step, s.rayleigh_fraction,
+      s.rayleigh_time, s.simulated_time, s.kinetic_energy_initial, s.kinetic_energy_final,
+      s.wall_seconds, s.sphere_steps_per_second, s.kernel.c_str(), out.empty() ? "" : " -> ",
+      out.c_str());
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"graindem: DEM simulation of granular sands with realistic particle shapes"};
+  app.require_subcommand(1);
+  int threads = 0;
+  app.add_option("--threads", threads, "engine threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+
+  CLI::App* run = app.add_subcommand("run", "run a scene (JSON, graindem.v1.Scene)");
+  std::string scene_path, out_path;
+  bool local = false;
+  run->add_option("scene", scene_path, "scene JSON file")->required();
+  run->add_option("-o,--output", out_path, "HDF5 result file")->required();
+  run->add_flag("--local", local, "run in-process, without a server");
+
+  CLI::App* demo = app.add_subcommand("demo", "run the built-in demo: a sphere bed settling under gravity");
+  std::string demo_out = "demo.h5";
+  graindem::SphereBedOptions bed;
+  demo->add_option("-o,--output", demo_out, "HDF5 result file");
+  demo->add_option("--spheres", bed.count, "number of spheres")->check(CLI::Range(1, 1000000));
+  demo->add_option("--duration", bed.duration, "simulated time [s]")->check(CLI::PositiveNumber);
+  CLI11_PARSE(app, argc, argv);
+
+  graindem::RunOptions options;
+  options.threads = threads;
+  if (*run) {
+    if (!local) {
+      spdlog::error("run: server mode comes with graindemd's job service; use --local");
+      return 2;
+    }
+    std::string json;
+    auto scene = graindem::jobs::LoadSceneFile(scene_path, &json);
+    if (!scene.ok()) {
+      spdlog::error("{}", scene.status().message());
+      return ExitCodeFor(scene.status());
+    }
+    options.output_path = out_path;
+    options.scene_json = json;
+    auto summary = graindem::RunScene(scene.value(), options);
+    if (!summary.ok()) {
+      spdlog::error("{}", summary.status().message());
+      return ExitCodeFor(summary.status());
+    }
+    PrintSummary("run", summary.value(), out_path);
+    return 0;
+  }
+  options.output_path = demo_out;
+  options.scene_json = "{\"builtin\": \"sphere_bed\", \"spheres\": " + std::to_string(bed.count) + "}";
+  auto summary = graindem::RunScene(graindem::MakeSphereBed(bed), options);
+  if (!summary.ok()) {
+    spdlog::error("{}", summary.status().message());
+    return ExitCodeFor(summary.status());
+  }
+  PrintSummary("demo (settling sphere bed)", summary.value(), demo_out);
+  return 0;
+}

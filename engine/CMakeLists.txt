@@ -1,0 +1,16 @@
+# The physics, shape and analysis library. Plain C++; knows nothing of protobuf or gRPC.
+add_library(graindem_engine
+  physics/material.cc
+  physics/bodies.cc
+  physics/neighbor_list.cc
+  physics/world.cc
+  scenes/scene.cc
+  scenes/stage.cc
+  scenes/scene_runner.cc
+  scenes/sphere_bed.cc
+  io/h5.cc
+  io/run_file.cc
+)
+target_link_libraries(graindem_engine
+  PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
+  PRIVATE graindem_warnings)

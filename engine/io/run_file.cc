@@ -1,0 +1,289 @@
+#include "engine/io/run_file.h"
+
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "engine/io/h5.h"
+
+namespace graindem {
+
+struct RunFileWriter::Impl {
+  std::string path, tmp_path;
+  H5::H5File file;
+  bool open = false;
+  Index n_bodies = 0, n_walls = 0;
+  // /timeseries
+  h5::GrowingDataset ts_time, ts_step, ts_ke_trans, ts_ke_rot, ts_contacts, ts_wall_force,
+      ts_wall_position;
+  // /trajectory
+  h5::GrowingDataset tr_time, tr_step, tr_position, tr_velocity, tr_omega, tr_orientation;
+  // /contacts
+  h5::GrowingDataset c_offset, c_i, c_j, c_body_i, c_body_j, c_point, c_normal, c_overlap, c_fn,
+      c_ft;
+  std::int64_t contacts_written = 0;
+  bool offsets_started = false;
+};
+
+namespace {
+
+template <class F>
+Status Guard(F&& f, const std::string& what) {
+  try {
+    f();
+  } catch (const H5::Exception& e) {
+    return {StatusCode::kInternal, what + ": HDF5 error: " + e.getDetailMsg()};
+  } catch (const std::exception& e) {
+    return {StatusCode::kInternal, what + ": " + e.what()};
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+RunFileWriter::RunFileWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+
+RunFileWriter::~RunFileWriter() { Abandon(); }
+
+StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string& path,
+                                                               const World& world,
+                                                               const RunFileMetadata& meta) {
+  namespace fs = std::filesystem;
+  const fs::path target(path);
+  const fs::path dir = target.has_parent_path() ? target.parent_path() : fs::path(".");
+  std::error_code ec;
+  if (!fs::is_directory(dir, ec)) {
+    return InvalidArgument("output: folder '" + dir.string() + "' does not exist");
+  }
+  auto impl = std::make_unique<Impl>();
+  impl->path = path;
+  impl->tmp_path = path + ".tmp";
+  impl->n_bodies = world.bodies().size();
+  impl->n_walls = static_cast<Index>(world.walls().size());
+  H5::Exception::dontPrint();
+  Status s = Guard(
+      [&] {
+        Impl& m = *impl;
+        m.file = H5::H5File(m.tmp_path, H5F_ACC_TRUNC);
+        m.open = true;
+        H5::Group root = m.file.openGroup("/");
+        h5::WriteAttribute(root, "format", std::string("graindem.run"));
+        h5::WriteAttribute(root, "format_version", std::int64_t{1});
+        h5::WriteAttribute(root, "units", std::string("SI (m, kg, s, N, J, rad)"));
+        h5::WriteAttribute(root, "time_step_s", world.time_step());
+        h5::WriteAttribute(root, "rayleigh_time_s", meta.rayleigh_time);
+        h5::WriteAttribute(root, "rayleigh_fraction", meta.rayleigh_fraction);
+        h5::WriteAttribute(root, "neighbor_skin_m", world.settings().neighbor_skin);
+        h5::WriteAttribute(root, "kernel", world.kernel_name());
+        h5::WriteAttribute(root, "scene_json", meta.scene_json);
+
+        const Index nb = m.n_bodies;
+        const hsize_t nbh = static_cast<hsize_t>(nb);
+        H5::Group bodies = m.file.createGroup("/bodies");
+        std::vector<double> radius(nbh), mass(nbh);
+        std::vector<std::int64_t> material(nbh);
+        for (Index b = 0; b < nb; ++b) {
+          const Index first = world.bodies().first_member[b];
+          radius[b] = world.members().radius[first];
+          mass[b] = world.bodies().mass[b];
+          material[b] = world.members().material[first];
+        }
+        h5::WriteDataset(bodies, "radius_m", H5::PredType::NATIVE_DOUBLE, {nbh}, radius.data(), "m");
+        h5::WriteDataset(bodies, "mass_kg", H5::PredType::NATIVE_DOUBLE, {nbh}, mass.data(), "kg");
+        h5::WriteDataset(bodies, "material", H5::PredType::NATIVE_INT64, {nbh}, material.data(), "");
+        std::vector<double> inertia(nbh * 3);
+        for (Index b = 0; b < nb; ++b) {
+          for (int k = 0; k < 3; ++k) inertia[static_cast<size_t>(b * 3 + k)] = world.bodies().inertia[b][k];
+        }
+        h5::WriteDataset(bodies, "principal_inertia_kg_m2", H5::PredType::NATIVE_DOUBLE, {nbh, 3},
+                         inertia.data(), "kg m^2");
+
+        H5::Group walls = m.file.createGroup("/walls");
+        std::string names;
+        for (const Wall& w : world.walls()) names += (names.empty() ? "" : ",") + w.name;
+        h5::WriteAttribute(walls, "names", names);
+        const hsize_t nw = static_cast<hsize_t>(m.n_walls);
+        std::vector<double> normal(nw * 3);
+        std::vector<std::int64_t> kind(nw);
+        for (size_t w = 0; w < nw; ++w) {
+          for (int k = 0; k < 3; ++k) normal[w * 3 + static_cast<size_t>(k)] = world.walls()[w].normal[k];
+          kind[w] = world.walls()[w].kind == WallKind::kPlane ? 0 : 1;
+        }
+        h5::WriteDataset(walls, "normal", H5::PredType::NATIVE_DOUBLE, {nw, 3}, normal.data(), "");
+        h5::WriteDataset(walls, "kind", H5::PredType::NATIVE_INT64, {nw}, kind.data(),
+                         "0 = plane, 1 = plate");
+
+        const auto D = H5::PredType::NATIVE_DOUBLE;
+        const auto I = H5::PredType::NATIVE_INT64;
+        H5::Group ts = m.file.createGroup("/timeseries");
+        m.ts_time = h5::GrowingDataset(ts, "time_s", D, {}, "s");
+        m.ts_step = h5::GrowingDataset(ts, "step", I, {}, "");
+        m.ts_ke_trans = h5::GrowingDataset(ts, "kinetic_energy_translational_J", D, {}, "J");
+        m.ts_ke_rot = h5::GrowingDataset(ts, "kinetic_energy_rotational_J", D, {}, "J");
+        m.ts_contacts = h5::GrowingDataset(ts, "contact_count", I, {}, "");
+        m.ts_wall_force = h5::GrowingDataset(ts, "wall_force_N", D, {nw, 3}, "N");
+        m.ts_wall_position = h5::GrowingDataset(ts, "wall_position_m", D, {nw, 3}, "m");
+
+        H5::Group tr = m.file.createGroup("/trajectory");
+        m.tr_time = h5::GrowingDataset(tr, "time_s", D, {}, "s");
+        m.tr_step = h5::GrowingDataset(tr, "step", I, {}, "");
+        m.tr_position = h5::GrowingDataset(tr, "position_m", D, {nbh, 3}, "m");
+        m.tr_velocity = h5::GrowingDataset(tr, "velocity_m_s", D, {nbh, 3}, "m/s");
+        m.tr_omega = h5::GrowingDataset(tr, "angular_velocity_rad_s", D, {nbh, 3}, "rad/s");
+        m.tr_orientation = h5::GrowingDataset(tr, "orientation_wxyz", D, {nbh, 4}, "");
+
+        H5::Group c = m.file.createGroup("/contacts");
+        m.c_offset = h5::GrowingDataset(c, "frame_offset", I, {}, "");
+        m.c_i = h5::GrowingDataset(c, "sphere_i", I, {}, "");
+        m.c_j = h5::GrowingDataset(c, "sphere_j", I, {}, "-1 - wall index for wall contacts");
+        m.c_body_i = h5::GrowingDataset(c, "body_i", I, {}, "");
+        m.c_body_j = h5::GrowingDataset(c, "body_j", I, {}, "-1 for wall contacts");
+        m.c_point = h5::GrowingDataset(c, "point_m", D, {3}, "m");
+        m.c_normal = h5::GrowingDataset(c, "normal", D, {3}, "unit, from j to i");
+        m.c_overlap = h5::GrowingDataset(c, "overlap_m", D, {}, "m");
+        m.c_fn = h5::GrowingDataset(c, "normal_force_N", D, {}, "N");
+        m.c_ft = h5::GrowingDataset(c, "tangential_force_N", D, {3}, "N");
+      },
+      "output '" + path + "'");
+  if (!s.ok()) {
+    std::filesystem::remove(impl->tmp_path, ec);
+    return s;
+  }
+  return std::unique_ptr<RunFileWriter>(new RunFileWriter(std::move(impl)));
+}
+
+Status RunFileWriter::AppendTimeSeries(const World& world) {
+  return Guard(
+      [&] {
+        Impl& m = *impl_;
+        const double t = world.time();
+        const std::int64_t step = world.step_count();
+        const double ke_t = world.TranslationalKineticEnergy();
+        const double ke_r = world.RotationalKineticEnergy();
+        std::int64_t contacts = 0;
+        for (const ContactRecord& c : world.Contacts()) contacts += (c.overlap > 0.0);
+        m.ts_time.Append(&t, 1);
+        m.ts_step.Append(&step, 1);
+        m.ts_ke_trans.Append(&ke_t, 1);
+        m.ts_ke_rot.Append(&ke_r, 1);
+        m.ts_contacts.Append(&contacts, 1);
+        std::vector<double> wf, wp;
+        for (size_t w = 0; w < world.walls().size(); ++w) {
+          for (int k = 0; k < 3; ++k) {
+            wf.push_back(world.wall_forces()[w][k]);
+            wp.push_back(world.walls()[w].point[k]);
+          }
+        }
+        m.ts_wall_force.Append(wf.data(), 1);
+        m.ts_wall_position.Append(wp.data(), 1);
+      },
+      "writing time series");
+}
+
+Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
+  return Guard(
+      [&] {
+        Impl& m = *impl_;
+        const double t = world.time();
+        const std::int64_t step = world.step_count();
+        m.tr_time.Append(&t, 1);
+        m.tr_step.Append(&step, 1);
+        const auto& b = world.bodies();
+        static_assert(sizeof(Vec3) == 3 * sizeof(double));
+        m.tr_position.Append(b.position.data(), 1);
+        m.tr_velocity.Append(b.velocity.data(), 1);
+        m.tr_omega.Append(b.angular_velocity.data(), 1);
+        std::vector<double> q(static_cast<size_t>(b.size()) * 4);
+        for (Index i = 0; i < b.size(); ++i) {
+          const Quat& o = b.orientation[i];
+          q[static_cast<size_t>(4 * i)] = o.w();
+          q[static_cast<size_t>(4 * i + 1)] = o.x();
+          q[static_cast<size_t>(4 * i + 2)] = o.y();
+          q[static_cast<size_t>(4 * i + 3)] = o.z();
+        }
+        m.tr_orientation.Append(q.data(), 1);
+        if (!m.offsets_started) {
+          const std::int64_t zero = 0;
+          m.c_offset.Append(&zero, 1);
+          m.offsets_started = true;
+        }
+        if (with_contacts) {
+          const std::vector<ContactRecord> contacts = world.Contacts();
+          const hsize_t n = contacts.size();
+          std::vector<std::int64_t> ci(n), cj(n), bi(n), bj(n);
+          std::vector<double> point(3 * n), normal(3 * n), overlap(n), fn(n), ft(3 * n);
+          for (size_t k = 0; k < n; ++k) {
+            const ContactRecord& c = contacts[k];
+            ci[k] = c.i;
+            cj[k] = c.j;
+            bi[k] = c.body_i;
+            bj[k] = c.body_j;
+            overlap[k] = c.overlap;
+            fn[k] = c.normal_force;
+            for (int d = 0; d < 3; ++d) {
+              point[3 * k + static_cast<size_t>(d)] = c.point[d];
+              normal[3 * k + static_cast<size_t>(d)] = c.normal[d];
+              ft[3 * k + static_cast<size_t>(d)] = c.tangential_force[d];
+            }
+          }
+          m.c_i.Append(ci.data(), n);
+          m.c_j.Append(cj.data(), n);
+          m.c_body_i.Append(bi.data(), n);
+          m.c_body_j.Append(bj.data(), n);
+          m.c_point.Append(point.data(), n);
+          m.c_normal.Append(normal.data(), n);
+          m.c_overlap.Append(overlap.data(), n);
+          m.c_fn.Append(fn.data(), n);
+          m.c_ft.Append(ft.data(), n);
+          m.contacts_written += static_cast<std::int64_t>(n);
+        }
+        m.c_offset.Append(&m.contacts_written, 1);
+      },
+      "writing trajectory frame");
+}
+
+Status RunFileWriter::Commit(const World& world, double wall_seconds) {
+  Status s = Guard(
+      [&] {
+        Impl& m = *impl_;
+        H5::Group root = m.file.openGroup("/");
+        h5::WriteAttribute(root, "steps", world.step_count());
+        h5::WriteAttribute(root, "simulated_time_s", world.time());
+        h5::WriteAttribute(root, "wall_time_s", wall_seconds);
+        h5::WriteAttribute(root, "neighbor_rebuilds",
+                           static_cast<std::int64_t>(world.neighbors().rebuild_count()));
+        m.file.close();
+        m.open = false;
+      },
+      "closing output");
+  if (!s.ok()) {
+    Abandon();
+    return s;
+  }
+  std::error_code ec;
+  std::filesystem::rename(impl_->tmp_path, impl_->path, ec);
+  if (ec) {
+    Abandon();
+    return Internal("output: cannot rename to '" + impl_->path + "': " + ec.message());
+  }
+  impl_->tmp_path.clear();
+  return Status::Ok();
+}
+
+void RunFileWriter::Abandon() {
+  if (!impl_) return;
+  if (impl_->open) {
+    try {
+      impl_->file.close();
+    } catch (...) {
+    }
+    impl_->open = false;
+  }
+  if (!impl_->tmp_path.empty()) {
+    std::error_code ec;
+    std::filesystem::remove(impl_->tmp_path, ec);
+    impl_->tmp_path.clear();
+  }
+}
+
+}  // namespace graindem

@@ -1,0 +1,358 @@
+#include "engine/physics/world.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace graindem {
+namespace {
+
+// Spheres are gathered in fixed blocks so the wall-force sum has the same order for any thread
+// count (results are bitwise independent of OMP_NUM_THREADS).
+constexpr Index kGatherBlock = 256;
+
+}  // namespace
+
+World::World(MaterialTable materials, Bodies bodies, MemberSpheres members,
+             std::vector<Wall> walls, const WorldSettings& settings)
+    : materials_(std::move(materials)),
+      bodies_(std::move(bodies)),
+      members_(std::move(members)),
+      walls_(std::move(walls)),
+      settings_(settings) {
+  // This engine revision moves single-sphere bodies; multi-member clumps plug in as another
+  // body kind with its own member-update and reduction elements.
+  if (members_.size() != bodies_.size()) {
+    throw std::invalid_argument("World: every body must have exactly one member sphere");
+  }
+  if (settings_.neighbor_skin <= 0.0) {
+    double r_min = std::numeric_limits<double>::max();
+    for (double r : members_.radius) r_min = std::min(r_min, r);
+    settings_.neighbor_skin = members_.size() > 0 ? 0.5 * r_min : 1e-3;
+  }
+  const size_t n = static_cast<size_t>(members_.size());
+  const size_t nw = walls_.size();
+  wall_shear_.assign(n * nw, Vec3::Zero());
+  wall_contact_force_.assign(n * nw, Vec3::Zero());
+  wall_force_.assign(nw, Vec3::Zero());
+  SelectKernels();
+}
+
+void World::SetMaterials(MaterialTable materials) {
+  materials_ = std::move(materials);
+  SelectKernels();
+}
+
+void World::SelectKernels(bool force_general) {
+  const bool friction = force_general || materials_.any_friction();
+  const bool rolling =
+      settings_.rolling_resistance && (force_general || materials_.any_rolling_friction());
+  const bool limit = settings_.limit_force;
+  const bool gravity = force_general || settings_.gravity.squaredNorm() > 0.0;
+  // The explicit table of specialisations (friction × rolling × limit_force × gravity).
+  static constexpr Kernel kTable[2][2][2][2] = {
+      {{{&World::ComputeSphereForces<false, false, false, false>,
+         &World::ComputeSphereForces<false, false, false, true>},
+        {&World::ComputeSphereForces<false, false, true, false>,
+         &World::ComputeSphereForces<false, false, true, true>}},
+       {{&World::ComputeSphereForces<false, true, false, false>,
+         &World::ComputeSphereForces<false, true, false, true>},
+        {&World::ComputeSphereForces<false, true, true, false>,
+         &World::ComputeSphereForces<false, true, true, true>}}},
+      {{{&World::ComputeSphereForces<true, false, false, false>,
+         &World::ComputeSphereForces<true, false, false, true>},
+        {&World::ComputeSphereForces<true, false, true, false>,
+         &World::ComputeSphereForces<true, false, true, true>}},
+       {{&World::ComputeSphereForces<true, true, false, false>,
+         &World::ComputeSphereForces<true, true, false, true>},
+        {&World::ComputeSphereForces<true, true, true, false>,
+         &World::ComputeSphereForces<true, true, true, true>}}}};
+  kernel_ = kTable[friction][rolling][limit][gravity];
+  kernel_name_ = std::string("spheres") + (friction ? "+friction" : "") +
+                 (rolling ? "+rolling" : "") + (limit ? "+limit_force" : "") +
+                 (gravity ? "+gravity" : "");
+  forces_valid_ = false;
+}
+
+void World::InitialIntegrate() {
+  if (!forces_valid_) {
+    UpdateNeighbors();
+    ComputeForces();
+  }
+  const double dt = settings_.time_step;
+  const double half = 0.5 * dt;
+  const Index n = bodies_.size();
+  Vec3* x = bodies_.position.data();
+  Vec3* v = bodies_.velocity.data();
+  Vec3* w = bodies_.angular_velocity.data();
+  const Vec3* f = bodies_.force.data();
+  const Vec3* t = bodies_.torque.data();
+  const double* inv_m = bodies_.inv_mass.data();
+  const Vec3* inv_i = bodies_.inv_inertia.data();
+  const Vec3* ref = neighbors_.reference_position().data();
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst)
+  for (Index b = 0; b < n; ++b) {
+    v[b] += (half * inv_m[b]) * f[b];
+    w[b] += half * inv_i[b].cwiseProduct(t[b]);
+    x[b] += dt * v[b];
+    worst = std::max(worst, (x[b] - ref[b]).squaredNorm());
+  }
+  max_displacement2_ = worst;
+  for (Wall& wall : walls_) wall.point += dt * wall.velocity;
+  time_ += dt;
+  ++step_;
+}
+
+void World::UpdateNeighbors() {
+  const double half_skin = 0.5 * settings_.neighbor_skin;
+  if (neighbors_.built() && max_displacement2_ <= half_skin * half_skin) return;
+  neighbors_.Build(bodies_.position.data(), members_.radius.data(), nullptr, members_.size(),
+                   settings_.neighbor_skin);
+  max_displacement2_ = 0.0;
+  const size_t p = static_cast<size_t>(neighbors_.pair_count());
+  pair_force_.resize(p);
+  pair_torque_i_.resize(p);
+  pair_torque_j_.resize(p);
+}
+
+void World::ComputeForces() {
+  // The set-up computation at the start of a run (or after a kernel change) leaves the
+  // tangential history as it is, as LIGGGHTS' setup does.
+  (this->*kernel_)();
+  forces_valid_ = true;
+}
+
+template <bool kFriction, bool kRolling, bool kLimitForce, bool kGravity>
+void World::ComputeSphereForces() {
+  const double dt = settings_.time_step;
+  const bool update_shear = forces_valid_;
+  const Index n = members_.size();
+  const Index n_pairs = neighbors_.pair_count();
+  const Vec3* x = bodies_.position.data();
+  const Vec3* v = bodies_.velocity.data();
+  const Vec3* w = bodies_.angular_velocity.data();
+  const double* m = bodies_.mass.data();
+  const double* rad = members_.radius.data();
+  const Index* mat = members_.material.data();
+  const Index* first = neighbors_.first().data();
+  const Index* partner = neighbors_.partner().data();
+  Vec3* shear = neighbors_.shear().data();
+  const Vec3 zero = Vec3::Zero();
+  const Index nw = static_cast<Index>(walls_.size());
+  const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
+  block_wall_force_.assign(static_cast<size_t>(n_blocks * nw), Vec3::Zero());
+
+#pragma omp parallel
+  {
+    // 1. Each listed pair once, into the buffer.
+#pragma omp for schedule(static)
+    for (Index k = 0; k < n_pairs; ++k) {
+      const Index i = first[k];
+      const Index j = partner[k];
+      const Vec3 delta = x[i] - x[j];
+      const double rsq = delta.squaredNorm();
+      const double radsum = rad[i] + rad[j];
+      if (rsq >= radsum * radsum) {
+        if constexpr (kFriction) shear[k].setZero();
+        pair_force_[k].setZero();
+        pair_torque_i_[k].setZero();
+        pair_torque_j_[k].setZero();
+        continue;
+      }
+      const double r = std::sqrt(rsq);
+      const double overlap = radsum - r;
+      ContactGeometry g;
+      g.normal = delta / r;
+      g.overlap = overlap;
+      g.r_eff = rad[i] * rad[j] / radsum;
+      g.m_eff = m[i] * m[j] / (m[i] + m[j]);
+      g.arm_i = rad[i] - 0.5 * overlap;
+      g.arm_j = rad[j] - 0.5 * overlap;
+      g.rolling_arm = g.r_eff;
+      const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+      const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+          g, kin, materials_.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
+      pair_force_[k] = cf.force_i;
+      pair_torque_i_[k] = cf.torque_i;
+      pair_torque_j_[k] = cf.torque_j;
+    }
+
+    // 2. Gather per sphere in fixed order, walls, gravity.
+    const Index* row_start = neighbors_.row_start().data();
+    const Index* col_start = neighbors_.col_start().data();
+    const Index* col_pair = neighbors_.col_pair().data();
+#pragma omp for schedule(static)
+    for (Index blk = 0; blk < n_blocks; ++blk) {
+      const Index s_end = std::min(n, (blk + 1) * kGatherBlock);
+      for (Index s = blk * kGatherBlock; s < s_end; ++s) {
+        Vec3 f = zero, t = zero;
+        for (Index k = row_start[s]; k < row_start[s + 1]; ++k) {
+          f += pair_force_[k];
+          t += pair_torque_i_[k];
+        }
+        for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
+          const Index k = col_pair[c];
+          f -= pair_force_[k];
+          t += pair_torque_j_[k];
+        }
+        for (Index wi = 0; wi < nw; ++wi) {
+          const Wall& wall = walls_[wi];
+          const size_t slot = static_cast<size_t>(s * nw + wi);
+          const auto touch = TouchWall(wall, x[s], rad[s]);
+          if (!touch) {
+            if constexpr (kFriction) wall_shear_[slot].setZero();
+            wall_contact_force_[slot].setZero();
+            continue;
+          }
+          ContactGeometry g;
+          g.normal = touch->normal;
+          g.overlap = rad[s] - touch->distance;
+          g.r_eff = rad[s];
+          g.m_eff = m[s];
+          g.arm_i = rad[s] - 0.5 * g.overlap;
+          g.arm_j = 0.0;
+          g.rolling_arm = g.arm_i;
+          const ContactKinematics kin{v[s] - wall.velocity, w[s], zero};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials_.pair(mat[s], wall.material), dt, update_shear,
+              wall_shear_[slot]);
+          wall_contact_force_[slot] = cf.force_i;
+          block_wall_force_[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
+          f += cf.force_i;
+          t += cf.torque_i;
+        }
+        if constexpr (kGravity) f += m[s] * settings_.gravity;
+        bodies_.force[s] = f;
+        bodies_.torque[s] = t;
+      }
+    }
+  }
+  for (Index wi = 0; wi < nw; ++wi) {
+    Vec3 sum = zero;
+    for (Index blk = 0; blk < n_blocks; ++blk) sum += block_wall_force_[blk * nw + wi];
+    wall_force_[wi] = sum;
+  }
+}
+
+Status World::FinalIntegrate() {
+  const double half = 0.5 * settings_.time_step;
+  const Index n = bodies_.size();
+  Vec3* v = bodies_.velocity.data();
+  Vec3* w = bodies_.angular_velocity.data();
+  const Vec3* f = bodies_.force.data();
+  const Vec3* t = bodies_.torque.data();
+  const double* inv_m = bodies_.inv_mass.data();
+  const Vec3* inv_i = bodies_.inv_inertia.data();
+  const double limit2 = settings_.max_speed > 0.0 ? settings_.max_speed * settings_.max_speed
+                                                  : std::numeric_limits<double>::max();
+  int bad = 0;
+#pragma omp parallel for schedule(static) reduction(| : bad)
+  for (Index b = 0; b < n; ++b) {
+    v[b] += (half * inv_m[b]) * f[b];
+    w[b] += half * inv_i[b].cwiseProduct(t[b]);
+    // Written so that NaN fails the test.
+    if (!(v[b].squaredNorm() <= limit2) || !std::isfinite(w[b].squaredNorm())) bad = 1;
+  }
+  if (bad) return ReportBlowUp();
+  return Status::Ok();
+}
+
+Status World::Step() {
+  InitialIntegrate();
+  UpdateNeighbors();
+  ComputeForces();
+  return FinalIntegrate();
+}
+
+Status World::ReportBlowUp() const {
+  const double limit = settings_.max_speed;
+  for (Index b = 0; b < bodies_.size(); ++b) {
+    const double speed = bodies_.velocity[b].norm();
+    const bool finite = std::isfinite(speed) && bodies_.position[b].allFinite() &&
+                        bodies_.angular_velocity[b].allFinite();
+    if (finite && (limit <= 0.0 || speed <= limit)) continue;
+    std::ostringstream os;
+    os << "numerical blow-up at step " << step_ << " (t = " << time_ << " s): body " << b;
+    if (!finite) {
+      os << " has a non-finite position or velocity";
+    } else {
+      os << " reached speed " << speed << " m/s, above the limit " << limit << " m/s";
+    }
+    os << "; reduce the time step (now " << settings_.time_step
+       << " s) or check for overlapping initial positions";
+    return {StatusCode::kFailedPrecondition, os.str()};
+  }
+  return Internal("blow-up flagged but no offending body found");
+}
+
+double World::TranslationalKineticEnergy() const {
+  double e = 0.0;
+  for (Index b = 0; b < bodies_.size(); ++b) {
+    e += 0.5 * bodies_.mass[b] * bodies_.velocity[b].squaredNorm();
+  }
+  return e;
+}
+
+double World::RotationalKineticEnergy() const {
+  double e = 0.0;
+  for (Index b = 0; b < bodies_.size(); ++b) {
+    // ω in the body frame: ωb = q⁻¹ ω q; E = ½ Σ I_k ωb_k².
+    const Vec3 wb = bodies_.orientation[b].conjugate() * bodies_.angular_velocity[b];
+    e += 0.5 * bodies_.inertia[b].dot(wb.cwiseProduct(wb));
+  }
+  return e;
+}
+
+std::vector<ContactRecord> World::Contacts() const {
+  std::vector<ContactRecord> out;
+  const auto& pos = bodies_.position;
+  const auto& rad = members_.radius;
+  const auto& first = neighbors_.first();
+  const auto& partner = neighbors_.partner();
+  for (Index k = 0; k < neighbors_.pair_count() && k < static_cast<Index>(pair_force_.size());
+       ++k) {
+    const Index i = first[k], j = partner[k];
+    const Vec3 delta = pos[i] - pos[j];
+    const double r = delta.norm();
+    const double overlap = rad[i] + rad[j] - r;
+    if (overlap <= 0.0) continue;
+    ContactRecord c;
+    c.i = i;
+    c.j = j;
+    c.body_i = members_.body[i];
+    c.body_j = members_.body[j];
+    c.normal = delta / r;
+    c.overlap = overlap;
+    c.point = pos[j] + (rad[j] - 0.5 * overlap) * c.normal;
+    c.normal_force = pair_force_[k].dot(c.normal);
+    c.tangential_force = pair_force_[k] - c.normal_force * c.normal;
+    out.push_back(c);
+  }
+  const Index nw = static_cast<Index>(walls_.size());
+  for (Index s = 0; s < members_.size(); ++s) {
+    for (Index wi = 0; wi < nw; ++wi) {
+      const auto touch = TouchWall(walls_[wi], pos[s], rad[s]);
+      if (!touch) continue;
+      const Vec3& f = wall_contact_force_[static_cast<size_t>(s * nw + wi)];
+      ContactRecord c;
+      c.i = s;
+      c.j = -1 - wi;
+      c.body_i = members_.body[s];
+      c.body_j = -1;
+      c.normal = touch->normal;
+      c.overlap = rad[s] - touch->distance;
+      c.point = pos[s] - touch->distance * c.normal;
+      c.normal_force = f.dot(c.normal);
+      c.tangential_force = f - c.normal_force * c.normal;
+      out.push_back(c);
+    }
+  }
+  return out;
+}
+
+}  // namespace graindem

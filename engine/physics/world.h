@@ -1,0 +1,114 @@
+// The DEM world: bodies, member spheres, walls, materials and the contact state, with the
+// pieces of one velocity-Verlet step (the same splitting as LIGGGHTS `fix nve/sphere`):
+//   InitialIntegrate: v += F/m dt/2, ω += T/I dt/2, x += v dt, walls move
+//   UpdateNeighbors:  rebuild the Verlet list if any sphere moved more than skin/2
+//   ComputeForces:    pair and wall contacts into a buffer, gathered per body in fixed order
+//   FinalIntegrate:   v += F/m dt/2, ω += T/I dt/2, and the blow-up guard
+// Stages (engine/scenes/stage.h) call these in a fixed element list.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/geometry/vec.h"
+#include "engine/physics/bodies.h"
+#include "engine/physics/hertz_mindlin.h"
+#include "engine/physics/material.h"
+#include "engine/physics/neighbor_list.h"
+#include "engine/physics/walls.h"
+
+namespace graindem {
+
+struct WorldSettings {
+  Vec3 gravity = Vec3::Zero();   // [m/s²]
+  double time_step = 0.0;        // [s]
+  double neighbor_skin = 0.0;    // [m]; 0 → 0.5 × smallest member radius
+  bool limit_force = false;      // clamp Fn ≥ 0 (LIGGGHTS limitForce on)
+  bool rolling_resistance = false;
+  double max_speed = 0.0;        // blow-up guard [m/s]; 0 → no speed guard (NaN still caught)
+};
+
+// One contact, for snapshots and analysis. `j` is −1 − wall index for a wall contact.
+struct ContactRecord {
+  Index i = 0;            // member sphere
+  Index j = 0;            // member sphere, or −1 − wall index
+  Index body_i = 0;
+  Index body_j = -1;      // −1 for walls
+  Vec3 point;             // contact point [m]
+  Vec3 normal;            // unit, from j to i
+  double overlap = 0.0;   // [m]
+  double normal_force = 0.0;  // [N], signed
+  Vec3 tangential_force;      // [N], on i
+};
+
+class World {
+ public:
+  World(MaterialTable materials, Bodies bodies, MemberSpheres members, std::vector<Wall> walls,
+        const WorldSettings& settings);
+
+  // Chooses the force kernel for the current materials and settings (call again after changing
+  // them, e.g. when friction is reset between stages). Tests may force the general kernel.
+  void SelectKernels(bool force_general = false);
+  void SetMaterials(MaterialTable materials);
+
+  void InitialIntegrate();
+  void UpdateNeighbors();
+  void ComputeForces();
+  // Returns a non-OK status naming the step and the body on NaN/Inf or runaway speed.
+  Status FinalIntegrate();
+  // One whole step: the four pieces above.
+  Status Step();
+
+  double time() const { return time_; }
+  std::int64_t step_count() const { return step_; }
+  double time_step() const { return settings_.time_step; }
+  const WorldSettings& settings() const { return settings_; }
+
+  Bodies& bodies() { return bodies_; }
+  const Bodies& bodies() const { return bodies_; }
+  const MemberSpheres& members() const { return members_; }
+  std::vector<Wall>& walls() { return walls_; }
+  const std::vector<Wall>& walls() const { return walls_; }
+  const MaterialTable& materials() const { return materials_; }
+  // Total force each wall received from the spheres in the last force computation [N].
+  const std::vector<Vec3>& wall_forces() const { return wall_force_; }
+  const NeighborList& neighbors() const { return neighbors_; }
+  std::string kernel_name() const { return kernel_name_; }
+
+  // Translational and rotational kinetic energy [J].
+  double TranslationalKineticEnergy() const;
+  double RotationalKineticEnergy() const;
+  // Contacts of the last force computation.
+  std::vector<ContactRecord> Contacts() const;
+
+ private:
+  template <bool kFriction, bool kRolling, bool kLimitForce, bool kGravity>
+  void ComputeSphereForces();
+  Status ReportBlowUp() const;
+
+  MaterialTable materials_;
+  Bodies bodies_;
+  MemberSpheres members_;
+  std::vector<Wall> walls_;
+  WorldSettings settings_;
+  double time_ = 0.0;
+  std::int64_t step_ = 0;
+  bool forces_valid_ = false;
+
+  NeighborList neighbors_;
+  double max_displacement2_ = 0.0;
+  // Per-pair force buffer (force on the first sphere, torques on both).
+  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  // Per sphere × wall: tangential history and the force on the sphere.
+  std::vector<Vec3> wall_shear_, wall_contact_force_;
+  std::vector<Vec3> block_wall_force_;
+  std::vector<Vec3> wall_force_;
+
+  using Kernel = void (World::*)();
+  Kernel kernel_ = nullptr;
+  std::string kernel_name_;
+};
+
+}  // namespace graindem

@@ -1,0 +1,169 @@
+#include "engine/scenes/scene.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "engine/physics/time_step.h"
+
+namespace graindem {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+std::string Idx(const char* what, size_t i) { return std::string(what) + "[" + std::to_string(i) + "]"; }
+
+Status Positive(double v, const std::string& field, const char* unit) {
+  if (v > 0.0 && std::isfinite(v)) return Status::Ok();
+  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, inf) " + unit);
+}
+
+Status Finite(const Vec3& v, const std::string& field) {
+  if (v.allFinite()) return Status::Ok();
+  return InvalidArgument(field + " must be finite");
+}
+
+Status UnitVector(const Vec3& v, const std::string& field) {
+  const double n = v.norm();
+  if (std::isfinite(n) && n > 0.0) return Status::Ok();
+  return InvalidArgument(field + " must be a non-zero finite vector");
+}
+
+}  // namespace
+
+Status ValidateScene(const SceneDescription& scene) {
+  if (scene.materials.empty()) return InvalidArgument("materials: at least one material is required");
+  for (size_t i = 0; i < scene.materials.size(); ++i) {
+    if (Status s = ValidateMaterial(scene.materials[i], Idx("materials", i)); !s.ok()) return s;
+  }
+  const auto n_mat = static_cast<Index>(scene.materials.size());
+  for (size_t i = 0; i < scene.spheres.size(); ++i) {
+    const SphereSpec& b = scene.spheres[i];
+    const std::string at = Idx("bodies", i);
+    if (Status s = Positive(b.radius, at + ".radius_m", "m"); !s.ok()) return s;
+    if (Status s = Positive(b.density, at + ".density_kg_m3", "kg/m3"); !s.ok()) return s;
+    if (Status s = Finite(b.position, at + ".position_m"); !s.ok()) return s;
+    if (Status s = Finite(b.velocity, at + ".velocity_m_s"); !s.ok()) return s;
+    if (Status s = Finite(b.angular_velocity, at + ".angular_velocity_rad_s"); !s.ok()) return s;
+    if (b.material < 0 || b.material >= n_mat) {
+      return InvalidArgument(at + ".material does not name a defined material");
+    }
+  }
+  for (size_t i = 0; i < scene.walls.size(); ++i) {
+    const Wall& w = scene.walls[i];
+    const std::string at = Idx("walls", i);
+    if (Status s = Finite(w.point, at + ".point"); !s.ok()) return s;
+    if (Status s = UnitVector(w.normal, at + ".normal"); !s.ok()) return s;
+    if (Status s = Finite(w.velocity, at + ".velocity_m_s"); !s.ok()) return s;
+    if (w.material < 0 || w.material >= n_mat) {
+      return InvalidArgument(at + ".material does not name a defined material");
+    }
+    if (w.kind == WallKind::kPlate) {
+      if (Status s = UnitVector(w.axis_u, at + ".plate.axis_u"); !s.ok()) return s;
+      if (std::abs(w.axis_u.normalized().dot(w.normal.normalized())) > 1e-9) {
+        return InvalidArgument(at + ".plate.axis_u must be perpendicular to the normal");
+      }
+      if (Status s = Positive(w.half_u, at + ".plate.half_size_u_m", "m"); !s.ok()) return s;
+      if (Status s = Positive(w.half_v, at + ".plate.half_size_v_m", "m"); !s.ok()) return s;
+    }
+  }
+  if (Status s = Finite(scene.gravity, "gravity_m_s2"); !s.ok()) return s;
+  if (Status s = Positive(scene.duration, "duration_s", "s"); !s.ok()) return s;
+  if (scene.time_step != 0.0) {
+    if (Status s = Positive(scene.time_step, "time_step.dt_s", "s"); !s.ok()) return s;
+  }
+  if (scene.rayleigh_fraction != 0.0 &&
+      !(scene.rayleigh_fraction > 0.0 && scene.rayleigh_fraction <= kMaxRayleighFraction)) {
+    return InvalidArgument("time_step.rayleigh_fraction = " + Num(scene.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+  }
+  if (scene.output.timeseries_interval < 0.0) {
+    return InvalidArgument("output.timeseries_interval_s must be >= 0 s");
+  }
+  if (scene.output.trajectory_interval < 0.0) {
+    return InvalidArgument("output.trajectory_interval_s must be >= 0 s");
+  }
+  if (scene.neighbor_skin < 0.0) return InvalidArgument("neighbor_skin_m must be >= 0 m");
+  if (scene.max_speed < 0.0) return InvalidArgument("max_speed_m_s must be >= 0 m/s");
+  return Status::Ok();
+}
+
+StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
+  TimeStepChoice c;
+  c.rayleigh_time = std::numeric_limits<double>::infinity();
+  for (const SphereSpec& b : scene.spheres) {
+    const Material& m = scene.materials[static_cast<size_t>(b.material)];
+    c.rayleigh_time = std::min(
+        c.rayleigh_time, RayleighTime(b.radius, b.density, m.youngs_modulus_pa, m.poisson_ratio));
+  }
+  if (!std::isfinite(c.rayleigh_time)) {
+    // No spheres: nothing constrains the step; use the given one or 1/1000 of the duration.
+    c.time_step = scene.time_step > 0.0 ? scene.time_step : scene.duration / 1000.0;
+    c.fraction = 0.0;
+    return c;
+  }
+  if (scene.time_step > 0.0) {
+    c.time_step = scene.time_step;
+    c.fraction = c.time_step / c.rayleigh_time;
+    if (c.fraction > kMaxRayleighFraction && !scene.force_time_step) {
+      return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
+                             " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
+                             " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
+                             " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+                             "] s. Set time_step.force = true to run anyway");
+    }
+    return c;
+  }
+  c.fraction = scene.rayleigh_fraction > 0.0 ? scene.rayleigh_fraction : kDefaultRayleighFraction;
+  c.time_step = c.fraction * c.rayleigh_time;
+  return c;
+}
+
+double ChooseSpeedLimit(const SceneDescription& scene) {
+  if (scene.max_speed > 0.0) return scene.max_speed;
+  double v = 0.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 hi = -lo;
+  for (const SphereSpec& b : scene.spheres) {
+    v = std::max(v, b.velocity.norm() + b.angular_velocity.norm() * b.radius);
+    lo = lo.cwiseMin(b.position);
+    hi = hi.cwiseMax(b.position);
+  }
+  for (const Wall& w : scene.walls) v = std::max(v, w.velocity.norm());
+  const double extent = scene.spheres.empty() ? 0.0 : (hi - lo).norm();
+  const double fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
+  return 10.0 * (v + fall) + 1.0;
+}
+
+StatusOr<World> BuildWorld(const SceneDescription& scene) {
+  if (Status s = ValidateScene(scene); !s.ok()) return s;
+  StatusOr<TimeStepChoice> dt = ChooseTimeStep(scene);
+  if (!dt.ok()) return dt.status();
+  Bodies bodies;
+  MemberSpheres members;
+  for (const SphereSpec& b : scene.spheres) {
+    AddSphereBody(bodies, members, b.position, b.velocity, b.angular_velocity, b.radius, b.density,
+                  b.material);
+  }
+  std::vector<Wall> walls = scene.walls;
+  for (Wall& w : walls) {
+    w.normal.normalize();
+    if (w.kind == WallKind::kPlate) w.axis_u.normalize();
+  }
+  WorldSettings settings;
+  settings.gravity = scene.gravity;
+  settings.time_step = dt->time_step;
+  settings.neighbor_skin = scene.neighbor_skin;
+  settings.limit_force = scene.limit_force;
+  settings.rolling_resistance = scene.rolling_resistance;
+  settings.max_speed = ChooseSpeedLimit(scene);
+  return World(MaterialTable(scene.materials), std::move(bodies), std::move(members),
+               std::move(walls), settings);
+}
+
+}  // namespace graindem

@@ -1,0 +1,63 @@
+// A generic scene: the engine-side description of what `graindem run --local scene.json` runs.
+// Plain values only; the job layer fills it from the protobuf message graindem.v1.Scene.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "engine/geometry/vec.h"
+#include "engine/physics/material.h"
+#include "engine/physics/walls.h"
+#include "engine/physics/world.h"
+
+namespace graindem {
+
+struct SphereSpec {
+  Vec3 position = Vec3::Zero();          // [m]
+  Vec3 velocity = Vec3::Zero();          // [m/s]
+  Vec3 angular_velocity = Vec3::Zero();  // [rad/s]
+  double radius = 0.0;                   // [m]
+  double density = 0.0;                  // [kg/m³]
+  Index material = 0;
+};
+
+struct OutputSpec {
+  double timeseries_interval = 0.0;  // [s]; 0 → every 1/1000 of the duration
+  double trajectory_interval = 0.0;  // [s]; 0 → first and last state only
+  bool contacts = true;              // contact lists with every trajectory frame
+};
+
+struct SceneDescription {
+  std::vector<Material> materials;
+  std::vector<SphereSpec> spheres;
+  std::vector<Wall> walls;
+  Vec3 gravity = Vec3::Zero();  // [m/s²]
+  double time_step = 0.0;       // [s]; 0 → rayleigh_fraction × smallest Rayleigh time
+  double rayleigh_fraction = 0.0;  // 0 → kDefaultRayleighFraction
+  bool force_time_step = false;    // accept a step above kMaxRayleighFraction × t_R
+  double duration = 0.0;           // [s]
+  OutputSpec output;
+  bool limit_force = false;
+  bool rolling_resistance = false;
+  double neighbor_skin = 0.0;  // [m]; 0 → 0.5 × smallest radius
+  double max_speed = 0.0;      // [m/s]; 0 → automatic (see ChooseSpeedLimit)
+};
+
+struct TimeStepChoice {
+  double time_step = 0.0;      // [s]
+  double rayleigh_time = 0.0;  // smallest in the scene [s]
+  double fraction = 0.0;       // time_step / rayleigh_time
+};
+
+// Checks every field; the message names the field and the allowed range.
+Status ValidateScene(const SceneDescription& scene);
+// The step to use, or an error if a given step exceeds the stable limit without force.
+StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene);
+// Speed above which the run is declared blown up: 10 × the largest speed the scene can
+// produce from its initial velocities, wall motion and a free fall across its extent.
+double ChooseSpeedLimit(const SceneDescription& scene);
+// A world ready to run (validated scene).
+StatusOr<World> BuildWorld(const SceneDescription& scene);
+
+}  // namespace graindem

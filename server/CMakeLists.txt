@@ -1,0 +1,8 @@
+# Job runner: spec (proto) → engine → result. Shared by the server and the client's local mode.
+add_library(graindem_jobs jobs/scene_from_proto.cc)
+target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_proto PRIVATE graindem_warnings)
+
+# The long-running server (grows with the service issue).
+add_executable(graindemd main.cc)
+target_link_libraries(graindemd PRIVATE graindem_jobs gRPC::grpc++ gRPC::grpc++_reflection
+  CLI11::CLI11 spdlog::spdlog graindem_warnings)

@@ -1,0 +1,20 @@
+// The only place where graindem.v1.Scene (proto / JSON) becomes the engine's SceneDescription.
+// Used by the server's jobs and by the client's `run --local`, so both run identical scenes.
+#pragma once
+
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/scenes/scene.h"
+#include "graindem/v1/scene.pb.h"
+
+namespace graindem::jobs {
+
+// Parses JSON (protobuf JSON mapping; unknown fields are an error) into the message.
+StatusOr<v1::Scene> ParseSceneJson(const std::string& json);
+// Converts and validates; errors name the field and its allowed range.
+StatusOr<SceneDescription> SceneFromProto(const v1::Scene& scene);
+// Reads a scene file: ParseSceneJson + SceneFromProto, errors prefixed with the path.
+StatusOr<SceneDescription> LoadSceneFile(const std::string& path, std::string* json_out = nullptr);
+
+}  // namespace graindem::jobs

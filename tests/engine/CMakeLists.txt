@@ -1,0 +1,4 @@
+graindem_test(engine_tests
+  SOURCES
+    test_contact_theory.cc
+  LIBS graindem_engine)
