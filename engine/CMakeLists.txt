@@ -14,3 +14,4 @@ add_library(graindem_engine
 target_link_libraries(graindem_engine
   PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
+add_subdirectory(shape)

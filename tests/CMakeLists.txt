@@ -12,6 +12,7 @@ function(graindem_test name)
 endfunction()
 
 add_subdirectory(engine)
+add_subdirectory(shape)
 if(NOT GRAINDEM_ENGINE_ONLY)
   add_subdirectory(jobs)
   add_subdirectory(cli)
