@@ -1,5 +1,7 @@
 #include "engine/physics/neighbor_list.h"
 
+#include "engine/physics/parallel.h"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -10,7 +12,7 @@ namespace graindem {
 
 double NeighborList::MaxDisplacementSquared(const Vec3* position, Index n) const {
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index i = 0; i < n; ++i) worst = std::max(worst, (position[i] - reference_[i]).squaredNorm());
   return worst;
 }
@@ -74,7 +76,7 @@ void NeighborList::Build(const Vec3* position, const double* radius, const Index
   row_start_.assign(static_cast<size_t>(n) + 1, 0);
   thread_partners_.resize(static_cast<size_t>(omp_get_max_threads()));
   std::vector<Index> chunk_begin(thread_partners_.size() + 1, n);
-#pragma omp parallel
+#pragma omp parallel if (n > kParallelThreshold)
   {
     const Index t = omp_get_thread_num();
     const Index nt = omp_get_num_threads();
@@ -123,7 +125,7 @@ void NeighborList::Build(const Vec3* position, const double* radius, const Index
 
   // Carry over tangential history by merging each new row with the old one (both sorted).
   shear_.assign(partner_.size(), Vec3::Zero());
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index i = 0; i < n; ++i) {
     for (Index k = row_start_[i]; k < row_start_[i + 1]; ++k) first_[k] = i;
     if (!had_list) continue;

@@ -1,4 +1,5 @@
 #include "engine/physics/world.h"
+#include "engine/physics/parallel.h"
 
 #include <omp.h>
 
@@ -95,7 +96,7 @@ void World::InitialIntegrate() {
   const Vec3* inv_i = bodies_.inv_inertia.data();
   const Vec3* ref = neighbors_.reference_position().data();
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst)
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     v[b] += (half * inv_m[b]) * f[b];
     w[b] += half * inv_i[b].cwiseProduct(t[b]);
@@ -147,7 +148,7 @@ void World::ComputeSphereForces() {
   const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
   block_wall_force_.assign(static_cast<size_t>(n_blocks * nw), Vec3::Zero());
 
-#pragma omp parallel
+#pragma omp parallel if (n_pairs + n > kParallelThreshold)
   {
     // 1. Each listed pair once, into the buffer.
 #pragma omp for schedule(static)
@@ -251,7 +252,7 @@ Status World::FinalIntegrate() {
   const double limit2 = settings_.max_speed > 0.0 ? settings_.max_speed * settings_.max_speed
                                                   : std::numeric_limits<double>::max();
   int bad = 0;
-#pragma omp parallel for schedule(static) reduction(| : bad)
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     v[b] += (half * inv_m[b]) * f[b];
     w[b] += half * inv_i[b].cwiseProduct(t[b]);
