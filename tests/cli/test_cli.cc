@@ -1,0 +1,152 @@
+// The real `graindem` executable: exit codes, messages, and the result file (real HDF5) — and no
+// partial or clobbered file when a run fails.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <H5Cpp.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "engine/io/h5.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kCli = std::string(GRAINDEM_BINARY_DIR) + "/graindem";
+const std::string kExample = std::string(GRAINDEM_SOURCE_DIR) + "/docs/examples/oblique_impact.json";
+
+struct Result {
+  int exit_code = -1;
+  std::string output;  // stdout and stderr
+};
+
+Result RunCli(const std::string& args) {
+  Result r;
+  FILE* pipe = popen((kCli + " " + args + " 2>&1").c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
+  const int status = pclose(pipe);
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return r;
+}
+
+class Cli : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("graindem_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  std::string Write(const std::string& name, const std::string& text) {
+    const fs::path p = dir_ / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  fs::path dir_;
+};
+
+TEST_F(Cli, RunLocalWritesTheDocumentedHdf5Layout) {
+  const std::string out = (dir_ / "out.h5").string();
+  const Result r = RunCli("run --local " + kExample + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("run: 2 bodies, 1 walls, 100000 steps"), std::string::npos) << r.output;
+  ASSERT_TRUE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+
+  H5::H5File file(out, H5F_ACC_RDONLY);
+  EXPECT_EQ(graindem::h5::ReadStringAttribute(file.openGroup("/"), "format"), "graindem.run");
+  EXPECT_DOUBLE_EQ(graindem::h5::ReadDoubleAttribute(file.openGroup("/"), "time_step_s"), 1e-7);
+  std::vector<hsize_t> dims;
+  const auto time = graindem::h5::ReadDoubles(file, "/timeseries/time_s", &dims);
+  ASSERT_EQ(dims.size(), 1u);
+  EXPECT_EQ(time.size(), 1001u);  // t = 0 and every 1e-5 s to 0.01 s
+  EXPECT_NEAR(time.back(), 0.01, 1e-12);
+  const auto ke = graindem::h5::ReadDoubles(file, "/timeseries/kinetic_energy_translational_J");
+  for (double e : ke) ASSERT_TRUE(std::isfinite(e) && e >= 0.0);
+  EXPECT_LT(ke.back(), ke.front());  // e = 0.3: the impacts dissipate
+  const auto wall_force = graindem::h5::ReadDoubles(file, "/timeseries/wall_force_N", &dims);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{1001, 1, 3}));
+  const auto pos = graindem::h5::ReadDoubles(file, "/trajectory/position_m", &dims);
+  EXPECT_EQ(dims, (std::vector<hsize_t>{11, 2, 3}));
+  EXPECT_DOUBLE_EQ(pos[2], 0.0015);  // body 0 starts at z = 1.5 mm
+  const auto offsets = graindem::h5::ReadInt64s(file, "/contacts/frame_offset");
+  ASSERT_EQ(offsets.size(), 12u);
+  for (size_t k = 1; k < offsets.size(); ++k) EXPECT_GE(offsets[k], offsets[k - 1]);
+  EXPECT_EQ(graindem::h5::ReadStringAttribute(file.openDataSet("/trajectory/position_m"), "units"), "m");
+  // The input is kept verbatim.
+  EXPECT_NE(graindem::h5::ReadStringAttribute(file.openGroup("/"), "scene_json").find("\"restitution\": 0.3"),
+            std::string::npos);
+}
+
+TEST_F(Cli, BadInputFailsClearlyAndLeavesExistingOutputUntouched) {
+  const std::string out = (dir_ / "keep.h5").string();
+  std::ofstream(out) << "previous result";
+  std::ifstream example(kExample);
+  std::string json((std::istreambuf_iterator<char>(example)), std::istreambuf_iterator<char>());
+
+  struct Case {
+    std::string json;
+    int exit_code;
+    std::string message;
+  };
+  const std::string neg_radius = [&] {
+    std::string j = json;
+    j.replace(j.find("\"radius_m\": 0.001"), 17, "\"radius_m\": -0.001");
+    return j;
+  }();
+  const std::string unknown = [&] {
+    std::string j = json;
+    j.replace(j.find("\"duration_s\""), 12, "\"duraton_s\"");
+    return j;
+  }();
+  const std::string bad_nu = [&] {
+    std::string j = json;
+    j.replace(j.find("0.15"), 4, "0.65");
+    return j;
+  }();
+  for (const Case& c : {Case{neg_radius, 2, "bodies[0].radius_m = -0.001 is outside the allowed range"},
+                        Case{unknown, 2, "duraton_s"},
+                        Case{bad_nu, 2, "materials[0].poisson_ratio = 0.65"}}) {
+    const Result r = RunCli("run --local " + Write("bad.json", c.json) + " -o " + out);
+    EXPECT_EQ(r.exit_code, c.exit_code) << r.output;
+    EXPECT_NE(r.output.find(c.message), std::string::npos) << r.output;
+  }
+  const Result missing = RunCli("run --local " + (dir_ / "nope.json").string() + " -o " + out);
+  EXPECT_EQ(missing.exit_code, 3) << missing.output;
+  EXPECT_NE(missing.output.find("nope.json"), std::string::npos);
+
+  std::ifstream kept(out);
+  std::string content((std::istreambuf_iterator<char>(kept)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(content, "previous result");
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+}
+
+TEST_F(Cli, BlowUpIsReportedAndNoFileIsLeft) {
+  std::ifstream example(kExample);
+  std::string json((std::istreambuf_iterator<char>(example)), std::istreambuf_iterator<char>());
+  // A step of 5e-4 s (≈ 13 Rayleigh times), forced: the impact explodes.
+  json.replace(json.find("{\"dt_s\": 1e-7}"), 14, "{\"dt_s\": 5e-4, \"force\": true}");
+  json.replace(json.find("\"duration_s\": 0.01"), 18, "\"duration_s\": 0.5");
+  const std::string out = (dir_ / "blowup.h5").string();
+  const Result r = RunCli("run --local " + Write("blowup.json", json) + " -o " + out);
+  EXPECT_EQ(r.exit_code, 4) << r.output;
+  EXPECT_NE(r.output.find("numerical blow-up at step"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+  EXPECT_FALSE(fs::exists(out + ".tmp"));
+}
+
+TEST_F(Cli, MissingOutputFolderIsAnError) {
+  const Result r = RunCli("run --local " + kExample + " -o " + (dir_ / "no/such/dir/out.h5").string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
+}
+
+}  // namespace

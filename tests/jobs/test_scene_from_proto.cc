@@ -1,0 +1,100 @@
+// Scene JSON → engine description: accepted input, and every kind of bad input rejected with a
+// message that names the field and the allowed range.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "server/jobs/scene_from_proto.h"
+
+namespace graindem::jobs {
+namespace {
+
+const std::string kExample = std::string(GRAINDEM_SOURCE_DIR) + "/docs/examples/oblique_impact.json";
+
+TEST(SceneJson, ExampleLoadsWithSiValues) {
+  std::string json;
+  auto scene = LoadSceneFile(kExample, &json);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  EXPECT_FALSE(json.empty());
+  ASSERT_EQ(scene->spheres.size(), 2u);
+  EXPECT_DOUBLE_EQ(scene->spheres[1].radius, 0.0008);
+  EXPECT_DOUBLE_EQ(scene->spheres[0].angular_velocity.y(), 20.0);
+  EXPECT_DOUBLE_EQ(scene->materials[0].youngs_modulus_pa, 5e7);
+  ASSERT_EQ(scene->walls.size(), 1u);
+  EXPECT_EQ(scene->walls[0].kind, WallKind::kPlane);
+  EXPECT_DOUBLE_EQ(scene->gravity.z(), -9.81);
+  EXPECT_DOUBLE_EQ(scene->time_step, 1e-7);
+  EXPECT_TRUE(scene->output.contacts);
+}
+
+std::string Scene(const std::string& material, const std::string& body,
+                  const std::string& extra = "") {
+  return R"({"materials": [)" + material + R"(], "bodies": [)" + body +
+         R"(], "duration_s": 0.001)" + extra + "}";
+}
+const std::string kMaterial =
+    R"({"name": "m", "youngs_modulus_pa": 5e7, "poisson_ratio": 0.15, "restitution": 0.5, "friction": 0.4})";
+const std::string kBody = R"({"radius_m": 0.001, "density_kg_m3": 2600})";
+
+struct BadCase {
+  const char* name;
+  std::string json;
+  std::string must_mention;  // field name and range in the message
+};
+
+class BadScene : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(BadScene, IsRejectedNamingTheField) {
+  const BadCase& c = GetParam();
+  auto proto = ParseSceneJson(c.json);
+  Status s = proto.ok() ? SceneFromProto(proto.value()).status() : proto.status();
+  ASSERT_FALSE(s.ok()) << c.name;
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find(c.must_mention), std::string::npos)
+      << "message: " << s.message() << "\nmissing: " << c.must_mention;
+}
+
+std::string With(std::string base, const std::string& from, const std::string& to) {
+  base.replace(base.find(from), from.size(), to);
+  return base;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Inputs, BadScene,
+    ::testing::Values(
+        BadCase{"unknown_field", Scene(kMaterial, kBody, R"(, "durration_s": 1)"), "durration_s"},
+        BadCase{"negative_radius", Scene(kMaterial, With(kBody, "0.001", "-0.001")),
+                "bodies[0].radius_m = -0.001 is outside the allowed range (0, inf) m"},
+        BadCase{"zero_density", Scene(kMaterial, With(kBody, "2600", "0")),
+                "bodies[0].density_kg_m3 = 0 is outside the allowed range (0, inf)"},
+        BadCase{"poisson_high", Scene(With(kMaterial, "0.15", "0.5"), kBody),
+                "materials[0].poisson_ratio = 0.5 is outside the allowed range (-1, 0.5)"},
+        BadCase{"poisson_low", Scene(With(kMaterial, "0.15", "-1"), kBody),
+                "materials[0].poisson_ratio = -1 is outside the allowed range (-1, 0.5)"},
+        BadCase{"restitution_zero", Scene(With(kMaterial, "0.5,", "0,"), kBody),
+                "materials[0].restitution = 0 is outside the allowed range (0, 1]"},
+        BadCase{"restitution_high", Scene(With(kMaterial, "0.5,", "1.5,"), kBody),
+                "materials[0].restitution = 1.5 is outside the allowed range (0, 1]"},
+        BadCase{"missing_friction", Scene(With(kMaterial, R"(, "friction": 0.4)", ""), kBody),
+                "materials[0].friction (range [0, inf)) is required"},
+        BadCase{"unknown_material", Scene(kMaterial, With(kBody, "{", R"({"material": "x", )")),
+                "bodies[0].material = 'x' is not a defined material name"},
+        BadCase{"no_duration", With(Scene(kMaterial, kBody), R"(, "duration_s": 0.001)", ""),
+                "duration_s = 0 is outside the allowed range (0, inf) s"},
+        BadCase{"wall_without_shape",
+                Scene(kMaterial, kBody, R"(, "walls": [{"name": "w"}])"),
+                "walls[0]: one of 'plane' or 'plate' is required"},
+        BadCase{"dt_too_large", Scene(kMaterial, kBody, R"(, "time_step": {"dt_s": 1e-4})"),
+                "time_step.dt_s"},
+        BadCase{"not_json", "{materials: ", "invalid scene JSON"}),
+    [](const auto& p) { return std::string(p.param.name); });
+
+TEST(SceneJson, MissingFileIsNotFound) {
+  auto scene = LoadSceneFile("/nonexistent/scene.json");
+  ASSERT_FALSE(scene.ok());
+  EXPECT_EQ(scene.status().code(), StatusCode::kNotFound);
+  EXPECT_NE(scene.status().message().find("/nonexistent/scene.json"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace graindem::jobs
