@@ -8,6 +8,7 @@
 //   shear += vt dt, projected on the tangent plane; Ft = −kt shear
 //   |Ft| > μ|Fn|: Ft scaled to μ|Fn|, shear = −Ft/kt;  otherwise Ft −= γt vt
 //   torque_i = −cri (en × Ft), torque_j = −crj (en × Ft), cr = r − δn/2
+//   rolling (CDT): Mr = μr kn δn R* ω_rel/|ω_rel| without its torsional part, −Mr on i, +Mr on j
 // A wall is a surface of infinite radius and mass: R* = Ri, m* = mi, crj = 0.
 #pragma once
 
@@ -34,7 +35,6 @@ struct ContactGeometry {
   double m_eff;       // m*
   double arm_i;       // cri = Ri − δn/2
   double arm_j;       // crj = Rj − δn/2 (0 for walls)
-  double rolling_arm; // R* for pairs; cri for walls (as LIGGGHTS' CDT model)
 };
 
 struct ContactKinematics {
@@ -110,7 +110,7 @@ inline ContactForce HertzMindlin(const ContactGeometry& g, const ContactKinemati
     const Vec3 w_roll = k.omega_i - k.omega_j;
     const double w_mag = w_roll.norm();
     if (w_mag > 0.0) {
-      Vec3 t_roll = (c.rolling_friction * kn * g.overlap * g.rolling_arm / w_mag) * w_roll;
+      Vec3 t_roll = (c.rolling_friction * kn * g.overlap * g.r_eff / w_mag) * w_roll;
       t_roll -= t_roll.dot(en) * en;  // no torsional part
       out.torque_i -= t_roll;
       out.torque_j += t_roll;

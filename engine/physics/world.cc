@@ -174,7 +174,6 @@ void World::ComputeSphereForces() {
       g.m_eff = m[i] * m[j] / (m[i] + m[j]);
       g.arm_i = rad[i] - 0.5 * overlap;
       g.arm_j = rad[j] - 0.5 * overlap;
-      g.rolling_arm = g.r_eff;
       const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
       const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
           g, kin, materials_.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
@@ -217,7 +216,6 @@ void World::ComputeSphereForces() {
           g.m_eff = m[s];
           g.arm_i = rad[s] - 0.5 * g.overlap;
           g.arm_j = 0.0;
-          g.rolling_arm = g.arm_i;
           const ContactKinematics kin{v[s] - wall.velocity, w[s], zero};
           const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
               g, kin, materials_.pair(mat[s], wall.material), dt, update_shear,

@@ -4,3 +4,8 @@ graindem_test(engine_tests
     test_friction.cc
     test_world.cc
   LIBS graindem_engine)
+
+# Same scenes run by LIGGGHTS (skipped where it is not installed; CI installs it).
+graindem_test(liggghts_crosscheck_tests
+  SOURCES test_liggghts_crosscheck.cc
+  LIBS graindem_liggghts_driver)
