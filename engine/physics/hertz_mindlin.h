@@ -1,7 +1,7 @@
 // Hertz–Mindlin contact with tangential history: exactly LIGGGHTS 3.8
 // `pair_style gran model hertz tangential history` (defaults: tangential damping on,
 // limitForce off) and, optionally, `rolling_friction cdt`. Formulas, with i the first and j the
-// second surface, en the unit normal from j to i, δn the overlap (docs/contact-law.md):
+// second surface, en the unit normal from j to i, δn the overlap (docs/engine.md):
 //   Sn = 2Y*√(R*δn), St = 8G*√(R*δn), kn = 4/3 Y*√(R*δn), kt = St
 //   γn = −2√(5/6) β √(Sn m*), γt = −2√(5/6) β √(St m*)
 //   Fn = kn δn − γn vn                      (vn = vr·en < 0 when approaching)

@@ -23,7 +23,7 @@ struct Material {
 // outside the allowed range (-1, 0.5)". `where` is the field path prefix.
 Status ValidateMaterial(const Material& m, const std::string& where);
 
-// Coefficients for one material pair, precomputed once (Section "Hertz" of docs/contact-law.md).
+// Coefficients for one material pair, precomputed once (docs/engine.md, "Contact law").
 struct PairCoefficients {
   double y_eff = 0.0;  // Y* = 1/((1-νi²)/Yi + (1-νj²)/Yj)                      [Pa]
   double g_eff = 0.0;  // G* = 1/(2(2-νi)(1+νi)/Yi + 2(2-νj)(1+νj)/Yj)           [Pa]

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 #include "engine/physics/time_step.h"
 #include "tests/engine/test_util.h"
@@ -59,6 +60,8 @@ TEST(HertzImpact, ElasticContactDurationMatchesHertzTheory) {
   const double y_eff = CombineMaterials(m, m).y_eff;
   const double expected = HertzContactTime(0.5 * mass, 0.5 * radius, y_eff, speed);
   const ImpactResult r = HeadOnImpact(1.0, speed, expected / 2000.0);
+  std::printf("contact time %.6g s, Hertz %.6g s (ratio %.5f)\n", r.contact_time, expected,
+              r.contact_time / expected);
   EXPECT_NEAR(r.contact_time / expected, 1.0, 0.01);
   // Elastic: kinetic energy (∝ v²) restored within 1e-4.
   const double ratio = r.relative_velocity_after.squaredNorm() / r.relative_velocity_before.squaredNorm();
@@ -71,6 +74,7 @@ TEST_P(Restitution, SphereSphereMatchesInput) {
   const double e = GetParam();
   const ImpactResult r = HeadOnImpact(e, 0.5, 2e-8);
   const double measured = -r.relative_velocity_after.x() / r.relative_velocity_before.x();
+  std::printf("sphere-sphere: input e = %.3f, measured %.5f\n", e, measured);
   EXPECT_NEAR(measured / e, 1.0, 0.01) << "measured e = " << measured;
 }
 
@@ -89,6 +93,7 @@ TEST_P(Restitution, SphereWallMatchesInput) {
     if (touched && !contact) break;
   }
   const double measured = world.bodies().velocity[0].z() / 0.5;
+  std::printf("sphere-wall: input e = %.3f, measured %.5f\n", e, measured);
   EXPECT_NEAR(measured / e, 1.0, 0.01) << "measured e = " << measured;
 }
 

@@ -1,0 +1,17 @@
+#!/usr/bin/env bash
+# Installs the dependencies, builds graindem (warnings are errors) and runs the whole test
+# suite; then builds the engine and its tests with AddressSanitizer + UBSan and runs them.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+deploy/install-deps.sh
+jobs=$(nproc)
+
+deploy/build.sh build -DGRAINDEM_WERROR=ON
+ctest --test-dir build --output-on-failure -j "$jobs"
+
+# Sanitizers: engine and its tests only (no gRPC), optimised so the physics tests stay quick.
+cmake -S . -B build-asan -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRAINDEM_SANITIZE=ON \
+  -DGRAINDEM_ENGINE_ONLY=ON -DGRAINDEM_BUILD_BENCH=OFF -DGRAINDEM_WERROR=ON
+cmake --build build-asan -j "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
+  ctest --test-dir build-asan --output-on-failure -j "$jobs"
