@@ -12,9 +12,9 @@
 namespace graindem {
 namespace {
 
-std::string Format(const char* fmt, double value) {
+std::string ThreeDigits(double value) {
   char buf[64];
-  std::snprintf(buf, sizeof buf, fmt, value);
+  std::snprintf(buf, sizeof buf, "%.3g", value);
   return buf;
 }
 
@@ -138,9 +138,9 @@ StatusOr<ShFitResult> FitShSurface(const std::vector<Vec3>& points, const ShFitO
   if (!(condition <= options.max_condition)) {
     return FailedPrecondition(
         "SH fit: the points are too unevenly spread over directions to determine degree " +
-        std::to_string(options.degree) + " (condition estimate " + Format("%.3g", condition) +
-        " > " + Format("%.3g", options.max_condition) + "; they cover " +
-        Format("%.0f", 100.0 * coverage) +
+        std::to_string(options.degree) + " (condition estimate " + ThreeDigits(condition) +
+        " > " + ThreeDigits(options.max_condition) + "; they cover " +
+        std::to_string(static_cast<int>(std::lround(100.0 * coverage))) +
         "% of directions). Sample the whole surface or lower the degree");
   }
   Eigen::VectorXd c = qr.solve(radius);
