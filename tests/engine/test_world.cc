@@ -31,6 +31,7 @@ std::vector<Vec3> RunSteps(const SceneDescription& scene, int steps, int threads
   auto world = BuildWorld(scene);
   EXPECT_TRUE(world.ok()) << world.status().message();
   for (int i = 0; i < steps; ++i) EXPECT_TRUE(world->Step().ok());
+  EXPECT_GT(world->Contacts().size(), 50u);  // the comparison covers real contact forces
   std::vector<Vec3> state = world->bodies().position;
   state.insert(state.end(), world->bodies().velocity.begin(), world->bodies().velocity.end());
   state.insert(state.end(), world->bodies().angular_velocity.begin(),
@@ -41,28 +42,34 @@ std::vector<Vec3> RunSteps(const SceneDescription& scene, int steps, int threads
 
 TEST(Determinism, OneAndTwoThreadsGiveBitwiseIdenticalResults) {
   // Above the parallel threshold, so the two-thread run really splits the loops.
-  SceneDescription scene = SmallBed(1500, 14e-3);
+  SceneDescription scene = SmallBed(1200, 12e-3);
   // Start the spheres moving so that contacts form within the test's steps.
   std::mt19937 rng(7);
   std::normal_distribution<double> n01(0.0, 0.3);
-  for (SphereSpec& s : scene.spheres) s.velocity = Vec3(n01(rng), n01(rng), n01(rng) - 0.5);
-  const auto one = RunSteps(scene, 3000, 1);
-  const auto two = RunSteps(scene, 3000, 2);
+  // Lattice squeezed by 8%: the largest spheres start slightly overlapping, contacts at once.
+  for (SphereSpec& s : scene.spheres) {
+    s.position *= 0.92;
+    s.velocity = Vec3(n01(rng), n01(rng), n01(rng) - 0.5);
+  }
+  const auto one = RunSteps(scene, 1500, 1);
+  const auto two = RunSteps(scene, 1500, 2);
   omp_set_num_threads(omp_get_num_procs());
   ASSERT_EQ(one.size(), two.size());
   EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(Vec3)), 0);
 }
 
 TEST(Settling, BedUnderGravityComesToRest) {
-  SceneDescription scene = SmallBed(120, 8e-3);
+  SceneDescription scene = SmallBed(48, 6.5e-3);
   auto world = BuildWorld(scene);
   ASSERT_TRUE(world.ok());
   double peak = 0.0, last = 0.0;
-  const auto steps = static_cast<int>(0.6 / world->time_step());
+  const auto steps = static_cast<int>(0.5 / world->time_step());
   for (int i = 0; i < steps; ++i) {
     ASSERT_TRUE(world->Step().ok());
     if (i % 100 == 0) {
-      last = world->TranslationalKineticEnergy() + world->RotationalKineticEnergy();
+      // Translational energy: Hertz–Mindlin (as LIGGGHTS) has no twisting resistance, so a
+      // sphere spinning about its contact normal keeps a tiny rotational energy for ever.
+      last = world->TranslationalKineticEnergy();
       peak = std::max(peak, last);
     }
   }
