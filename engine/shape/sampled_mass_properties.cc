@@ -12,8 +12,9 @@ UnitCubeSampler::UnitCubeSampler(SamplingMethod method, std::uint64_t seed, int 
     : method_(method), random_(seed * 0x9E3779B97F4A7C15ull + static_cast<std::uint64_t>(replica) + 1) {
   if (method_ == SamplingMethod::kQuasiMonteCarlo) {
     std::uniform_real_distribution<double> u(0.0, 1.0);
+    // The first 2^k points form a (t, k, 3)-net; keep them all (the origin included, which
+    // the shift moves to a random point) so the net property holds.
     shift_ = Vec3(u(random_), u(random_), u(random_));
-    sobol_.Next();  // skip the origin, which every shifted replica would otherwise share
   }
 }
 
