@@ -2,6 +2,7 @@
 
 #include <H5Cpp.h>
 
+#include <filesystem>
 #include <set>
 
 #include "engine/io/h5.h"
@@ -196,6 +197,8 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
   std::vector<ShapeTemplate> out;
   try {
     H5::Exception::dontPrint();
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(path, ec)) return NotFound(path + ": no such template library");
     if (!H5::H5File::isHdf5(path)) return InvalidArgument(path + ": not an HDF5 file");
     H5::H5File file(path, H5F_ACC_RDONLY);
     H5::Group root = file.openGroup("/");

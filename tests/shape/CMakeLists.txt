@@ -10,3 +10,11 @@ graindem_test(shape_tests
     test_sphere_filling.cc
     test_shape_template.cc
   LIBS graindem_shape)
+
+# The `graindem templates` command, compiled here from its client source so that it is tested
+# on its own (the graindem executable links the same file).
+graindem_test(shape_cli_tests
+  SOURCES
+    test_templates_command.cc
+    ${PROJECT_SOURCE_DIR}/client/templates_command.cc
+  LIBS graindem_shape CLI11::CLI11 spdlog::spdlog)

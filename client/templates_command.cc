@@ -1,0 +1,236 @@
+#include "client/templates_command.h"
+
+#include <spdlog/spdlog.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "engine/io/template_library.h"
+#include "engine/shape/nist_sh_file.h"
+#include "engine/shape/sh_fit.h"
+
+namespace graindem::client {
+namespace {
+
+namespace fs = std::filesystem;
+
+bool IsCoefficientFile(const fs::path& p) { return p.extension() == ".dat"; }
+bool IsPointCloud(const fs::path& p) { return p.extension() == ".xyz"; }
+
+StatusOr<std::vector<fs::path>> CollectInputs(const std::vector<std::string>& inputs) {
+  std::vector<fs::path> files;
+  for (const std::string& input : inputs) {
+    const fs::path p(input);
+    std::error_code ec;
+    if (fs::is_directory(p, ec)) {
+      std::vector<fs::path> found;
+      for (const auto& entry : fs::directory_iterator(p, ec)) {
+        if (entry.is_regular_file() && (IsCoefficientFile(entry.path()) || IsPointCloud(entry.path()))) {
+          found.push_back(entry.path());
+        }
+      }
+      std::sort(found.begin(), found.end());
+      if (found.empty()) return InvalidArgument(input + ": no *.dat coefficient or *.xyz point files");
+      files.insert(files.end(), found.begin(), found.end());
+    } else if (fs::is_regular_file(p, ec)) {
+      files.push_back(p);
+    } else {
+      return NotFound(input + ": no such file or folder");
+    }
+  }
+  return files;
+}
+
+StatusOr<ShSurface> LoadPointCloud(const fs::path& path, const TemplatesBuildOptions& o) {
+  std::ifstream in(path);
+  if (!in) return NotFound(path.string() + ": cannot open the point file");
+  std::vector<Vec3> points;
+  std::string line;
+  int number = 0;
+  while (std::getline(in, line)) {
+    ++number;
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream s(line);
+    double x = 0, y = 0, z = 0;
+    if (!(s >> x >> y >> z)) {
+      return InvalidArgument(path.string() + ":" + std::to_string(number) + ": expected `x y z`");
+    }
+    points.emplace_back(x * o.metres_per_unit, y * o.metres_per_unit, z * o.metres_per_unit);
+  }
+  ShFitOptions fit_options;
+  fit_options.degree = o.sh_degree;
+  auto fit = FitShSurface(points, fit_options);
+  if (!fit.ok()) return Status(fit.status().code(), path.string() + ": " + fit.status().message());
+  return fit->surface;
+}
+
+void PrintTable(const std::vector<ShapeTemplate>& templates, std::FILE* out) {
+  std::fprintf(out, "%-28s %7s %9s %9s %9s %9s %9s %7s %8s\n", "template", "spheres", "dV_qmc%",
+               "dPMI_qmc%", "dV_mc%", "dPMI_mc%", "d_eq_mm", "spher.", "time_s");
+  double spheres = 0, dv = 0, dpmi = 0, dv_mc = 0, dpmi_mc = 0, seconds = 0;
+  for (const ShapeTemplate& t : templates) {
+    std::fprintf(out, "%-28s %7zu %9.2f %9.2f %9.2f %9.2f %9.3f %7.3f %8.3f\n", t.name.c_str(),
+                 t.spheres.size(), 100 * t.accuracy.volume_deviation,
+                 100 * t.accuracy.mean_moment_deviation, 100 * t.accuracy_monte_carlo.volume_deviation,
+                 100 * t.accuracy_monte_carlo.mean_moment_deviation,
+                 1e3 * t.descriptors.equivalent_diameter, t.descriptors.sphericity, t.build_seconds);
+    spheres += static_cast<double>(t.spheres.size());
+    dv += std::abs(t.accuracy.volume_deviation);
+    dpmi += t.accuracy.mean_moment_deviation;
+    dv_mc += std::abs(t.accuracy_monte_carlo.volume_deviation);
+    dpmi_mc += t.accuracy_monte_carlo.mean_moment_deviation;
+    seconds += t.build_seconds;
+  }
+  if (templates.empty()) return;
+  const double n = static_cast<double>(templates.size());
+  std::fprintf(out, "%-28s %7.1f %9.2f %9.2f %9.2f %9.2f %9s %7s %8.3f\n", "mean (|dV|, mean |dPMI|)",
+               spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n, 100 * dpmi_mc / n, "", "",
+               seconds / n);
+  const ShapeTemplate& first = templates.front();
+  std::fprintf(out,
+               "Table 1 metrics over %zu templates: d_min %.3g, r_min %.3g (x r_eq), p_max %.3g, "
+               "order %s: %.1f spheres per clump, mean |volume deviation| %.2f%%, mean |PMI "
+               "deviation| %.2f%% (quasi-Monte Carlo; paper's Monte Carlo: %.2f%%, %.2f%%), "
+               "%.3f s per template\n",
+               templates.size(), first.filling.d_min, first.filling.r_min, first.filling.p_max,
+               FillingOrderName(first.filling.order), spheres / n, 100 * dv / n, 100 * dpmi / n,
+               100 * dv_mc / n, 100 * dpmi_mc / n, seconds / n);
+}
+
+void ShowProgress(size_t done, size_t total, const std::string& name) {
+  const int width = 30;
+  const int filled = static_cast<int>(width * static_cast<double>(done) / static_cast<double>(total));
+  std::fprintf(stderr, "\r[%s%s] %zu/%zu %-32s", std::string(static_cast<size_t>(filled), '#').c_str(),
+               std::string(static_cast<size_t>(width - filled), '.').c_str(), done, total, name.c_str());
+  if (done == total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+}  // namespace
+
+int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out) {
+  if (options.output.empty()) {
+    spdlog::error("templates build: an output library (-o) is required");
+    return 2;
+  }
+  if (Status s = ValidateSphereFillingParameters(options.shape.filling); !s.ok()) {
+    spdlog::error("templates build: {}", s.message());
+    return 2;
+  }
+  auto files = CollectInputs(options.inputs);
+  if (!files.ok()) {
+    spdlog::error("templates build: {}", files.status().message());
+    return files.status().code() == StatusCode::kNotFound ? 3 : 2;
+  }
+  std::vector<fs::path> inputs = files.value();
+  if (options.limit > 0 && static_cast<int>(inputs.size()) > options.limit) {
+    inputs.resize(static_cast<size_t>(options.limit));
+  }
+  const bool bar = options.progress && isatty(fileno(stderr));
+  std::vector<ShapeTemplate> templates;
+  int failed = 0;
+  for (size_t i = 0; i < inputs.size(); ++i) {
+    const fs::path& path = inputs[i];
+    const std::string name = path.stem().string();
+    if (bar) ShowProgress(i, inputs.size(), name);
+    StatusOr<ShSurface> surface = Status(StatusCode::kInternal, "unset");
+    if (IsPointCloud(path)) {
+      surface = LoadPointCloud(path, options);
+    } else {
+      NistShReadOptions read;
+      read.degree = options.sh_degree;
+      read.metres_per_unit = options.metres_per_unit;
+      surface = ReadNistShFile(path.string(), read);
+    }
+    if (!surface.ok()) {
+      spdlog::error("{}", surface.status().message());
+      ++failed;
+      continue;
+    }
+    auto t = BuildShapeTemplate(surface.value(), name, path.string(), options.shape);
+    if (!t.ok()) {
+      spdlog::error("{}: {}", path.string(), t.status().message());
+      ++failed;
+      continue;
+    }
+    templates.push_back(std::move(t.value()));
+  }
+  if (bar) ShowProgress(inputs.size(), inputs.size(), "");
+  if (templates.empty()) {
+    spdlog::error("templates build: no template could be built");
+    return 2;
+  }
+  if (Status s = WriteTemplateLibrary(options.output, templates); !s.ok()) {
+    spdlog::error("{}", s.message());
+    return 1;
+  }
+  PrintTable(templates, out);
+  std::fprintf(out, "wrote %zu templates to %s%s\n", templates.size(), options.output.c_str(),
+               failed ? (" (" + std::to_string(failed) + " inputs failed)").c_str() : "");
+  return failed ? 1 : 0;
+}
+
+int ShowTemplateLibrary(const std::string& path, std::FILE* out) {
+  auto templates = ReadTemplateLibrary(path);
+  if (!templates.ok()) {
+    spdlog::error("{}", templates.status().message());
+    return templates.status().code() == StatusCode::kNotFound ? 3 : 2;
+  }
+  PrintTable(templates.value(), out);
+  return 0;
+}
+
+TemplatesCommand::TemplatesCommand(CLI::App& app) {
+  templates_ = app.add_subcommand("templates", "build or inspect a shape-template library");
+  templates_->require_subcommand(1);
+  build_ = templates_->add_subcommand(
+      "build", "SH particles (NIST *.dat or *.xyz point clouds) -> OMCM clumps -> library (HDF5)");
+  TemplatesBuildOptions& o = build_options_;
+  SphereFillingParameters& f = o.shape.filling;
+  build_->add_option("inputs", o.inputs, "coefficient/point files or folders of them")->required();
+  build_->add_option("-o,--output", o.output, "template library to write (HDF5)")->required();
+  build_->add_option("--dmin", f.d_min, "OMCM d_min, as a fraction of the equivalent radius")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  build_->add_option("--rmin", f.r_min, "OMCM r_min, as a fraction of the equivalent radius")
+      ->check(CLI::NonNegativeNumber)->capture_default_str();
+  build_->add_option("--pmax", f.p_max, "OMCM p_max, share of surface vertices sampled (0, 1]")
+      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
+  build_->add_option("--order", order_, "start-vertex order: random (paper) or largest_first")
+      ->check(CLI::IsMember({"random", "largest_first"}))->capture_default_str();
+  build_->add_option("--max-spheres", f.max_spheres, "cap on spheres per clump (0 = none)")
+      ->check(CLI::NonNegativeNumber);
+  build_->add_option("--seed", f.seed, "random seed of the filling")->capture_default_str();
+  build_->add_option("--level", o.shape.mesh_level, "icosphere level of the surface mesh")
+      ->check(CLI::Range(1, 6))->capture_default_str();
+  build_->add_option("--degree", o.sh_degree, "spherical-harmonic degree")
+      ->check(CLI::Range(0, 30))->capture_default_str();
+  build_->add_option("--length-unit", o.metres_per_unit, "metres per length unit of the inputs")
+      ->check(CLI::PositiveNumber)->capture_default_str();
+  build_->add_option("--samples", o.shape.clump_sampling.points_per_replica,
+                     "quasi-Monte Carlo points per replica (16 replicas) for clump properties")
+      ->check(CLI::Range(256, 1 << 24))->capture_default_str();
+  build_->add_option("--limit", o.limit, "use at most this many input files")->check(CLI::NonNegativeNumber);
+  build_->add_flag("!--no-progress", o.progress, "no progress bar");
+  show_ = templates_->add_subcommand("show", "print the table of a template library");
+  show_->add_option("library", show_path_, "template library (HDF5)")->required();
+}
+
+bool TemplatesCommand::Selected() const { return templates_->parsed(); }
+
+int TemplatesCommand::Run() const {
+  if (show_->parsed()) return ShowTemplateLibrary(show_path_, stdout);
+  TemplatesBuildOptions options = build_options_;
+  auto order = ParseFillingOrder(order_);
+  if (!order.ok()) {
+    spdlog::error("{}", order.status().message());
+    return 2;
+  }
+  options.shape.filling.order = order.value();
+  return BuildTemplates(options, stdout);
+}
+
+}  // namespace graindem::client

@@ -1,0 +1,55 @@
+// `graindem templates …`: builds a shape-template library from real particles and shows one.
+//   graindem templates build DIR_OR_FILES… --dmin D --rmin R --pmax P -o library.h5
+//   graindem templates show library.h5
+// Inputs are NIST/VCCTL coefficient files (*.dat, `n m Re Im`) or point clouds (*.xyz,
+// `x y z` per line, fitted by least squares); folders are searched for both, in name order.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "engine/shape/shape_template.h"
+
+namespace graindem::client {
+
+struct TemplatesBuildOptions {
+  std::vector<std::string> inputs;
+  std::string output;
+  ShapeTemplateOptions shape;
+  int sh_degree = 15;
+  double metres_per_unit = 1e-3;  // length unit of the input files
+  int limit = 0;                  // 0: every input file
+  bool progress = true;
+};
+
+// Builds every template, writes the library and prints a Table-1-like table to `out`.
+// Returns the process exit code: 0 all built, 1 some inputs failed (the rest are written),
+// 2 bad arguments or nothing built, 3 an input path does not exist.
+int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out);
+
+// Prints the table of an existing library. Exit code as above.
+int ShowTemplateLibrary(const std::string& path, std::FILE* out);
+
+// Registers the `templates` subcommand on `app`. After parsing, if `Selected()`, `Run()`
+// executes it and returns the exit code.
+class TemplatesCommand {
+ public:
+  explicit TemplatesCommand(CLI::App& app);
+  TemplatesCommand(const TemplatesCommand&) = delete;
+  TemplatesCommand& operator=(const TemplatesCommand&) = delete;
+
+  bool Selected() const;
+  int Run() const;
+
+ private:
+  CLI::App* templates_ = nullptr;
+  CLI::App* build_ = nullptr;
+  CLI::App* show_ = nullptr;
+  TemplatesBuildOptions build_options_;
+  std::string order_ = "random";
+  std::string show_path_;
+};
+
+}  // namespace graindem::client

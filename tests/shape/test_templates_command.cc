@@ -1,0 +1,84 @@
+// `graindem templates build|show` end to end: arguments parsed by CLI11, templates built from
+// the bundled NIST files, the library written and shown again.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "client/templates_command.h"
+#include "engine/io/template_library.h"
+#include "tests/shape/test_util.h"
+
+namespace graindem {
+namespace {
+
+std::string Capture(const std::function<int(std::FILE*)>& run, int* code) {
+  std::FILE* f = std::tmpfile();
+  *code = run(f);
+  std::rewind(f);
+  std::string text;
+  char buf[4096];
+  size_t n = 0;
+  while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) text.append(buf, n);
+  std::fclose(f);
+  return text;
+}
+
+TEST(TemplatesCommand, ParsesTheBuildCommandLine) {
+  CLI::App app;
+  client::TemplatesCommand templates(app);
+  const std::string out = ::testing::TempDir() + "/cli-library.h5";
+  std::vector<std::string> args = {"graindem", "templates", "build", testing::NistFolder(), "--dmin", "0.1",
+                                   "--rmin", "0.2", "--pmax", "0.3", "--order", "largest_first",
+                                   "--level", "3", "-o", out, "--limit", "2", "--samples", "1024",
+                                   "--no-progress"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  ASSERT_NO_THROW(app.parse(static_cast<int>(argv.size()), argv.data()));
+  EXPECT_TRUE(templates.Selected());
+  EXPECT_EQ(templates.Run(), 0);
+  const auto library = ReadTemplateLibrary(out);
+  ASSERT_TRUE(library.ok()) << library.status().message();
+  ASSERT_EQ(library->size(), 2u);
+  EXPECT_EQ(library->front().name, "MA106A-1-fine-anm-00003");
+  EXPECT_EQ(library->front().filling.d_min, 0.1);
+  EXPECT_EQ(library->front().filling.order, FillingOrder::kLargestFirst);
+  EXPECT_EQ(library->front().mesh_level, 3);
+}
+
+TEST(TemplatesCommand, BuildPrintsTheTableAndShowReadsItBack) {
+  client::TemplatesBuildOptions o;
+  o.inputs = {testing::NistFile("00003"), testing::NistFile("00008")};
+  o.output = ::testing::TempDir() + "/cli-table.h5";
+  o.shape.mesh_level = 3;
+  o.shape.clump_sampling.points_per_replica = 1024;
+  o.progress = false;
+  int code = -1;
+  const std::string table = Capture([&](std::FILE* f) { return client::BuildTemplates(o, f); }, &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(table.find("MA106A-1-fine-anm-00008"), std::string::npos) << table;
+  EXPECT_NE(table.find("Table 1 metrics over 2 templates"), std::string::npos) << table;
+  const std::string shown = Capture([&](std::FILE* f) { return client::ShowTemplateLibrary(o.output, f); }, &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(shown, table.substr(0, table.find("wrote ")));
+}
+
+TEST(TemplatesCommand, MissingInputAndBadFilesGiveErrorCodes) {
+  client::TemplatesBuildOptions o;
+  o.output = ::testing::TempDir() + "/never.h5";
+  o.progress = false;
+  o.inputs = {"/nonexistent/folder"};
+  EXPECT_EQ(client::BuildTemplates(o, stdout), 3);
+  const std::string empty = ::testing::TempDir() + "/empty-anm.dat";
+  std::fclose(std::fopen(empty.c_str(), "w"));
+  o.inputs = {empty};
+  EXPECT_EQ(client::BuildTemplates(o, stdout), 2);  // nothing could be built
+  o.inputs = {empty, testing::NistFile("00009")};
+  o.shape.mesh_level = 2;
+  o.shape.clump_sampling.points_per_replica = 512;
+  EXPECT_EQ(client::BuildTemplates(o, stdout), 1);  // one built, one failed
+  EXPECT_EQ(client::ShowTemplateLibrary(::testing::TempDir() + "/missing.h5", stdout), 3);
+}
+
+}  // namespace
+}  // namespace graindem
