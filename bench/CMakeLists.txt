@@ -3,3 +3,11 @@ if(TARGET graindem_liggghts_driver)
   add_executable(bench_sphere_bed sphere_bed_bench.cc)
   target_link_libraries(bench_sphere_bed PRIVATE graindem_liggghts_driver graindem_warnings)
 endif()
+
+# Shape pipeline: OMCM Table 1 on real sand, Monte Carlo vs quasi-Monte Carlo time to accuracy.
+add_executable(bench_shape_omcm_table shape_omcm_table_bench.cc)
+target_link_libraries(bench_shape_omcm_table PRIVATE graindem_shape graindem_warnings)
+target_compile_definitions(bench_shape_omcm_table PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_shape_sampling shape_sampling_bench.cc)
+target_link_libraries(bench_shape_sampling PRIVATE graindem_shape graindem_warnings)
+target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
