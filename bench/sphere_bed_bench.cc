@@ -4,7 +4,9 @@
 // run. Reports sphere-steps per second and the ratio to the best LIGGGHTS configuration.
 //
 //   bench_sphere_bed [--spheres N] [--steps N] [--settle-steps N] [--work DIR]
+//                    [--phase all|falling|settled] [--no-liggghts]
 //
+// The settled state is cached in WORK/settled_<N>_<steps>.bin and reused by later runs.
 // Two phases are timed: "falling" (the first steps from the loose lattice: few contacts) and
 // "settled" (a bed prepared by settling under gravity: ~6 contacts per sphere, the state of a
 // specimen). The settling preparation itself is not timed.
@@ -14,6 +16,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -97,9 +101,15 @@ void Report(const char* phase, const std::vector<Timing>& ours, const std::vecto
 
 int main(int argc, char** argv) {
   int spheres = 6500;
-  long long steps = 5000, settle_steps = 40000;
+  long long steps = 5000, settle_steps = 80000;
   std::string work = "bench_sphere_bed_work";
-  for (int i = 1; i + 1 < argc; i += 2) {
+  std::string only_phase = "all";
+  bool no_liggghts = false;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--no-liggghts")) no_liggghts = true;
+  }
+  for (int i = 1; i + 1 < argc; ++i) {
+    if (!std::strcmp(argv[i], "--phase")) only_phase = argv[i + 1];
     if (!std::strcmp(argv[i], "--spheres")) spheres = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--steps")) steps = std::atoll(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--settle-steps")) settle_steps = std::atoll(argv[i + 1]);
@@ -111,7 +121,8 @@ int main(int argc, char** argv) {
   o.box_y = 25e-3;
   o.time_step = 8e-7;
   SceneDescription scene = graindem::MakeSphereBed(o);
-  const bool have_liggghts = graindem::liggghts::Available();
+  const bool have_liggghts = !no_liggghts && graindem::liggghts::Available();
+  std::filesystem::create_directories(work);
   const int cores = omp_get_num_procs();
   const std::vector<double> skins = {0.1e-3, 0.25e-3, 0.5e-3};
   std::printf("paper sphere sample: %d spheres, d = 1-2 mm, 25 x 25 mm box, dt = 8e-7 s, %lld timed steps, %d cores\n",
@@ -134,10 +145,16 @@ int main(int argc, char** argv) {
     Report(phase, ours, theirs);
   };
 
-  run_phase("falling from the lattice", scene, "falling");
+  if (only_phase == "all" || only_phase == "falling") run_phase("falling from the lattice", scene, "falling");
+  if (only_phase == "falling") return 0;
 
-  // Prepare the settled bed: settle at 0.25 t_R (accuracy is irrelevant here), then damp out.
-  {
+  // Prepare the settled bed: settle at 0.25 t_R (accuracy is irrelevant here).
+  const std::string cache = work + "/settled_" + std::to_string(spheres) + "_" + std::to_string(settle_steps) + ".bin";
+  const auto state_bytes = sizeof(graindem::Vec3) * 3 * static_cast<size_t>(spheres);
+  std::vector<graindem::Vec3> state(3 * static_cast<size_t>(spheres));
+  if (std::ifstream in(cache, std::ios::binary); in && in.read(reinterpret_cast<char*>(state.data()), static_cast<std::streamsize>(state_bytes))) {
+    std::printf("\nsettled bed read from %s\n", cache.c_str());
+  } else {
     SceneDescription prep = scene;
     auto dt = graindem::ChooseTimeStep(prep);
     prep.time_step = 0.25 * dt->rayleigh_time;
@@ -154,10 +171,16 @@ int main(int argc, char** argv) {
                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(),
                 static_cast<double>(contacts) / spheres, world->TranslationalKineticEnergy());
     for (int b = 0; b < spheres; ++b) {
-      scene.spheres[b].position = world->bodies().position[b];
-      scene.spheres[b].velocity = world->bodies().velocity[b];
-      scene.spheres[b].angular_velocity = world->bodies().angular_velocity[b];
+      state[3 * b] = world->bodies().position[b];
+      state[3 * b + 1] = world->bodies().velocity[b];
+      state[3 * b + 2] = world->bodies().angular_velocity[b];
     }
+    std::ofstream(cache, std::ios::binary).write(reinterpret_cast<const char*>(state.data()), static_cast<std::streamsize>(state_bytes));
+  }
+  for (int b = 0; b < spheres; ++b) {
+    scene.spheres[b].position = state[3 * b];
+    scene.spheres[b].velocity = state[3 * b + 1];
+    scene.spheres[b].angular_velocity = state[3 * b + 2];
   }
   run_phase("settled bed", scene, "settled");
   return 0;

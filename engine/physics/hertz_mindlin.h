@@ -96,8 +96,7 @@ inline ContactForce HertzMindlin(const ContactGeometry& g, const ContactKinemati
         ft.setZero();
       }
     } else {
-      const double gamma_t = -2.0 * kSqrtFiveSixths * c.beta * std::sqrt(st * g.m_eff);
-      ft -= gamma_t * vtr;
+      ft -= (gamma_n * c.sqrt_st_over_sn) * vtr;  // γt = −2√(5/6) β √(St m*)
     }
     out.tangential_force = ft;
     out.force_i += ft;

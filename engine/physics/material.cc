@@ -48,6 +48,7 @@ PairCoefficients CombineMaterials(const Material& a, const Material& b) {
   const double e = 0.5 * (a.restitution + b.restitution);
   const double log_e = std::log(e);
   c.beta = log_e / std::sqrt(log_e * log_e + std::numbers::pi * std::numbers::pi);
+  c.sqrt_st_over_sn = std::sqrt(4.0 * c.g_eff / c.y_eff);
   c.friction = 0.5 * (a.friction + b.friction);
   c.rolling_friction = 0.5 * (a.rolling_friction + b.rolling_friction);
   return c;

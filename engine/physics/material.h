@@ -28,6 +28,7 @@ struct PairCoefficients {
   double y_eff = 0.0;  // Y* = 1/((1-νi²)/Yi + (1-νj²)/Yj)                      [Pa]
   double g_eff = 0.0;  // G* = 1/(2(2-νi)(1+νi)/Yi + 2(2-νj)(1+νj)/Yj)           [Pa]
   double beta = 0.0;   // β = ln e / sqrt(ln² e + π²), e = restitution of the pair (≤ 0)
+  double sqrt_st_over_sn = 0.0;  // √(St/Sn) = √(4G*/Y*): γt = γn √(St/Sn), one sqrt less
   double friction = 0.0;
   double rolling_friction = 0.0;
 };

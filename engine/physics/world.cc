@@ -39,6 +39,7 @@ World::World(MaterialTable materials, Bodies bodies, MemberSpheres members,
   const size_t nw = walls_.size();
   wall_shear_.assign(n * nw, Vec3::Zero());
   wall_contact_force_.assign(n * nw, Vec3::Zero());
+  wall_touching_.assign(n * nw, 0);
   wall_force_.assign(nw, Vec3::Zero());
   SelectKernels();
 }
@@ -119,6 +120,9 @@ void World::UpdateNeighbors() {
   pair_force_.resize(p);
   pair_torque_i_.resize(p);
   pair_torque_j_.resize(p);
+  // Every slot may hold history or force from before the rebuild: the next force computation
+  // clears those that are not in contact.
+  pair_touching_.assign(p, 1);
 }
 
 void World::ComputeForces() {
@@ -143,6 +147,7 @@ void World::ComputeSphereForces() {
   const Index* first = neighbors_.first().data();
   const Index* partner = neighbors_.partner().data();
   Vec3* shear = neighbors_.shear().data();
+  std::uint8_t* touching = pair_touching_.data();
   const Vec3 zero = Vec3::Zero();
   const Index nw = static_cast<Index>(walls_.size());
   const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
@@ -159,10 +164,12 @@ void World::ComputeSphereForces() {
       const double rsq = delta.squaredNorm();
       const double radsum = rad[i] + rad[j];
       if (rsq >= radsum * radsum) {
-        if constexpr (kFriction) shear[k].setZero();
-        pair_force_[k].setZero();
-        pair_torque_i_[k].setZero();
-        pair_torque_j_[k].setZero();
+        // Separated: clear the history once (most listed pairs stay apart for many steps; the
+        // flag saves rewriting their buffers every step).
+        if (touching[k]) {
+          if constexpr (kFriction) shear[k].setZero();
+          touching[k] = 0;
+        }
         continue;
       }
       const double r = std::sqrt(rsq);
@@ -180,6 +187,7 @@ void World::ComputeSphereForces() {
       pair_force_[k] = cf.force_i;
       pair_torque_i_[k] = cf.torque_i;
       pair_torque_j_[k] = cf.torque_j;
+      touching[k] = 1;
     }
 
     // 2. Gather per sphere in fixed order, walls, gravity.
@@ -192,11 +200,13 @@ void World::ComputeSphereForces() {
       for (Index s = blk * kGatherBlock; s < s_end; ++s) {
         Vec3 f = zero, t = zero;
         for (Index k = row_start[s]; k < row_start[s + 1]; ++k) {
+          if (!touching[k]) continue;
           f += pair_force_[k];
           t += pair_torque_i_[k];
         }
         for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
           const Index k = col_pair[c];
+          if (!touching[k]) continue;
           f -= pair_force_[k];
           t += pair_torque_j_[k];
         }
@@ -205,10 +215,14 @@ void World::ComputeSphereForces() {
           const size_t slot = static_cast<size_t>(s * nw + wi);
           const auto touch = TouchWall(wall, x[s], rad[s]);
           if (!touch) {
-            if constexpr (kFriction) wall_shear_[slot].setZero();
-            wall_contact_force_[slot].setZero();
+            if (wall_touching_[slot]) {
+              if constexpr (kFriction) wall_shear_[slot].setZero();
+              wall_contact_force_[slot].setZero();
+              wall_touching_[slot] = 0;
+            }
             continue;
           }
+          wall_touching_[slot] = 1;
           ContactGeometry g;
           g.normal = touch->normal;
           g.overlap = rad[s] - touch->distance;
@@ -315,6 +329,7 @@ std::vector<ContactRecord> World::Contacts() const {
   const auto& partner = neighbors_.partner();
   for (Index k = 0; k < neighbors_.pair_count() && k < static_cast<Index>(pair_force_.size());
        ++k) {
+    if (!pair_touching_[k]) continue;
     const Index i = first[k], j = partner[k];
     const Vec3 delta = pos[i] - pos[j];
     const double r = delta.norm();

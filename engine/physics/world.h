@@ -99,10 +99,13 @@ class World {
 
   NeighborList neighbors_;
   double max_displacement2_ = 0.0;
-  // Per-pair force buffer (force on the first sphere, torques on both).
+  // Per-pair force buffer (force on the first sphere, torques on both), valid where
+  // pair_touching_ is set.
   std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
-  // Per sphere × wall: tangential history and the force on the sphere.
+  std::vector<std::uint8_t> pair_touching_;
+  // Per sphere × wall: tangential history and the force on the sphere (valid where touching).
   std::vector<Vec3> wall_shear_, wall_contact_force_;
+  std::vector<std::uint8_t> wall_touching_;
   std::vector<Vec3> block_wall_force_;
   std::vector<Vec3> wall_force_;
 
