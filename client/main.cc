@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <string>
 
+#include "client/templates_command.h"
 #include "engine/scenes/scene_runner.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/scene_from_proto.h"
@@ -55,7 +56,9 @@ int main(int argc, char** argv) {
   demo->add_option("-o,--output", demo_out, "HDF5 result file");
   demo->add_option("--spheres", bed.count, "number of spheres")->check(CLI::Range(1, 1000000));
   demo->add_option("--duration", bed.duration, "simulated time [s]")->check(CLI::PositiveNumber);
+  graindem::client::TemplatesCommand templates(app);
   CLI11_PARSE(app, argc, argv);
+  if (templates.Selected()) return templates.Run();
 
   graindem::RunOptions options;
   options.threads = threads;
