@@ -303,6 +303,96 @@ Status World::ReportBlowUp() const {
   return Internal("blow-up flagged but no offending body found");
 }
 
+WorldState World::ExportState() const {
+  WorldState s;
+  s.time = time_;
+  s.step = step_;
+  s.position = bodies_.position;
+  s.velocity = bodies_.velocity;
+  s.angular_velocity = bodies_.angular_velocity;
+  s.orientation = bodies_.orientation;
+  s.force = bodies_.force;
+  s.torque = bodies_.torque;
+  for (const Wall& w : walls_) {
+    s.wall_point.push_back(w.point);
+    s.wall_velocity.push_back(w.velocity);
+  }
+  const auto& shear = neighbors_.shear();
+  for (Index k = 0; k < neighbors_.pair_count(); ++k) {
+    if (!pair_touching_[k] || shear[k].squaredNorm() == 0.0) continue;
+    s.pair_i.push_back(neighbors_.first()[k]);
+    s.pair_j.push_back(neighbors_.partner()[k]);
+    s.pair_shear.push_back(shear[k]);
+  }
+  const Index nw = static_cast<Index>(walls_.size());
+  for (Index slot = 0; slot < members_.size() * nw; ++slot) {
+    if (!wall_touching_[slot] || wall_shear_[slot].squaredNorm() == 0.0) continue;
+    s.wall_sphere.push_back(slot / nw);
+    s.wall_index.push_back(slot % nw);
+    s.wall_shear.push_back(wall_shear_[slot]);
+  }
+  return s;
+}
+
+Status World::ImportState(const WorldState& s) {
+  const size_t n = static_cast<size_t>(bodies_.size());
+  if (s.position.size() != n || s.velocity.size() != n || s.angular_velocity.size() != n ||
+      s.orientation.size() != n || s.force.size() != n || s.torque.size() != n) {
+    return InvalidArgument("state: body count " + std::to_string(s.position.size()) +
+                           " does not match the world's " + std::to_string(n));
+  }
+  if (s.wall_point.size() != walls_.size() || s.wall_velocity.size() != walls_.size()) {
+    return InvalidArgument("state: wall count does not match the world's");
+  }
+  if (s.pair_i.size() != s.pair_j.size() || s.pair_i.size() != s.pair_shear.size() ||
+      s.wall_sphere.size() != s.wall_index.size() || s.wall_sphere.size() != s.wall_shear.size()) {
+    return InvalidArgument("state: contact history arrays differ in length");
+  }
+  time_ = s.time;
+  step_ = s.step;
+  bodies_.position = s.position;
+  bodies_.velocity = s.velocity;
+  bodies_.angular_velocity = s.angular_velocity;
+  bodies_.orientation = s.orientation;
+  bodies_.force = s.force;
+  bodies_.torque = s.torque;
+  for (size_t w = 0; w < walls_.size(); ++w) {
+    walls_[w].point = s.wall_point[w];
+    walls_[w].velocity = s.wall_velocity[w];
+  }
+  max_displacement2_ = std::numeric_limits<double>::infinity();  // force a rebuild
+  neighbors_ = NeighborList();
+  UpdateNeighbors();
+  auto& shear = neighbors_.shear();
+  std::fill(shear.begin(), shear.end(), Vec3::Zero());
+  const auto& row = neighbors_.row_start();
+  const auto& partner = neighbors_.partner();
+  for (size_t c = 0; c < s.pair_i.size(); ++c) {
+    const Index i = s.pair_i[c], j = s.pair_j[c];
+    if (i < 0 || i >= members_.size()) return InvalidArgument("state: contact sphere out of range");
+    const auto begin = partner.begin() + row[i], end = partner.begin() + row[i + 1];
+    const auto it = std::lower_bound(begin, end, j);
+    if (it == end || *it != j) {
+      return InvalidArgument("state: contact (" + std::to_string(i) + ", " + std::to_string(j) +
+                             ") with history is not a neighbour pair at these positions");
+    }
+    shear[static_cast<size_t>(it - partner.begin())] = s.pair_shear[c];
+  }
+  const Index nw = static_cast<Index>(walls_.size());
+  std::fill(wall_shear_.begin(), wall_shear_.end(), Vec3::Zero());
+  std::fill(wall_touching_.begin(), wall_touching_.end(), std::uint8_t{1});
+  for (size_t c = 0; c < s.wall_sphere.size(); ++c) {
+    const Index sphere = s.wall_sphere[c], w = s.wall_index[c];
+    if (sphere < 0 || sphere >= members_.size() || w < 0 || w >= nw) {
+      return InvalidArgument("state: wall contact out of range");
+    }
+    wall_shear_[static_cast<size_t>(sphere * nw + w)] = s.wall_shear[c];
+  }
+  // The forces of the last step are part of the state; the next step computes new ones.
+  forces_valid_ = true;
+  return Status::Ok();
+}
+
 double World::TranslationalKineticEnergy() const {
   double e = 0.0;
   for (Index b = 0; b < bodies_.size(); ++b) {

@@ -43,6 +43,21 @@ struct ContactRecord {
   Vec3 tangential_force;      // [N], on i
 };
 
+// Everything needed to continue a run bit for bit (checkpoint / restart): the dynamic state of
+// bodies and walls, the forces of the last step, and the tangential history of every contact.
+// The neighbour list is not part of it: results do not depend on when the list was built.
+struct WorldState {
+  double time = 0.0;
+  std::int64_t step = 0;
+  std::vector<Vec3> position, velocity, angular_velocity, force, torque;
+  std::vector<Quat> orientation;
+  std::vector<Vec3> wall_point, wall_velocity;
+  std::vector<Index> pair_i, pair_j;  // member spheres of contacts with history
+  std::vector<Vec3> pair_shear;
+  std::vector<Index> wall_sphere, wall_index;  // sphere–wall contacts with history
+  std::vector<Vec3> wall_shear;
+};
+
 class World {
  public:
   World(MaterialTable materials, Bodies bodies, MemberSpheres members, std::vector<Wall> walls,
@@ -76,6 +91,10 @@ class World {
   const std::vector<Vec3>& wall_forces() const { return wall_force_; }
   const NeighborList& neighbors() const { return neighbors_; }
   std::string kernel_name() const { return kernel_name_; }
+
+  WorldState ExportState() const;
+  // Restores a state exported from a world built from the same scene (same bodies and walls).
+  Status ImportState(const WorldState& state);
 
   // Translational and rotational kinetic energy [J].
   double TranslationalKineticEnergy() const;

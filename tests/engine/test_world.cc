@@ -261,3 +261,43 @@ TEST(BlowUp, ForcedHugeTimeStepStopsWithAnErrorNamingStepAndBody) {
 
 }  // namespace
 }  // namespace graindem
+
+namespace graindem {
+namespace {
+
+TEST(Checkpoint, RestoredWorldContinuesBitForBit) {
+  SceneDescription scene = SmallBed(300, 8e-3);
+  std::mt19937 rng(9);
+  std::normal_distribution<double> n01(0.0, 0.3);
+  for (SphereSpec& s : scene.spheres) {
+    s.position *= 0.95;
+    s.velocity = Vec3(n01(rng), n01(rng), n01(rng) - 0.5);
+  }
+  scene.walls[0].velocity = Vec3(0, 0, 0.01);  // a moving wall
+  auto original = BuildWorld(scene);
+  ASSERT_TRUE(original.ok());
+  for (int i = 0; i < 6000; ++i) ASSERT_TRUE(original->Step().ok());
+  const WorldState saved = original->ExportState();
+  EXPECT_GT(saved.pair_i.size() + saved.wall_sphere.size(), 10u);  // there is history to carry
+  auto restored = BuildWorld(scene);
+  ASSERT_TRUE(restored.ok());
+  ASSERT_TRUE(restored->ImportState(saved).ok());
+  for (int i = 0; i < 1500; ++i) {
+    ASSERT_TRUE(original->Step().ok());
+    ASSERT_TRUE(restored->Step().ok());
+  }
+  EXPECT_EQ(restored->step_count(), original->step_count());
+  EXPECT_EQ(restored->time(), original->time());
+  for (Index b = 0; b < original->bodies().size(); ++b) {
+    ASSERT_EQ(restored->bodies().position[b], original->bodies().position[b]) << "body " << b;
+    ASSERT_EQ(restored->bodies().angular_velocity[b], original->bodies().angular_velocity[b]);
+  }
+  EXPECT_EQ(restored->wall_forces()[0], original->wall_forces()[0]);
+
+  WorldState wrong = saved;
+  wrong.position.pop_back();
+  EXPECT_EQ(restored->ImportState(wrong).code(), StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace graindem
