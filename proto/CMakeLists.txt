@@ -1,5 +1,9 @@
 # Protobuf + gRPC code for proto/graindem/v1. Generated sources are built without -Werror.
-set(GRAINDEM_PROTOS ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/scene.proto)
+set(GRAINDEM_PROTOS
+  ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/scene.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/common.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/jobs.proto
+  ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/templates.proto)
 add_library(graindem_proto ${GRAINDEM_PROTOS})
 target_link_libraries(graindem_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 target_include_directories(graindem_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
