@@ -4,7 +4,7 @@
 // run. Reports sphere-steps per second and the ratio to the best LIGGGHTS configuration.
 //
 //   bench_sphere_bed [--spheres N] [--steps N] [--settle-steps N] [--work DIR]
-//                    [--phase all|falling|settled] [--no-liggghts]
+//                    [--phase all|falling|settled] [--no-liggghts] [--threads N] [--skin M]
 //
 // The settled state is cached in WORK/settled_<N>_<steps>.bin and reused by later runs.
 // Two phases are timed: "falling" (the first steps from the loose lattice: few contacts) and
@@ -105,11 +105,15 @@ int main(int argc, char** argv) {
   std::string work = "bench_sphere_bed_work";
   std::string only_phase = "all";
   bool no_liggghts = false;
+  int only_threads = 0;
+  double only_skin = 0.0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-liggghts")) no_liggghts = true;
   }
   for (int i = 1; i + 1 < argc; ++i) {
     if (!std::strcmp(argv[i], "--phase")) only_phase = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--threads")) only_threads = std::atoi(argv[i + 1]);
+    else if (!std::strcmp(argv[i], "--skin")) only_skin = std::atof(argv[i + 1]);
     if (!std::strcmp(argv[i], "--spheres")) spheres = std::atoi(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--steps")) steps = std::atoll(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--settle-steps")) settle_steps = std::atoll(argv[i + 1]);
@@ -124,17 +128,19 @@ int main(int argc, char** argv) {
   const bool have_liggghts = !no_liggghts && graindem::liggghts::Available();
   std::filesystem::create_directories(work);
   const int cores = omp_get_num_procs();
-  const std::vector<double> skins = {0.1e-3, 0.25e-3, 0.5e-3};
+  const std::vector<double> skins =
+      only_skin > 0.0 ? std::vector<double>{only_skin} : std::vector<double>{0.1e-3, 0.25e-3, 0.5e-3};
   std::printf("paper sphere sample: %d spheres, d = 1-2 mm, 25 x 25 mm box, dt = 8e-7 s, %lld timed steps, %d cores\n",
               spheres, steps, cores);
 
   auto run_phase = [&](const char* phase, const SceneDescription& s, const std::string& dir) {
     std::vector<Timing> ours, theirs;
-    for (int threads = 1; threads <= cores; ++threads) {
+    const int t_lo = only_threads > 0 ? only_threads : 1, t_hi = only_threads > 0 ? only_threads : cores;
+    for (int threads = t_lo; threads <= t_hi; ++threads) {
       for (double skin : skins) ours.push_back(TimeGraindem(s, steps, threads, skin));
     }
     if (have_liggghts) {
-      for (int ranks = 1; ranks <= cores; ++ranks) {
+      for (int ranks = t_lo; ranks <= t_hi; ++ranks) {
         for (double skin : skins) {
           theirs.push_back(TimeLiggghts(s, steps, ranks, skin, work + "/" + dir + "_np" + std::to_string(ranks) + "_skin" + std::to_string(static_cast<int>(skin * 1e6))));
         }

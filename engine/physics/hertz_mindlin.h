@@ -53,13 +53,18 @@ struct ContactForce {
 
 inline constexpr double kSqrtFiveSixths = 0.91287092917527685576161630466800355658790782499663875;
 
+// Written on scalar components (not Eigen expressions): this is the innermost loop of every
+// simulation, and component code lets the compiler keep everything in registers.
 template <bool kFriction, bool kRolling, bool kLimitForce>
-inline ContactForce HertzMindlin(const ContactGeometry& g, const ContactKinematics& k,
-                                 const PairCoefficients& c, double dt, bool update_shear,
-                                 Vec3& shear) {
+[[gnu::always_inline]] inline ContactForce HertzMindlin(const ContactGeometry& g,
+                                                        const ContactKinematics& k,
+                                                        const PairCoefficients& c, double dt,
+                                                        bool update_shear, Vec3& shear) {
   ContactForce out;
-  const Vec3& en = g.normal;
-  const double vn = k.relative_velocity.dot(en);
+  const double nx = g.normal.x(), ny = g.normal.y(), nz = g.normal.z();
+  const double vrx = k.relative_velocity.x(), vry = k.relative_velocity.y(),
+               vrz = k.relative_velocity.z();
+  const double vn = vrx * nx + vry * ny + vrz * nz;
   const double sqrtval = std::sqrt(g.r_eff * g.overlap);
   const double sn = 2.0 * c.y_eff * sqrtval;
   const double kn = 4.0 / 3.0 * c.y_eff * sqrtval;
@@ -69,52 +74,91 @@ inline ContactForce HertzMindlin(const ContactGeometry& g, const ContactKinemati
     if (fn < 0.0) fn = 0.0;
   }
   out.normal_force = fn;
-  out.force_i = fn * en;
-  out.torque_i.setZero();
-  out.torque_j.setZero();
-  out.tangential_force.setZero();
+  double fx = fn * nx, fy = fn * ny, fz = fn * nz;
+  double tix = 0.0, tiy = 0.0, tiz = 0.0, tjx = 0.0, tjy = 0.0, tjz = 0.0;
+  double ftx = 0.0, fty = 0.0, ftz = 0.0;
 
   if constexpr (kFriction) {
-    const Vec3 vt = k.relative_velocity - vn * en;
-    const Vec3 wr = g.arm_i * k.omega_i + g.arm_j * k.omega_j;
-    const Vec3 vtr = vt + en.cross(wr);
+    // Relative tangential velocity of the contact points: vt + en × (cri ωi + crj ωj).
+    const double wrx = g.arm_i * k.omega_i.x() + g.arm_j * k.omega_j.x();
+    const double wry = g.arm_i * k.omega_i.y() + g.arm_j * k.omega_j.y();
+    const double wrz = g.arm_i * k.omega_i.z() + g.arm_j * k.omega_j.z();
+    const double vtrx = vrx - vn * nx + (ny * wrz - nz * wry);
+    const double vtry = vry - vn * ny + (nz * wrx - nx * wrz);
+    const double vtrz = vrz - vn * nz + (nx * wry - ny * wrx);
+    double sx = shear.x(), sy = shear.y(), sz = shear.z();
     if (update_shear) {  // false while forces are set up before a run (LIGGGHTS shearupdate)
-      shear += vtr * dt;
-      shear -= shear.dot(en) * en;
+      sx += vtrx * dt;
+      sy += vtry * dt;
+      sz += vtrz * dt;
+      const double rsht = sx * nx + sy * ny + sz * nz;
+      sx -= rsht * nx;
+      sy -= rsht * ny;
+      sz -= rsht * nz;
     }
-    const double st = 8.0 * c.g_eff * sqrtval;
-    const double kt = st;
-    const double shear_mag = shear.norm();
-    Vec3 ft = -kt * shear;
+    const double kt = 8.0 * c.g_eff * sqrtval;  // kt = St
+    const double shear_mag = std::sqrt(sx * sx + sy * sy + sz * sz);
+    ftx = -kt * sx;
+    fty = -kt * sy;
+    ftz = -kt * sz;
     const double ft_shear = kt * shear_mag;
     const double ft_friction = c.friction * std::abs(fn);
     if (ft_shear > ft_friction) {
       if (shear_mag != 0.0) {
-        ft *= ft_friction / ft_shear;
-        shear = -ft / kt;
+        const double ratio = ft_friction / ft_shear;
+        ftx *= ratio;
+        fty *= ratio;
+        ftz *= ratio;
+        sx = -ftx / kt;
+        sy = -fty / kt;
+        sz = -ftz / kt;
       } else {
-        ft.setZero();
+        ftx = fty = ftz = 0.0;
       }
     } else {
-      ft -= (gamma_n * c.sqrt_st_over_sn) * vtr;  // γt = −2√(5/6) β √(St m*)
+      const double gamma_t = gamma_n * c.sqrt_st_over_sn;  // −2√(5/6) β √(St m*)
+      ftx -= gamma_t * vtrx;
+      fty -= gamma_t * vtry;
+      ftz -= gamma_t * vtrz;
     }
-    out.tangential_force = ft;
-    out.force_i += ft;
-    const Vec3 tor = en.cross(ft);
-    out.torque_i = -g.arm_i * tor;
-    out.torque_j = -g.arm_j * tor;
+    shear = Vec3(sx, sy, sz);
+    fx += ftx;
+    fy += fty;
+    fz += ftz;
+    const double torx = ny * ftz - nz * fty;  // en × Ft
+    const double tory = nz * ftx - nx * ftz;
+    const double torz = nx * fty - ny * ftx;
+    tix = -g.arm_i * torx;
+    tiy = -g.arm_i * tory;
+    tiz = -g.arm_i * torz;
+    tjx = -g.arm_j * torx;
+    tjy = -g.arm_j * tory;
+    tjz = -g.arm_j * torz;
   }
 
   if constexpr (kRolling) {
-    const Vec3 w_roll = k.omega_i - k.omega_j;
-    const double w_mag = w_roll.norm();
+    const double wx = k.omega_i.x() - k.omega_j.x(), wy = k.omega_i.y() - k.omega_j.y(),
+                 wz = k.omega_i.z() - k.omega_j.z();
+    const double w_mag = std::sqrt(wx * wx + wy * wy + wz * wz);
     if (w_mag > 0.0) {
-      Vec3 t_roll = (c.rolling_friction * kn * g.overlap * g.r_eff / w_mag) * w_roll;
-      t_roll -= t_roll.dot(en) * en;  // no torsional part
-      out.torque_i -= t_roll;
-      out.torque_j += t_roll;
+      const double scale = c.rolling_friction * kn * g.overlap * g.r_eff / w_mag;
+      double rx = scale * wx, ry = scale * wy, rz = scale * wz;
+      const double along = rx * nx + ry * ny + rz * nz;  // no torsional part
+      rx -= along * nx;
+      ry -= along * ny;
+      rz -= along * nz;
+      tix -= rx;
+      tiy -= ry;
+      tiz -= rz;
+      tjx += rx;
+      tjy += ry;
+      tjz += rz;
     }
   }
+  out.force_i = Vec3(fx, fy, fz);
+  out.torque_i = Vec3(tix, tiy, tiz);
+  out.torque_j = Vec3(tjx, tjy, tjz);
+  out.tangential_force = Vec3(ftx, fty, ftz);
   return out;
 }
 

@@ -111,18 +111,48 @@ void World::InitialIntegrate() {
 }
 
 void World::UpdateNeighbors() {
-  const double half_skin = 0.5 * settings_.neighbor_skin;
-  if (neighbors_.built() && max_displacement2_ <= half_skin * half_skin) return;
+  const double skin = settings_.neighbor_skin;
+  // Pairs: two spheres each moved ≤ skin/2 cannot have closed a gap of skin. Walls: a sphere
+  // moved d_s and a wall d_w close a sphere–wall gap by at most d_s + d_w ≤ skin.
+  if (neighbors_.built()) {
+    const double d_s = std::sqrt(max_displacement2_);
+    double d_w = 0.0;
+    for (size_t w = 0; w < walls_.size(); ++w) {
+      d_w = std::max(d_w, (walls_[w].point - wall_reference_[w]).norm());
+    }
+    if (d_s <= 0.5 * skin && d_s + d_w <= skin) return;
+  }
   neighbors_.Build(bodies_.position.data(), members_.radius.data(), nullptr, members_.size(),
-                   settings_.neighbor_skin);
+                   skin);
   max_displacement2_ = 0.0;
   const size_t p = static_cast<size_t>(neighbors_.pair_count());
   pair_force_.resize(p);
-  pair_torque_i_.resize(p);
   pair_torque_j_.resize(p);
   // Every slot may hold history or force from before the rebuild: the next force computation
   // clears those that are not in contact.
   pair_touching_.assign(p, 1);
+
+  // Walls each sphere may touch before the next rebuild; slots of the others are cleared.
+  const Index n = members_.size();
+  const Index nw = static_cast<Index>(walls_.size());
+  wall_reference_.resize(walls_.size());
+  for (size_t w = 0; w < walls_.size(); ++w) wall_reference_[w] = walls_[w].point;
+  wall_candidate_start_.assign(static_cast<size_t>(n) + 1, 0);
+  wall_candidates_.clear();
+  for (Index s = 0; s < n; ++s) {
+    for (Index w = 0; w < nw; ++w) {
+      const size_t slot = static_cast<size_t>(s * nw + w);
+      if (TouchWall(walls_[w], bodies_.position[s], members_.radius[s] + skin)) {
+        wall_candidates_.push_back(w);
+        wall_touching_[slot] = 1;
+      } else if (wall_touching_[slot]) {
+        wall_shear_[slot].setZero();
+        wall_contact_force_[slot].setZero();
+        wall_touching_[slot] = 0;
+      }
+    }
+    wall_candidate_start_[s + 1] = static_cast<Index>(wall_candidates_.size());
+  }
 }
 
 void World::ComputeForces() {
@@ -144,10 +174,16 @@ void World::ComputeSphereForces() {
   const double* m = bodies_.mass.data();
   const double* rad = members_.radius.data();
   const Index* mat = members_.material.data();
-  const Index* first = neighbors_.first().data();
+  const Index* row_start = neighbors_.row_start().data();
   const Index* partner = neighbors_.partner().data();
+  const Index* col_start = neighbors_.col_start().data();
+  const Index* col_pair = neighbors_.col_pair().data();
+  const Index* cand_start = wall_candidate_start_.data();
+  const Index* cand = wall_candidates_.data();
   Vec3* shear = neighbors_.shear().data();
   std::uint8_t* touching = pair_touching_.data();
+  Vec3* force = bodies_.force.data();
+  Vec3* torque = bodies_.torque.data();
   const Vec3 zero = Vec3::Zero();
   const Index nw = static_cast<Index>(walls_.size());
   const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
@@ -155,65 +191,52 @@ void World::ComputeSphereForces() {
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
   {
-    // 1. Each listed pair once, into the buffer.
-#pragma omp for schedule(static)
-    for (Index k = 0; k < n_pairs; ++k) {
-      const Index i = first[k];
-      const Index j = partner[k];
-      const Vec3 delta = x[i] - x[j];
-      const double rsq = delta.squaredNorm();
-      const double radsum = rad[i] + rad[j];
-      if (rsq >= radsum * radsum) {
-        // Separated: clear the history once (most listed pairs stay apart for many steps; the
-        // flag saves rewriting their buffers every step).
-        if (touching[k]) {
-          if constexpr (kFriction) shear[k].setZero();
-          touching[k] = 0;
-        }
-        continue;
-      }
-      const double r = std::sqrt(rsq);
-      const double overlap = radsum - r;
-      ContactGeometry g;
-      g.normal = delta / r;
-      g.overlap = overlap;
-      g.r_eff = rad[i] * rad[j] / radsum;
-      g.m_eff = m[i] * m[j] / (m[i] + m[j]);
-      g.arm_i = rad[i] - 0.5 * overlap;
-      g.arm_j = rad[j] - 0.5 * overlap;
-      const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
-      const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
-          g, kin, materials_.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
-      pair_force_[k] = cf.force_i;
-      pair_torque_i_[k] = cf.torque_i;
-      pair_torque_j_[k] = cf.torque_j;
-      touching[k] = 1;
-    }
-
-    // 2. Gather per sphere in fixed order, walls, gravity.
-    const Index* row_start = neighbors_.row_start().data();
-    const Index* col_start = neighbors_.col_start().data();
-    const Index* col_pair = neighbors_.col_pair().data();
+    // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
+    //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
 #pragma omp for schedule(static)
     for (Index blk = 0; blk < n_blocks; ++blk) {
       const Index s_end = std::min(n, (blk + 1) * kGatherBlock);
-      for (Index s = blk * kGatherBlock; s < s_end; ++s) {
+      for (Index i = blk * kGatherBlock; i < s_end; ++i) {
         Vec3 f = zero, t = zero;
-        for (Index k = row_start[s]; k < row_start[s + 1]; ++k) {
-          if (!touching[k]) continue;
-          f += pair_force_[k];
-          t += pair_torque_i_[k];
+        const Vec3 xi = x[i];
+        const double ri = rad[i];
+        for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const Index j = partner[k];
+          const Vec3 delta = xi - x[j];
+          const double rsq = delta.squaredNorm();
+          const double radsum = ri + rad[j];
+          if (rsq >= radsum * radsum) {
+            // Separated: clear the history once (most listed pairs stay apart for many steps;
+            // the flag saves rewriting their buffers every step).
+            if (touching[k]) {
+              if constexpr (kFriction) shear[k].setZero();
+              touching[k] = 0;
+            }
+            continue;
+          }
+          const double r = std::sqrt(rsq);
+          const double overlap = radsum - r;
+          ContactGeometry g;
+          g.normal = delta / r;
+          g.overlap = overlap;
+          g.r_eff = ri * rad[j] / radsum;
+          g.m_eff = m[i] * m[j] / (m[i] + m[j]);
+          g.arm_i = ri - 0.5 * overlap;
+          g.arm_j = rad[j] - 0.5 * overlap;
+          const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials_.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
+          f += cf.force_i;
+          t += cf.torque_i;
+          pair_force_[k] = cf.force_i;
+          pair_torque_j_[k] = cf.torque_j;
+          touching[k] = 1;
         }
-        for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
-          const Index k = col_pair[c];
-          if (!touching[k]) continue;
-          f -= pair_force_[k];
-          t += pair_torque_j_[k];
-        }
-        for (Index wi = 0; wi < nw; ++wi) {
+        for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
+          const Index wi = cand[c];
           const Wall& wall = walls_[wi];
-          const size_t slot = static_cast<size_t>(s * nw + wi);
-          const auto touch = TouchWall(wall, x[s], rad[s]);
+          const size_t slot = static_cast<size_t>(i * nw + wi);
+          const auto touch = TouchWall(wall, xi, ri);
           if (!touch) {
             if (wall_touching_[slot]) {
               if constexpr (kFriction) wall_shear_[slot].setZero();
@@ -225,24 +248,38 @@ void World::ComputeSphereForces() {
           wall_touching_[slot] = 1;
           ContactGeometry g;
           g.normal = touch->normal;
-          g.overlap = rad[s] - touch->distance;
-          g.r_eff = rad[s];
-          g.m_eff = m[s];
-          g.arm_i = rad[s] - 0.5 * g.overlap;
+          g.overlap = ri - touch->distance;
+          g.r_eff = ri;
+          g.m_eff = m[i];
+          g.arm_i = ri - 0.5 * g.overlap;
           g.arm_j = 0.0;
-          const ContactKinematics kin{v[s] - wall.velocity, w[s], zero};
+          const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
           const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
-              g, kin, materials_.pair(mat[s], wall.material), dt, update_shear,
+              g, kin, materials_.pair(mat[i], wall.material), dt, update_shear,
               wall_shear_[slot]);
           wall_contact_force_[slot] = cf.force_i;
           block_wall_force_[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
           f += cf.force_i;
           t += cf.torque_i;
         }
-        if constexpr (kGravity) f += m[s] * settings_.gravity;
-        bodies_.force[s] = f;
-        bodies_.torque[s] = t;
+        force[i] = f;
+        torque[i] = t;
       }
+    }
+
+    // 2. The j side of every pair, gathered per sphere in pair order; gravity.
+#pragma omp for schedule(static)
+    for (Index s = 0; s < n; ++s) {
+      Vec3 f = force[s], t = torque[s];
+      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
+        const Index k = col_pair[c];
+        if (!touching[k]) continue;
+        f -= pair_force_[k];
+        t += pair_torque_j_[k];
+      }
+      if constexpr (kGravity) f += m[s] * settings_.gravity;
+      force[s] = f;
+      torque[s] = t;
     }
   }
   for (Index wi = 0; wi < nw; ++wi) {
@@ -380,13 +417,13 @@ Status World::ImportState(const WorldState& s) {
   }
   const Index nw = static_cast<Index>(walls_.size());
   std::fill(wall_shear_.begin(), wall_shear_.end(), Vec3::Zero());
-  std::fill(wall_touching_.begin(), wall_touching_.end(), std::uint8_t{1});
   for (size_t c = 0; c < s.wall_sphere.size(); ++c) {
     const Index sphere = s.wall_sphere[c], w = s.wall_index[c];
     if (sphere < 0 || sphere >= members_.size() || w < 0 || w >= nw) {
       return InvalidArgument("state: wall contact out of range");
     }
     wall_shear_[static_cast<size_t>(sphere * nw + w)] = s.wall_shear[c];
+    wall_touching_[static_cast<size_t>(sphere * nw + w)] = 1;
   }
   // The forces of the last step are part of the state; the next step computes new ones.
   forces_valid_ = true;

@@ -118,13 +118,15 @@ class World {
 
   NeighborList neighbors_;
   double max_displacement2_ = 0.0;
-  // Per-pair force buffer (force on the first sphere, torques on both), valid where
-  // pair_touching_ is set.
-  std::vector<Vec3> pair_force_, pair_torque_i_, pair_torque_j_;
+  // Per-pair buffer of the j side (force on i, torque on j), valid where pair_touching_ is set.
+  std::vector<Vec3> pair_force_, pair_torque_j_;
   std::vector<std::uint8_t> pair_touching_;
   // Per sphere × wall: tangential history and the force on the sphere (valid where touching).
   std::vector<Vec3> wall_shear_, wall_contact_force_;
   std::vector<std::uint8_t> wall_touching_;
+  // Walls each sphere may touch until the next rebuild (CSR), and wall positions at the rebuild.
+  std::vector<Index> wall_candidate_start_, wall_candidates_;
+  std::vector<Vec3> wall_reference_;
   std::vector<Vec3> block_wall_force_;
   std::vector<Vec3> wall_force_;
 
