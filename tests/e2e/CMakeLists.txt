@@ -1,0 +1,1 @@
+# End-to-end tests: a real graindemd process on loopback and the real graindem client.

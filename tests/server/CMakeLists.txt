@@ -1,0 +1,7 @@
+# Service tests: the job runner, the job store and the services in-process, plus the helpers
+# the end-to-end tests share (a small scene, result-file comparison).
+add_library(graindem_service_test_support STATIC sphere_drop_scene.cc hdf5_compare.cc)
+target_link_libraries(graindem_service_test_support PUBLIC HDF5::HDF5 PRIVATE graindem_warnings)
+
+graindem_test(server_runner_tests SOURCES test_scene_job_runner.cc
+  LIBS graindem_jobs graindem_service_test_support)
