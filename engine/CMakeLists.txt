@@ -10,6 +10,21 @@ add_library(graindem_engine
   scenes/sphere_bed.cc
   io/h5.cc
   io/run_file.cc
+  analysis/particle_contacts.cc
+  analysis/stress.cc
+  analysis/void_ratio.cc
+  analysis/coordination_number.cc
+  analysis/fabric_tensor.cc
+  analysis/rose_histogram.cc
+  analysis/strong_contacts.cc
+  analysis/friction_mobilisation.cc
+  analysis/mohr_coulomb.cc
+  scenes/servo.cc
+  scenes/specimen.cc
+  scenes/direct_shear.cc
+  io/specimen_file.cc
+  scenes/campaign.cc
+  io/shear_result.cc
 )
 target_link_libraries(graindem_engine
   PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX

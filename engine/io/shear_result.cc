@@ -1,0 +1,217 @@
+#include "engine/io/shear_result.h"
+
+#include <filesystem>
+#include <system_error>
+#include <vector>
+
+#include "engine/io/h5.h"
+
+namespace graindem {
+namespace {
+
+const H5::PredType& D() { return H5::PredType::NATIVE_DOUBLE; }
+const H5::PredType& I() { return H5::PredType::NATIVE_INT64; }
+
+template <class F>
+void Column(H5::Group& g, const std::string& name, const std::vector<ShearSample>& series, F f,
+            const std::string& units) {
+  std::vector<double> v;
+  v.reserve(series.size());
+  for (const ShearSample& s : series) v.push_back(f(s));
+  h5::WriteDataset(g, name, D(), {v.size()}, v.data(), units);
+}
+
+void WriteVector(H5::Group& g, const std::string& name, const std::vector<double>& v,
+                 const std::string& units) {
+  h5::WriteDataset(g, name, D(), {v.size()}, v.data(), units);
+}
+
+void WriteFabric(H5::Group& g, const std::string& prefix, const Fabric& f) {
+  h5::WriteDataset(g, prefix + "tensor", D(), {3, 3}, f.tensor.data(), "phi_ij = <n_i n_j>");
+  const double dir[3] = {f.principal_direction.x(), f.principal_direction.y(),
+                         f.principal_direction.z()};
+  h5::WriteDataset(g, prefix + "principal_direction", D(), {3}, dir, "unit");
+  h5::WriteAttribute(g, prefix + "anisotropy", f.anisotropy);
+  h5::WriteAttribute(g, prefix + "anisotropy_shear_plane", f.anisotropy_shear_plane);
+  h5::WriteAttribute(g, prefix + "principal_angle_shear_plane_deg",
+                     f.principal_angle_shear_plane_deg);
+  h5::WriteAttribute(g, prefix + "count", f.count);
+}
+
+void WriteSnapshot(H5::Group& parent, const MicroSnapshot& m) {
+  H5::Group g = parent.createGroup(m.label);
+  h5::WriteAttribute(g, "shear_ratio", m.shear_ratio);
+  h5::WriteAttribute(g, "shear_stress_pa", m.shear_stress_pa);
+  h5::WriteAttribute(g, "contacts", m.contacts);
+  h5::WriteAttribute(g, "strong_contacts", m.strong_contacts);
+  h5::WriteAttribute(g, "strong_threshold_n", m.strong_threshold_n);
+  WriteFabric(g, "strong_fabric_", m.strong_fabric);
+  WriteFabric(g, "fabric_", m.fabric);
+  WriteVector(g, "strong_rose_fraction", m.strong_rose.fraction,
+              "share per bin of theta = atan2(n_z, n_x) mod 180 deg");
+  WriteVector(g, "strong_rose_mean_force_n", m.strong_rose.mean_force, "N");
+  h5::WriteAttribute(g, "rose_bin_width_deg", m.strong_rose.bin_width_deg);
+  WriteVector(g, "mobilisation_probability", m.mobilisation.probability,
+              "share per bin of I_m over [0, 1]");
+  WriteVector(g, "mobilisation_density", m.mobilisation.density, "1 (probability density)");
+  h5::WriteAttribute(g, "mobilisation_mean", m.mobilisation.mean);
+  h5::WriteAttribute(g, "sliding_fraction", m.mobilisation.sliding_fraction);
+  if (m.force_chains.empty()) return;
+  H5::Group c = g.createGroup("force_chains");
+  const size_t n = m.force_chains.size();
+  std::vector<double> point(3 * n), normal(3 * n), fn(n), ft(3 * n);
+  std::vector<std::int64_t> bi(n), bj(n), strong(n);
+  for (size_t k = 0; k < n; ++k) {
+    const ContactRecord& r = m.force_chains[k];
+    for (int d = 0; d < 3; ++d) {
+      point[3 * k + static_cast<size_t>(d)] = r.point[d];
+      normal[3 * k + static_cast<size_t>(d)] = r.normal[d];
+      ft[3 * k + static_cast<size_t>(d)] = r.tangential_force[d];
+    }
+    fn[k] = r.normal_force;
+    bi[k] = r.body_i;
+    bj[k] = r.body_j;
+    strong[k] = k < m.strong.size() ? m.strong[k] : 0;
+  }
+  h5::WriteDataset(c, "point_m", D(), {n, 3}, point.data(), "m");
+  h5::WriteDataset(c, "normal", D(), {n, 3}, normal.data(), "unit, from body_j to body_i");
+  h5::WriteDataset(c, "normal_force_n", D(), {n}, fn.data(), "N");
+  h5::WriteDataset(c, "tangential_force_n", D(), {n, 3}, ft.data(), "N, on body_i");
+  h5::WriteDataset(c, "body_i", I(), {n}, bi.data(), "");
+  h5::WriteDataset(c, "body_j", I(), {n}, bj.data(), "");
+  h5::WriteDataset(c, "strong", I(), {n}, strong.data(), "1 = top strong_fraction by normal force");
+  std::vector<double> pos;
+  for (const Vec3& x : m.body_positions) pos.insert(pos.end(), {x.x(), x.y(), x.z()});
+  h5::WriteDataset(c, "body_position_m", D(), {m.body_positions.size(), 3}, pos.data(), "m");
+}
+
+void WriteShear(H5::Group& root, const ShearResult& r) {
+  h5::WriteAttribute(root, "normal_stress_target_pa", r.normal_stress_target_pa);
+  h5::WriteAttribute(root, "peak_shear_stress_pa", r.peak_shear_stress_pa);
+  h5::WriteAttribute(root, "peak_shear_ratio", r.peak_shear_ratio);
+  h5::WriteAttribute(root, "residual_shear_stress_pa", r.residual_shear_stress_pa);
+  h5::WriteAttribute(root, "peak_friction_angle_deg", r.peak_friction_angle_deg);
+  h5::WriteAttribute(root, "residual_friction_angle_deg", r.residual_friction_angle_deg);
+  h5::WriteAttribute(root, "max_dilation", r.max_dilation);
+  h5::WriteAttribute(root, "normal_stress_mean_pa", r.normal_stress_mean_pa);
+  h5::WriteAttribute(root, "normal_stress_rms_deviation", r.normal_stress_rms_deviation);
+  h5::WriteAttribute(root, "normal_stress_max_deviation", r.normal_stress_max_deviation);
+  h5::WriteAttribute(root, "initial_void_ratio", r.initial_void_ratio);
+  h5::WriteAttribute(root, "bodies", static_cast<std::int64_t>(r.bodies));
+  h5::WriteAttribute(root, "escaped_bodies", static_cast<std::int64_t>(r.escaped_bodies));
+  h5::WriteAttribute(root, "time_step_s", r.time_step_s);
+  h5::WriteAttribute(root, "rayleigh_fraction", r.rayleigh_fraction);
+  h5::WriteAttribute(root, "steps", r.steps);
+  h5::WriteAttribute(root, "wall_time_s", r.wall_seconds);
+  const DirectShearOptions& o = r.options;
+  h5::WriteAttribute(root, "friction", o.friction);
+  h5::WriteAttribute(root, "wall_friction", o.wall_friction);
+  h5::WriteAttribute(root, "shear_velocity_m_s", o.shear_velocity_m_s);
+  h5::WriteAttribute(root, "max_shear_ratio", o.max_shear_ratio);
+  h5::WriteAttribute(root, "moving_half",
+                     std::string(o.moving_half == ShearedHalf::kLower ? "lower" : "upper"));
+  const char* measure = o.force_measure == ShearForceMeasure::kMovingHalf  ? "moving_half"
+                        : o.force_measure == ShearForceMeasure::kFixedHalf ? "fixed_half"
+                                                                           : "mean_of_halves";
+  h5::WriteAttribute(root, "shear_force_measure", std::string(measure));
+  h5::WriteAttribute(root, "shear_area",
+                     std::string(o.area == ShearArea::kNominal ? "nominal" : "corrected"));
+  h5::WriteAttribute(root, "servo_gain_fraction", o.servo.gain_fraction);
+  h5::WriteAttribute(root, "servo_max_speed_m_s", o.servo.max_speed_m_s);
+  h5::WriteAttribute(root, "strong_fraction", o.strong_fraction);
+  h5::WriteAttribute(root, "residual_from_ratio", o.residual_from_ratio);
+
+  H5::Group s = root.createGroup("series");
+  const auto& v = r.series;
+  Column(s, "time_s", v, [](const ShearSample& p) { return p.time_s; }, "s");
+  Column(s, "shear_ratio", v, [](const ShearSample& p) { return p.shear_ratio; }, "1");
+  Column(s, "displacement_m", v, [](const ShearSample& p) { return p.displacement_m; }, "m");
+  Column(s, "shear_stress_pa", v, [](const ShearSample& p) { return p.shear_stress_pa; },
+         "Pa, chosen measure and area");
+  Column(s, "shear_stress_moving_nominal_pa", v,
+         [](const ShearSample& p) { return p.shear_stress_moving_nominal_pa; }, "Pa");
+  Column(s, "shear_stress_moving_corrected_pa", v,
+         [](const ShearSample& p) { return p.shear_stress_moving_corrected_pa; }, "Pa");
+  Column(s, "shear_stress_fixed_nominal_pa", v,
+         [](const ShearSample& p) { return p.shear_stress_fixed_nominal_pa; }, "Pa");
+  Column(s, "normal_stress_pa", v, [](const ShearSample& p) { return p.normal_stress_pa; }, "Pa");
+  Column(s, "normal_stress_corrected_pa", v,
+         [](const ShearSample& p) { return p.normal_stress_corrected_pa; }, "Pa");
+  Column(s, "top_wall_z_m", v, [](const ShearSample& p) { return p.top_wall_z_m; }, "m");
+  Column(s, "volume_change_m3", v, [](const ShearSample& p) { return p.volume_change_m3; }, "m^3");
+  Column(s, "dilation", v, [](const ShearSample& p) { return p.dilation; }, "1 (dV/V0)");
+  Column(s, "void_ratio", v, [](const ShearSample& p) { return p.void_ratio; }, "1");
+  Column(s, "coordination_number", v,
+         [](const ShearSample& p) { return p.coordination_number; }, "1");
+  Column(s, "mean_mobilisation", v, [](const ShearSample& p) { return p.mean_mobilisation; }, "1");
+  Column(s, "inertial_number", v, [](const ShearSample& p) { return p.inertial_number; }, "1");
+  Column(s, "kinetic_energy_j", v, [](const ShearSample& p) { return p.kinetic_energy_j; }, "J");
+  H5::Group snaps = root.createGroup("snapshots");
+  for (const MicroSnapshot& m : r.snapshots) WriteSnapshot(snaps, m);
+}
+
+template <class F>
+Status WriteFile(const std::string& path, const char* format, F&& body) {
+  const std::string tmp = path + ".tmp";
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File file(tmp, H5F_ACC_TRUNC);
+    H5::Group root = file.openGroup("/");
+    h5::WriteAttribute(root, "format", std::string(format));
+    h5::WriteAttribute(root, "format_version", kShearResultVersion);
+    h5::WriteAttribute(root, "units", std::string("SI (m, kg, s, N, Pa); ratios dimensionless"));
+    body(file, root);
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return Internal("result file '" + path + "': HDF5 error: " + e.getDetailMsg());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) return Internal("result file: cannot rename to '" + path + "': " + ec.message());
+  return Status::Ok();
+}
+
+void WriteFit(H5::Group& g, const std::string& prefix, const MohrCoulombFit& f) {
+  h5::WriteAttribute(g, prefix + "friction_angle_deg", f.friction_angle_deg);
+  h5::WriteAttribute(g, prefix + "cohesion_pa", f.cohesion_pa);
+  h5::WriteAttribute(g, prefix + "r_squared", f.r_squared);
+}
+
+}  // namespace
+
+Status WriteShearResultFile(const std::string& path, const ShearResult& result) {
+  return WriteFile(path, kShearResultFormat,
+                   [&](H5::H5File&, H5::Group& root) { WriteShear(root, result); });
+}
+
+Status WriteCampaignFile(const std::string& path, const CampaignResult& r) {
+  return WriteFile(path, kCampaignFormat, [&](H5::H5File& file, H5::Group& root) {
+    h5::WriteAttribute(root, "bodies", static_cast<std::int64_t>(r.bodies));
+    h5::WriteAttribute(root, "wall_time_s", r.wall_seconds);
+    WriteFit(root, "peak_", r.peak_fit);
+    WriteFit(root, "residual_", r.residual_fit);
+    std::vector<double> sn, peak, res, e0;
+    for (const CampaignTest& t : r.tests) {
+      sn.push_back(t.normal_stress_pa);
+      peak.push_back(t.shear.peak_shear_stress_pa);
+      res.push_back(t.shear.residual_shear_stress_pa);
+      e0.push_back(t.specimen.void_ratio);
+    }
+    H5::Group table = file.createGroup("/table");
+    WriteVector(table, "normal_stress_pa", sn, "Pa");
+    WriteVector(table, "peak_shear_stress_pa", peak, "Pa");
+    WriteVector(table, "residual_shear_stress_pa", res, "Pa");
+    WriteVector(table, "initial_void_ratio", e0, "1");
+    H5::Group tests = file.createGroup("/tests");
+    for (size_t k = 0; k < r.tests.size(); ++k) {
+      H5::Group g = tests.createGroup("test_" + std::to_string(k));
+      h5::WriteAttribute(g, "specimen_void_ratio", r.tests[k].specimen.void_ratio);
+      h5::WriteAttribute(g, "specimen_coordination_number", r.tests[k].specimen.coordination.z);
+      WriteShear(g, r.tests[k].shear);
+    }
+  });
+}
+
+}  // namespace graindem

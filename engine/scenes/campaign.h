@@ -1,0 +1,43 @@
+// A direct shear campaign (paper §5.1, Fig. 10): specimens of one loose sample consolidated to
+// several normal stresses, each sheared; peak and residual shear stress per test and the
+// Mohr–Coulomb line through them (friction angle, cohesion intercept, R²) for peak and residual.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/mohr_coulomb.h"
+#include "engine/core/status.h"
+#include "engine/scenes/direct_shear.h"
+#include "engine/scenes/specimen.h"
+
+namespace graindem {
+
+struct CampaignOptions {
+  SpecimenOptions specimen;  // consolidation.target_stress_pa is set per test
+  DirectShearOptions shear;  // normal_stress_pa is set per test
+  std::vector<double> normal_stresses_pa = {25e3, 50e3, 75e3, 100e3};
+  MohrCoulombIntercept intercept = MohrCoulombIntercept::kFree;
+  // Called after each specimen and each test with a one-line account.
+  std::function<void(const std::string&)> progress;
+};
+
+struct CampaignTest {
+  double normal_stress_pa = 0.0;
+  SpecimenState specimen;
+  SpecimenRun specimen_run;
+  ShearResult shear;
+};
+
+struct CampaignResult {
+  std::vector<CampaignTest> tests;
+  MohrCoulombFit peak_fit;
+  MohrCoulombFit residual_fit;
+  Index bodies = 0;
+  double wall_seconds = 0.0;
+};
+
+StatusOr<CampaignResult> RunCampaign(const CampaignOptions& options);
+
+}  // namespace graindem

@@ -1,0 +1,462 @@
+#include "engine/scenes/direct_shear.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <sstream>
+
+#include "engine/analysis/coordination_number.h"
+#include "engine/analysis/inertial_number.h"
+#include "engine/analysis/particle_contacts.h"
+#include "engine/analysis/strong_contacts.h"
+#include "engine/analysis/stress.h"
+#include "engine/analysis/void_ratio.h"
+#include "engine/physics/time_step.h"
+#include "engine/scenes/stage.h"
+
+namespace graindem {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+Wall Plate(const std::string& name, const Vec3& centre, const Vec3& normal, const Vec3& axis_u,
+           double half_u, double half_v, Index material) {
+  Wall w;
+  w.name = name;
+  w.kind = WallKind::kPlate;
+  w.point = centre;
+  w.normal = normal;
+  w.axis_u = axis_u;
+  w.half_u = half_u;
+  w.half_v = half_v;
+  w.material = material;
+  return w;
+}
+
+// Geometry of the split box at the start of shearing.
+struct BoxGeometry {
+  double lx = 0.0, ly = 0.0;
+  double z_bottom = 0.0, z_top = 0.0, z_mid = 0.0;
+  double margin = 0.0;      // one largest member diameter
+  double wing_length = 0.0;
+};
+
+// Four side plates of one half spanning z ∈ [z0, z1] with x_min at `x0`.
+void AddHalf(std::vector<Wall>& walls, const std::string& prefix, const BoxGeometry& g, double x0,
+             double z0, double z1, Index material) {
+  const double zc = 0.5 * (z0 + z1), hz = 0.5 * (z1 - z0);
+  walls.push_back(Plate(prefix + "_x_min", Vec3(x0, 0.5 * g.ly, zc), Vec3::UnitX(), Vec3::UnitY(),
+                        0.5 * g.ly, hz, material));
+  walls.push_back(Plate(prefix + "_x_max", Vec3(x0 + g.lx, 0.5 * g.ly, zc), -Vec3::UnitX(),
+                        Vec3::UnitY(), 0.5 * g.ly, hz, material));
+  walls.push_back(Plate(prefix + "_y_min", Vec3(x0 + 0.5 * g.lx, 0.0, zc), Vec3::UnitY(),
+                        Vec3::UnitZ(), hz, 0.5 * g.lx, material));
+  walls.push_back(Plate(prefix + "_y_max", Vec3(x0 + 0.5 * g.lx, g.ly, zc), -Vec3::UnitY(),
+                        Vec3::UnitZ(), hz, 0.5 * g.lx, material));
+}
+
+std::vector<Wall> BuildShearBox(const BoxGeometry& g, Index material) {
+  std::vector<Wall> walls;
+  Wall bottom;
+  bottom.name = "bottom";
+  bottom.point = Vec3(0, 0, g.z_bottom);
+  bottom.normal = Vec3::UnitZ();
+  bottom.material = material;
+  Wall top = bottom;
+  top.name = "top";
+  top.point = Vec3(0, 0, g.z_top);
+  top.normal = -Vec3::UnitZ();
+  walls.push_back(bottom);
+  walls.push_back(top);
+  // The upper box reaches well above the top wall so that dilation never lifts the top wall
+  // past its side walls.
+  const double upper_top = g.z_top + (g.z_top - g.z_mid) + g.margin;
+  AddHalf(walls, "lower", g, 0.0, g.z_bottom - g.margin, g.z_mid, material);
+  AddHalf(walls, "upper", g, 0.0, g.z_mid, upper_top, material);
+  // Wings at the shear plane: the moving half's on its trailing (x_min) side reaching back, the
+  // fixed half's on its leading (x_max) side reaching forward; together they close the strips
+  // of width Δ where one half overhangs the other.
+  const double hw = 0.5 * g.wing_length;
+  walls.push_back(Plate("wing_moving", Vec3(-hw, 0.5 * g.ly, g.z_mid), Vec3::UnitZ(),
+                        Vec3::UnitX(), hw, 0.5 * g.ly, material));
+  walls.push_back(Plate("wing_fixed", Vec3(g.lx + hw, 0.5 * g.ly, g.z_mid), Vec3::UnitZ(),
+                        Vec3::UnitX(), hw, 0.5 * g.ly, material));
+  return walls;
+}
+
+// Which walls move with the sheared half.
+std::vector<Index> HalfWalls(ShearedHalf half, bool moving) {
+  const bool lower = (half == ShearedHalf::kLower) == moving;
+  std::vector<Index> w = {lower ? kShearBottom : kShearTop};
+  const Index first = lower ? kShearLowerFirst : kShearUpperFirst;
+  for (Index k = 0; k < 4; ++k) w.push_back(first + k);
+  w.push_back(moving ? kShearMovingWing : kShearFixedWing);
+  return w;
+}
+
+constexpr StatusCode kStageDone = StatusCode::kOutOfRange;
+
+class ShearRecorder final : public StepElement {
+ public:
+  ShearRecorder(const DirectShearOptions& o, const BoxGeometry& g, double density,
+                double mean_diameter, double solid_volume, WallServo* servo, ShearResult* out)
+      : o_(o), g_(g), density_(density), mean_diameter_(mean_diameter),
+        solid_volume_(solid_volume), servo_(servo), out_(out),
+        moving_(HalfWalls(o.moving_half, true)), fixed_(HalfWalls(o.moving_half, false)) {}
+  const char* name() const override { return "shear_recorder"; }
+
+  Status Setup(World& world) override {
+    const double v = o_.shear_velocity_m_s;
+    sample_every_ = std::max<std::int64_t>(
+        1, std::llround(o_.sample_interval_ratio * g_.lx / (v * world.time_step())));
+    for (Index w : moving_) world.walls()[static_cast<size_t>(w)].velocity.x() = v;
+    x0_ = world.walls()[static_cast<size_t>(moving_[1])].point.x();
+    top0_ = world.walls()[kShearTop].point.z();
+    next_snapshot_ = 0;
+    snapshot_ratios_ = o_.snapshot_ratios;
+    std::sort(snapshot_ratios_.begin(), snapshot_ratios_.end());
+    // State before shearing: forces of the (frictional) set-up computation.
+    world.UpdateNeighbors();
+    world.ComputeForces();
+    Accumulate(world);
+    TakeDueSnapshots(world, 0.0, CurrentShearStress());
+    Sample(world);
+    return Status::Ok();
+  }
+
+  Status Run(World& world, std::int64_t step) override {
+    Accumulate(world);
+    const double ratio = Displacement(world) / g_.lx;
+    const bool last = ratio >= o_.max_shear_ratio - 1e-12;
+    if (step % sample_every_ == 0 || last) {
+      const double tau = CurrentShearStress();
+      Sample(world);
+      if (o_.peak_snapshot && tau > best_tau_) {
+        best_tau_ = tau;
+        peak_ = TakeSnapshot(world, "peak", ratio, tau);
+      }
+    }
+    TakeDueSnapshots(world, ratio, out_->series.empty() ? 0.0 : out_->series.back().shear_stress_pa);
+    if (last) return {kStageDone, "final shear ratio reached"};
+    return Status::Ok();
+  }
+
+  bool has_peak() const { return o_.peak_snapshot && best_tau_ > -std::numeric_limits<double>::max(); }
+  MicroSnapshot take_peak() { return std::move(peak_); }
+
+ private:
+  double Displacement(const World& world) const {
+    return world.walls()[static_cast<size_t>(moving_[1])].point.x() - x0_;
+  }
+
+  double SumX(const World& world, const std::vector<Index>& walls) const {
+    double f = 0.0;
+    for (Index w : walls) f += world.wall_forces()[static_cast<size_t>(w)].x();
+    return f;
+  }
+
+  void Accumulate(const World& world) {
+    // Particles resist the +x motion of the moving half (force on it along −x) and drag the
+    // fixed half along +x.
+    moving_sum_ += -SumX(world, moving_);
+    fixed_sum_ += SumX(world, fixed_);
+    normal_sum_ += servo_->MeasuredStress(world) * servo_->area();
+    ++n_;
+  }
+
+  double CurrentShearStress() const {
+    return out_->series.empty() ? 0.0 : out_->series.back().shear_stress_pa;
+  }
+
+  void Sample(World& world) {
+    const double n = static_cast<double>(std::max<std::int64_t>(1, n_));
+    const double f_moving = moving_sum_ / n, f_fixed = fixed_sum_ / n, f_normal = normal_sum_ / n;
+    moving_sum_ = fixed_sum_ = normal_sum_ = 0.0;
+    n_ = 0;
+    ShearSample s;
+    s.time_s = world.time();
+    s.displacement_m = Displacement(world);
+    s.shear_ratio = s.displacement_m / g_.lx;
+    const double a_nom = g_.lx * g_.ly;
+    const double a_cor = std::max(1e-30, (g_.lx - std::abs(s.displacement_m)) * g_.ly);
+    s.shear_stress_moving_nominal_pa = f_moving / a_nom;
+    s.shear_stress_moving_corrected_pa = f_moving / a_cor;
+    s.shear_stress_fixed_nominal_pa = f_fixed / a_nom;
+    double f = f_moving;
+    if (o_.force_measure == ShearForceMeasure::kFixedHalf) f = f_fixed;
+    if (o_.force_measure == ShearForceMeasure::kMeanOfHalves) f = 0.5 * (f_moving + f_fixed);
+    s.shear_stress_pa = f / (o_.area == ShearArea::kNominal ? a_nom : a_cor);
+    s.normal_stress_pa = f_normal / a_nom;
+    s.normal_stress_corrected_pa = f_normal / a_cor;
+    s.top_wall_z_m = world.walls()[kShearTop].point.z();
+    s.volume_change_m3 = a_nom * (s.top_wall_z_m - top0_);
+    const double height = s.top_wall_z_m - g_.z_bottom;
+    s.dilation = (height - (top0_ - g_.z_bottom)) / (top0_ - g_.z_bottom);
+    s.void_ratio = VoidRatio(a_nom * height, solid_volume_);
+    const std::vector<ContactRecord> pp = ParticleContacts(world.Contacts());
+    s.coordination_number = ComputeCoordinationNumber(world.bodies().size(), pp).z;
+    s.mean_mobilisation =
+        ComputeFrictionMobilisation(pp, ContactFriction(world, pp), 1).mean;
+    s.inertial_number = InertialNumber(o_.shear_velocity_m_s / height, mean_diameter_,
+                                       s.normal_stress_pa, density_);
+    s.kinetic_energy_j = world.TranslationalKineticEnergy() + world.RotationalKineticEnergy();
+    out_->series.push_back(s);
+  }
+
+  void TakeDueSnapshots(World& world, double ratio, double tau) {
+    while (next_snapshot_ < snapshot_ratios_.size() &&
+           ratio >= snapshot_ratios_[next_snapshot_] - 1e-12) {
+      char label[32];
+      std::snprintf(label, sizeof label, "ratio_%.3f", snapshot_ratios_[next_snapshot_]);
+      out_->snapshots.push_back(TakeSnapshot(world, label, ratio, tau));
+      ++next_snapshot_;
+    }
+  }
+
+  MicroSnapshot TakeSnapshot(const World& world, const std::string& label, double ratio,
+                             double tau) const {
+    MicroSnapshot m;
+    m.label = label;
+    m.shear_ratio = ratio;
+    m.shear_stress_pa = tau;
+    std::vector<ContactRecord> pp = ParticleContacts(world.Contacts());
+    m.contacts = static_cast<std::int64_t>(pp.size());
+    const StrongContacts strong = SelectStrongContacts(pp, o_.strong_fraction);
+    m.strong_contacts = static_cast<std::int64_t>(strong.indices.size());
+    m.strong_threshold_n = strong.threshold_force;
+    std::vector<Vec3> all_n, strong_n;
+    std::vector<double> strong_f;
+    for (const ContactRecord& c : pp) all_n.push_back(c.normal);
+    m.strong.assign(pp.size(), 0);
+    for (size_t k : strong.indices) {
+      strong_n.push_back(pp[k].normal);
+      strong_f.push_back(pp[k].normal_force);
+      m.strong[k] = 1;
+    }
+    m.fabric = ComputeFabric(all_n);
+    m.strong_fabric = ComputeFabric(strong_n);
+    m.strong_rose = ComputeRoseHistogram(strong_n, strong_f, o_.rose_bins);
+    m.mobilisation = ComputeFrictionMobilisation(pp, ContactFriction(world, pp), o_.mobilisation_bins);
+    if (o_.keep_force_chains) {
+      m.force_chains = std::move(pp);
+      m.body_positions = world.bodies().position;
+    } else {
+      m.strong.clear();
+    }
+    return m;
+  }
+
+  DirectShearOptions o_;
+  BoxGeometry g_;
+  double density_, mean_diameter_, solid_volume_;
+  WallServo* servo_;
+  ShearResult* out_;
+  std::vector<Index> moving_, fixed_;
+  std::vector<double> snapshot_ratios_;
+  size_t next_snapshot_ = 0;
+  std::int64_t sample_every_ = 1;
+  double x0_ = 0.0, top0_ = 0.0;
+  double moving_sum_ = 0.0, fixed_sum_ = 0.0, normal_sum_ = 0.0;
+  std::int64_t n_ = 0;
+  double best_tau_ = -std::numeric_limits<double>::max();
+  MicroSnapshot peak_;
+};
+
+Index CountEscaped(const World& world, const BoxGeometry& g, ShearedHalf half, double displacement) {
+  const double lower_x0 = half == ShearedHalf::kLower ? displacement : 0.0;
+  const double upper_x0 = half == ShearedHalf::kUpper ? displacement : 0.0;
+  const double z_top = world.walls()[kShearTop].point.z();
+  Index escaped = 0;
+  const auto& b = world.bodies();
+  for (Index i = 0; i < b.size(); ++i) {
+    const Vec3& x = b.position[static_cast<size_t>(i)];
+    const double r = world.members().radius[static_cast<size_t>(b.first_member[static_cast<size_t>(i)])];
+    const double tol = 0.5 * r;
+    const bool in_y = x.y() >= -tol && x.y() <= g.ly + tol;
+    const bool in_z = x.z() >= g.z_bottom - tol && x.z() <= z_top + tol;
+    const bool in_lower = x.z() <= g.z_mid + r && x.x() >= lower_x0 - tol &&
+                          x.x() <= lower_x0 + g.lx + tol;
+    const bool in_upper = x.z() >= g.z_mid - r && x.x() >= upper_x0 - tol &&
+                          x.x() <= upper_x0 + g.lx + tol;
+    if (!(in_y && in_z && (in_lower || in_upper))) ++escaped;
+  }
+  return escaped;
+}
+
+}  // namespace
+
+Status ValidateDirectShearOptions(const DirectShearOptions& o) {
+  auto positive = [](double v, const char* field, const char* unit) -> Status {
+    if (v > 0.0 && std::isfinite(v)) return Status::Ok();
+    return InvalidArgument(std::string("direct_shear.") + field + " = " + Num(v) +
+                           " is outside the allowed range (0, inf) " + unit);
+  };
+  if (!(o.friction >= 0.0) || !std::isfinite(o.friction)) {
+    return InvalidArgument("direct_shear.friction = " + Num(o.friction) +
+                           " is outside the allowed range [0, inf)");
+  }
+  if (!(o.wall_friction >= 0.0) || !std::isfinite(o.wall_friction)) {
+    return InvalidArgument("direct_shear.wall_friction = " + Num(o.wall_friction) +
+                           " is outside the allowed range [0, inf)");
+  }
+  if (Status s = positive(o.shear_velocity_m_s, "shear_velocity_m_s", "m/s"); !s.ok()) return s;
+  if (!(o.max_shear_ratio > 0.0 && o.max_shear_ratio < 1.0)) {
+    return InvalidArgument("direct_shear.max_shear_ratio = " + Num(o.max_shear_ratio) +
+                           " is outside the allowed range (0, 1)");
+  }
+  if (!(o.normal_stress_pa >= 0.0) || !std::isfinite(o.normal_stress_pa)) {
+    return InvalidArgument("direct_shear.normal_stress_pa = " + Num(o.normal_stress_pa) +
+                           " is outside the allowed range [0, inf) Pa (0 = specimen's stress)");
+  }
+  ServoOptions servo = o.servo;
+  servo.target_stress_pa = 1.0;  // the target itself is checked above
+  if (Status s = ValidateServoOptions(servo, "direct_shear.servo"); !s.ok()) return s;
+  if (!(o.rayleigh_fraction > 0.0 && o.rayleigh_fraction <= kMaxRayleighFraction)) {
+    return InvalidArgument("direct_shear.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+  }
+  if (!(o.sample_interval_ratio > 0.0 && o.sample_interval_ratio <= o.max_shear_ratio)) {
+    return InvalidArgument("direct_shear.sample_interval_ratio = " + Num(o.sample_interval_ratio) +
+                           " is outside the allowed range (0, max_shear_ratio]");
+  }
+  for (double r : o.snapshot_ratios) {
+    if (!(r >= 0.0 && r <= o.max_shear_ratio + 1e-12)) {
+      return InvalidArgument("direct_shear.snapshot_ratios: " + Num(r) +
+                             " is outside the allowed range [0, max_shear_ratio]");
+    }
+  }
+  if (!(o.strong_fraction > 0.0 && o.strong_fraction <= 1.0)) {
+    return InvalidArgument("direct_shear.strong_fraction = " + Num(o.strong_fraction) +
+                           " is outside the allowed range (0, 1]");
+  }
+  if (o.rose_bins < 1 || o.mobilisation_bins < 1) {
+    return InvalidArgument("direct_shear.rose_bins and mobilisation_bins must be in [1, inf)");
+  }
+  if (!(o.residual_from_ratio >= 0.0 && o.residual_from_ratio < o.max_shear_ratio)) {
+    return InvalidArgument("direct_shear.residual_from_ratio = " + Num(o.residual_from_ratio) +
+                           " is outside the allowed range [0, max_shear_ratio)");
+  }
+  return Status::Ok();
+}
+
+StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOptions& o) {
+  if (Status s = ValidateDirectShearOptions(o); !s.ok()) return s;
+  if (sp.bodies.size() == 0 || sp.walls.size() < 2) {
+    return InvalidArgument("direct_shear: the specimen has no bodies or no walls");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  BoxGeometry g;
+  g.lx = sp.box_x_m;
+  g.ly = sp.box_y_m;
+  g.z_bottom = sp.walls[kSpecimenBottom].point.z();
+  g.z_top = sp.walls[kSpecimenTop].point.z();
+  g.z_mid = 0.5 * (g.z_bottom + g.z_top);
+  double r_min = std::numeric_limits<double>::max(), r_max = 0.0;
+  for (double r : sp.members.radius) {
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  g.margin = 2.0 * r_max;
+  g.wing_length = o.max_shear_ratio * g.lx + 2.0 * g.margin;
+
+  // Paper §4: "the inter-particle friction coefficient was reset to 0.4". Material 0: particles,
+  // material 1: walls (the mean rule of MaterialTable gives the wall pair μ_w exactly only if
+  // the wall material carries 2 μ_w − μ).
+  Material particle = sp.material;
+  particle.friction = o.friction;
+  Material wall = sp.material;
+  wall.name = sp.material.name + "_wall";
+  wall.friction = 2.0 * o.wall_friction - o.friction;
+  if (wall.friction < 0.0) {
+    return InvalidArgument("direct_shear.wall_friction = " + Num(o.wall_friction) +
+                           " below friction/2 cannot be expressed with the mean pair rule");
+  }
+  std::vector<Wall> walls = BuildShearBox(g, 1);
+
+  const double t_r = RayleighTime(r_min, sp.density_kg_m3, sp.material.youngs_modulus_pa,
+                                  sp.material.poisson_ratio);
+  WorldSettings settings;
+  settings.gravity = sp.gravity;
+  settings.time_step = o.rayleigh_fraction * t_r;
+  settings.max_speed = 10.0 * (o.shear_velocity_m_s + o.servo.max_speed_m_s) + 1.0;
+  World world(MaterialTable({particle, wall}), sp.bodies, sp.members, std::move(walls), settings);
+
+  ShearResult result;
+  result.options = o;
+  result.normal_stress_target_pa = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
+  result.bodies = world.bodies().size();
+  result.time_step_s = settings.time_step;
+  result.rayleigh_fraction = o.rayleigh_fraction;
+  result.initial_void_ratio = sp.state.void_ratio;
+
+  ServoOptions servo_options = o.servo;
+  servo_options.target_stress_pa = result.normal_stress_target_pa;
+  WallServo servo(kShearTop, g.lx * g.ly, servo_options);
+  double volume = 0.0;
+  for (double v : sp.body_volume_m3) volume += v;
+  const double mean_diameter =
+      std::cbrt(6.0 / std::numbers::pi * volume / static_cast<double>(sp.body_volume_m3.size()));
+  auto recorder = std::make_unique<ShearRecorder>(o, g, sp.density_kg_m3, mean_diameter,
+                                                  SolidVolume(world.bodies(), sp.density_kg_m3),
+                                                  &servo, &result);
+  ShearRecorder* rec = recorder.get();
+  const double travel = o.max_shear_ratio * g.lx;
+  const auto steps = static_cast<std::int64_t>(
+      std::ceil(travel / (o.shear_velocity_m_s * settings.time_step))) + 2;
+  Stage stage("shear", steps);
+  AddDynamicsElements(stage);
+  stage.Add(MakeServoElement(&servo));
+  stage.Add(std::move(recorder));
+  if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
+  Status s = stage.Run(world);
+  if (!s.ok() && s.code() != kStageDone) return s;
+  if (rec->has_peak()) result.snapshots.push_back(rec->take_peak());
+
+  // Macro summary.
+  const std::vector<ShearSample>& series = result.series;
+  double res_sum = 0.0, dev2 = 0.0, sig_sum = 0.0;
+  int res_n = 0, n = 0;
+  for (size_t k = 1; k < series.size(); ++k) {  // k = 0 is the state before shearing
+    const ShearSample& p = series[k];
+    if (p.shear_stress_pa > result.peak_shear_stress_pa) {
+      result.peak_shear_stress_pa = p.shear_stress_pa;
+      result.peak_shear_ratio = p.shear_ratio;
+    }
+    if (p.shear_ratio >= o.residual_from_ratio - 1e-12) {
+      res_sum += p.shear_stress_pa;
+      ++res_n;
+    }
+    const double dev = (p.normal_stress_pa - result.normal_stress_target_pa) /
+                       result.normal_stress_target_pa;
+    dev2 += dev * dev;
+    sig_sum += p.normal_stress_pa;
+    ++n;
+    result.normal_stress_max_deviation = std::max(result.normal_stress_max_deviation, std::abs(dev));
+    result.max_dilation = std::max(result.max_dilation, p.dilation);
+  }
+  if (res_n > 0) result.residual_shear_stress_pa = res_sum / res_n;
+  if (n > 0) {
+    result.normal_stress_rms_deviation = std::sqrt(dev2 / n);
+    result.normal_stress_mean_pa = sig_sum / n;
+  }
+  const double to_deg = 180.0 / std::numbers::pi;
+  result.peak_friction_angle_deg =
+      std::atan(result.peak_shear_stress_pa / result.normal_stress_target_pa) * to_deg;
+  result.residual_friction_angle_deg =
+      std::atan(result.residual_shear_stress_pa / result.normal_stress_target_pa) * to_deg;
+  const double displacement = series.empty() ? 0.0 : series.back().displacement_m;
+  result.escaped_bodies = CountEscaped(world, g, o.moving_half, displacement);
+  result.steps = world.step_count();
+  result.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace graindem

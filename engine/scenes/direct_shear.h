@@ -1,0 +1,138 @@
+// The direct shear test of a consolidated specimen (paper §4, Fig. 7c–d; results §5).
+//
+// The box: the specimen's side walls are split at mid-height into an upper and a lower box of
+// finite plates; two horizontal wing plates at the shear plane keep particles from escaping
+// through the gaps the relative motion opens (the moving half carries one on its trailing side,
+// the fixed half one on its leading side). Friction is reset (default μ = 0.4 for particles and
+// walls, paper Table 2), one half moves along +x at constant velocity to the final shear
+// displacement ratio (displacement / box width, default 20%), and the top wall is servo-
+// controlled (engine/scenes/servo.h) to hold the normal stress.
+//
+// Conventions (named options, docs/direct-shear.md):
+//   - shear force: the x-force the particles exert on the walls of the moving half (paper:
+//     "force on the moving half"), of the fixed half, or the mean of the two;
+//   - area: nominal Lx·Ly, or corrected (Lx − Δ)·Ly for the shrinking contact between halves;
+//     both are always in the series, the option picks the one that peak/residual use;
+//   - σn is the top wall force over the nominal area (the top platen spans the upper box);
+//   - volume change = upper-box volume change, A (z_top − z_top,0) (paper §4: the lower box
+//     keeps its volume), dilation = ΔV / V0 of the whole specimen;
+//   - peak = largest interval-averaged shear stress; residual = mean over shear ratios
+//     ≥ residual_from_ratio.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/fabric_tensor.h"
+#include "engine/analysis/friction_mobilisation.h"
+#include "engine/analysis/rose_histogram.h"
+#include "engine/core/status.h"
+#include "engine/scenes/servo.h"
+#include "engine/scenes/specimen.h"
+
+namespace graindem {
+
+enum class ShearedHalf { kLower, kUpper };
+enum class ShearForceMeasure { kMovingHalf, kFixedHalf, kMeanOfHalves };
+enum class ShearArea { kNominal, kCorrected };
+
+struct DirectShearOptions {
+  double friction = 0.4;       // particle–particle μ after the reset
+  double wall_friction = 0.4;  // particle–wall μ (paper: walls have the particles' parameters)
+  double shear_velocity_m_s = 1e-3;
+  double max_shear_ratio = 0.2;
+  ShearedHalf moving_half = ShearedHalf::kLower;
+  ShearForceMeasure force_measure = ShearForceMeasure::kMovingHalf;
+  ShearArea area = ShearArea::kNominal;
+  double normal_stress_pa = 0.0;  // 0 → the specimen's consolidation stress
+  // target_stress_pa is taken from normal_stress_pa. A higher gain than for consolidation: the
+  // top wall must follow the dilation (a proportional servo lags a ramp by rate/gain); α = 0.3
+  // held σn within ~2% RMS at 50 mm/s on a 400-sphere box, α = 0.05 lagged by ~6% (measured,
+  // docs/direct-shear.md).
+  ServoOptions servo{50e3, 0.3, 0.05, 10};
+  double rayleigh_fraction = 0.1;
+  double sample_interval_ratio = 0.002;  // series sample every 0.2% of shear ratio
+  std::vector<double> snapshot_ratios = {0.0, 0.05, 0.10, 0.15, 0.20};
+  bool peak_snapshot = true;
+  double strong_fraction = 0.2;   // paper §5.2: top 20% of the normal forces
+  int rose_bins = 18;             // 10° bins over [0°, 180°)
+  int mobilisation_bins = 10;     // over I_m ∈ [0, 1]
+  double residual_from_ratio = 0.15;
+  bool keep_force_chains = true;  // contact lists in the snapshots (for viewing)
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+Status ValidateDirectShearOptions(const DirectShearOptions& options);
+
+// One point of the series; forces and stresses are averages over the sample interval, the
+// rest is the state at its end.
+struct ShearSample {
+  double time_s = 0.0;
+  double shear_ratio = 0.0;          // Δ / Lx
+  double displacement_m = 0.0;
+  double shear_stress_pa = 0.0;      // the chosen measure and area
+  double shear_stress_moving_nominal_pa = 0.0;
+  double shear_stress_moving_corrected_pa = 0.0;
+  double shear_stress_fixed_nominal_pa = 0.0;
+  double normal_stress_pa = 0.0;     // top wall, nominal area
+  double normal_stress_corrected_pa = 0.0;
+  double top_wall_z_m = 0.0;
+  double volume_change_m3 = 0.0;     // upper box, A (z_top − z_top,0)
+  double dilation = 0.0;             // ΔV / V0
+  double void_ratio = 0.0;
+  double coordination_number = 0.0;
+  double mean_mobilisation = 0.0;    // mean I_m over particle contacts
+  double inertial_number = 0.0;      // (v/H) d_mean / √(σn/ρ)
+  double kinetic_energy_j = 0.0;
+};
+
+struct MicroSnapshot {
+  std::string label;  // "ratio_0.050", "peak"
+  double shear_ratio = 0.0;
+  double shear_stress_pa = 0.0;
+  std::int64_t contacts = 0;         // particle–particle, f_n > 0
+  std::int64_t strong_contacts = 0;
+  double strong_threshold_n = 0.0;
+  Fabric strong_fabric;
+  Fabric fabric;                     // all particle contacts
+  RoseHistogram strong_rose;         // mean_force = mean strong normal force per bin [N]
+  FrictionMobilisation mobilisation;
+  std::vector<ContactRecord> force_chains;  // particle contacts (if keep_force_chains)
+  std::vector<std::uint8_t> strong;         // 1 where force_chains[k] is strong
+  std::vector<Vec3> body_positions;
+};
+
+struct ShearResult {
+  std::vector<ShearSample> series;
+  std::vector<MicroSnapshot> snapshots;  // at snapshot_ratios, then "peak"
+  double normal_stress_target_pa = 0.0;
+  double peak_shear_stress_pa = 0.0;
+  double peak_shear_ratio = 0.0;
+  double residual_shear_stress_pa = 0.0;
+  double peak_friction_angle_deg = 0.0;      // atan(τ_peak / σn) of this test alone
+  double residual_friction_angle_deg = 0.0;
+  double max_dilation = 0.0;
+  // Servo quality over the series (interval averages): mean, RMS and largest |σn − target|/target.
+  double normal_stress_mean_pa = 0.0;
+  double normal_stress_rms_deviation = 0.0;
+  double normal_stress_max_deviation = 0.0;
+  double initial_void_ratio = 0.0;
+  Index bodies = 0;
+  Index escaped_bodies = 0;  // centres outside both box halves at the end
+  double time_step_s = 0.0;
+  double rayleigh_fraction = 0.0;
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+  DirectShearOptions options;
+};
+
+// Wall indices of the shear box.
+inline constexpr Index kShearBottom = 0, kShearTop = 1, kShearLowerFirst = 2, kShearUpperFirst = 6,
+                       kShearMovingWing = 10, kShearFixedWing = 11, kShearWallCount = 12;
+
+StatusOr<ShearResult> RunDirectShear(const Specimen& specimen, const DirectShearOptions& options);
+
+}  // namespace graindem

@@ -1,0 +1,470 @@
+#include "engine/scenes/specimen.h"
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <cmath>
+#include <numbers>
+#include <numeric>
+#include <sstream>
+
+#include "engine/analysis/particle_contacts.h"
+#include "engine/analysis/stress.h"
+#include "engine/analysis/void_ratio.h"
+#include "engine/physics/time_step.h"
+#include "engine/scenes/stage.h"
+
+namespace graindem {
+namespace {
+
+std::string Num(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
+Status PositiveField(double v, const std::string& field, const char* unit) {
+  if (v > 0.0 && std::isfinite(v)) return Status::Ok();
+  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, inf) " + unit);
+}
+
+// Diameter drawn from the named distribution (SizeBasis).
+double DrawDiameter(const SizeDistribution& s, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double u = unit(rng);
+  if (s.basis == SizeBasis::kByNumber || s.diameter_max_m == s.diameter_min_m) {
+    return s.diameter_min_m + u * (s.diameter_max_m - s.diameter_min_m);
+  }
+  // Mass uniform in d ⇒ number density p(d) ∝ d⁻³; inverting its CDF
+  // F(d) = (d_min⁻² − d⁻²)/(d_min⁻² − d_max⁻²) gives d = (d_min⁻² − u (d_min⁻² − d_max⁻²))^(−1/2).
+  const double a = 1.0 / (s.diameter_min_m * s.diameter_min_m);
+  const double b = 1.0 / (s.diameter_max_m * s.diameter_max_m);
+  return 1.0 / std::sqrt(a - u * (a - b));
+}
+
+Quat RandomOrientation(std::mt19937_64& rng) {
+  // Uniform on SO(3) (Shoemake 1992).
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const double u1 = unit(rng), u2 = unit(rng), u3 = unit(rng);
+  const double two_pi = 2.0 * std::numbers::pi;
+  Quat q(std::sqrt(u1) * std::cos(two_pi * u3), std::sqrt(1.0 - u1) * std::sin(two_pi * u2),
+         std::sqrt(1.0 - u1) * std::cos(two_pi * u2), std::sqrt(u1) * std::sin(two_pi * u3));
+  return q.normalized();
+}
+
+Wall Plane(const char* name, const Vec3& point, const Vec3& normal) {
+  Wall w;
+  w.name = name;
+  w.kind = WallKind::kPlane;
+  w.point = point;
+  w.normal = normal;
+  w.material = 0;
+  return w;
+}
+
+// The stage ends when this status comes back from the control element.
+constexpr StatusCode kStageDone = StatusCode::kOutOfRange;
+
+// Approach at constant speed, then servo on the top wall until the equilibrium criterion holds.
+class ConsolidationControl final : public StepElement {
+ public:
+  ConsolidationControl(const ConsolidationOptions& o, double area)
+      : options_(o), area_(area), servo_(kSpecimenTop, area, ServoWithTarget(o)) {}
+  const char* name() const override { return "consolidation_control"; }
+
+  Status Setup(World& world) override {
+    world.walls()[kSpecimenTop].velocity = options_.wall_speed_m_s * world.walls()[kSpecimenTop].normal;
+    world.walls()[kSpecimenBottom].velocity =
+        options_.wall_speed_m_s * world.walls()[kSpecimenBottom].normal;
+    return Status::Ok();
+  }
+
+  Status Run(World& world, std::int64_t step) override {
+    const double top = WallNormalStress(world, kSpecimenTop, area_);
+    const double bottom = WallNormalStress(world, kSpecimenBottom, area_);
+    if (!servo_on_) {
+      if (0.5 * (top + bottom) < options_.target_stress_pa) return Status::Ok();
+      servo_on_ = true;
+      approach_time_ = world.time();
+      servo_start_step_ = step;
+      world.walls()[kSpecimenBottom].velocity.setZero();
+    }
+    servo_.Control(world, step - servo_start_step_ + 1);
+    top_sum_ += top;
+    bottom_sum_ += bottom;
+    ++samples_;
+    const std::int64_t since = step - servo_start_step_ + 1;
+    if (since % options_.equilibrium.check_interval_steps != 0) return Status::Ok();
+    const double top_avg = top_sum_ / static_cast<double>(samples_);
+    last_top_ = top_avg;
+    last_bottom_ = bottom_sum_ / static_cast<double>(samples_);
+    top_sum_ = bottom_sum_ = 0.0;
+    samples_ = 0;
+    const EquilibriumMeasures m = MeasureEquilibrium(world, world.Contacts());
+    last_ = m;
+    const EquilibriumCriterion& c = options_.equilibrium;
+    const bool ok = std::abs(top_avg - options_.target_stress_pa) <=
+                        c.stress_tolerance * options_.target_stress_pa &&
+                    m.unbalanced_force_ratio <= c.max_unbalanced_force_ratio &&
+                    m.kinetic_energy_ratio <= c.max_kinetic_energy_ratio;
+    passed_ = ok ? passed_ + 1 : 0;
+    if (passed_ < c.consecutive_checks) return Status::Ok();
+    done_ = true;
+    servo_.Halt(world);
+    return {kStageDone, "equilibrium reached"};
+  }
+
+  bool done() const { return done_; }
+  bool servo_on() const { return servo_on_; }
+  double approach_time() const { return approach_time_; }
+  double last_top() const { return last_top_; }
+  double last_bottom() const { return last_bottom_; }
+  const EquilibriumMeasures& last_measures() const { return last_; }
+
+ private:
+  static ServoOptions ServoWithTarget(const ConsolidationOptions& o) {
+    ServoOptions s = o.servo;
+    s.target_stress_pa = o.target_stress_pa;
+    return s;
+  }
+
+  ConsolidationOptions options_;
+  double area_;
+  WallServo servo_;
+  bool servo_on_ = false, done_ = false;
+  std::int64_t servo_start_step_ = 0;
+  double approach_time_ = 0.0;
+  double top_sum_ = 0.0, bottom_sum_ = 0.0;
+  std::int64_t samples_ = 0;
+  int passed_ = 0;
+  double last_top_ = 0.0, last_bottom_ = 0.0;
+  EquilibriumMeasures last_;
+};
+
+}  // namespace
+
+ParticleShape SphereShapeSource::Make(double d, std::mt19937_64& /*rng*/) const {
+  ParticleShape p;
+  p.name = "sphere";
+  const double r = 0.5 * d;
+  p.members = {Sphere{Vec3::Zero(), r}};
+  p.volume_m3 = std::numbers::pi / 6.0 * d * d * d;
+  p.principal_moments_per_density = Vec3::Constant(0.4 * p.volume_m3 * r * r);
+  p.bounding_radius_m = r;
+  return p;
+}
+
+Status ValidateSpecimenOptions(const SpecimenOptions& o) {
+  if (Status s = PositiveField(o.box_x_m, "specimen.box_x_m", "m"); !s.ok()) return s;
+  if (Status s = PositiveField(o.box_y_m, "specimen.box_y_m", "m"); !s.ok()) return s;
+  if (Status s = PositiveField(o.height_m, "specimen.height_m", "m"); !s.ok()) return s;
+  if (o.count < 0) {
+    return InvalidArgument("specimen.count = " + std::to_string(o.count) +
+                           " is outside the allowed range [0, inf) (0 → use total_mass_kg)");
+  }
+  if (o.count == 0) {
+    if (Status s = PositiveField(o.total_mass_kg, "specimen.total_mass_kg", "kg (count is 0)");
+        !s.ok()) {
+      return s;
+    }
+  }
+  const SizeDistribution& d = o.sizes;
+  if (Status s = PositiveField(d.diameter_min_m, "specimen.sizes.diameter_min_m", "m"); !s.ok()) {
+    return s;
+  }
+  if (!(d.diameter_max_m >= d.diameter_min_m) || !std::isfinite(d.diameter_max_m)) {
+    return InvalidArgument("specimen.sizes.diameter_max_m = " + Num(d.diameter_max_m) +
+                           " is outside the allowed range [diameter_min_m = " +
+                           Num(d.diameter_min_m) + ", inf) m");
+  }
+  const double smallest_side = std::min({o.box_x_m, o.box_y_m, o.height_m});
+  if (d.diameter_max_m >= smallest_side) {
+    return InvalidArgument("specimen.sizes.diameter_max_m = " + Num(d.diameter_max_m) +
+                           " m must be smaller than the smallest box side (" +
+                           Num(smallest_side) + " m)");
+  }
+  if (Status s = PositiveField(o.density_kg_m3, "specimen.density_kg_m3", "kg/m3"); !s.ok()) {
+    return s;
+  }
+  if (Status s = ValidateMaterial(o.material, "specimen.material"); !s.ok()) return s;
+  if (o.insertion_attempts < 1) {
+    return InvalidArgument("specimen.insertion_attempts = " + std::to_string(o.insertion_attempts) +
+                           " is outside the allowed range [1, inf)");
+  }
+  if (!o.gravity.allFinite()) return InvalidArgument("specimen.gravity_m_s2 must be finite");
+  if (!(o.rayleigh_fraction > 0.0 && o.rayleigh_fraction <= kMaxRayleighFraction)) {
+    return InvalidArgument("specimen.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+  }
+  const ConsolidationOptions& c = o.consolidation;
+  if (Status s = PositiveField(c.target_stress_pa, "consolidation.target_stress_pa", "Pa");
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = PositiveField(c.wall_speed_m_s, "consolidation.wall_speed_m_s", "m/s"); !s.ok()) {
+    return s;
+  }
+  ServoOptions servo = c.servo;
+  servo.target_stress_pa = c.target_stress_pa;
+  if (Status s = ValidateServoOptions(servo, "consolidation.servo"); !s.ok()) return s;
+  const EquilibriumCriterion& e = c.equilibrium;
+  if (Status s = PositiveField(e.stress_tolerance, "consolidation.equilibrium.stress_tolerance", "");
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = PositiveField(e.max_unbalanced_force_ratio,
+                               "consolidation.equilibrium.max_unbalanced_force_ratio", "");
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = PositiveField(e.max_kinetic_energy_ratio,
+                               "consolidation.equilibrium.max_kinetic_energy_ratio", "");
+      !s.ok()) {
+    return s;
+  }
+  if (e.check_interval_steps < 1) {
+    return InvalidArgument("consolidation.equilibrium.check_interval_steps = " +
+                           std::to_string(e.check_interval_steps) +
+                           " is outside the allowed range [1, inf)");
+  }
+  if (e.consecutive_checks < 1) {
+    return InvalidArgument("consolidation.equilibrium.consecutive_checks = " +
+                           std::to_string(e.consecutive_checks) +
+                           " is outside the allowed range [1, inf)");
+  }
+  return PositiveField(c.max_time_s, "consolidation.max_time_s", "s");
+}
+
+StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
+  if (Status s = ValidateSpecimenOptions(o); !s.ok()) return s;
+  const std::shared_ptr<const ShapeSource> source =
+      o.shape_source ? o.shape_source : std::make_shared<SphereShapeSource>();
+  std::mt19937_64 rng(o.seed);
+
+  // 1. Sizes and shapes: `count` particles, or particles until the total mass is reached (the
+  //    last one is kept if that brings the total closer to the target).
+  std::vector<ParticleShape> shapes;
+  double mass = 0.0;
+  while (o.count > 0 ? static_cast<int>(shapes.size()) < o.count : mass < o.total_mass_kg) {
+    ParticleShape p = source->Make(DrawDiameter(o.sizes, rng), rng);
+    const double m = p.volume_m3 * o.density_kg_m3;
+    if (o.count == 0 && mass + m - o.total_mass_kg > o.total_mass_kg - mass) break;
+    mass += m;
+    shapes.push_back(std::move(p));
+    if (shapes.size() > 10'000'000) {
+      return InvalidArgument("specimen.total_mass_kg = " + Num(o.total_mass_kg) +
+                             " kg needs more than 10^7 particles");
+    }
+  }
+  for (const ParticleShape& p : shapes) {
+    if (p.members.size() != 1) {
+      return FailedPrecondition("specimen.shape_source '" + source->name() +
+                                "': multi-sphere bodies (clumps) are not supported by this "
+                                "engine's World (one member sphere per body)");
+    }
+  }
+  // 2. Largest first: random sequential addition jams on the big particles otherwise.
+  std::vector<size_t> order(shapes.size());
+  std::iota(order.begin(), order.end(), size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) {
+    return shapes[a].bounding_radius_m > shapes[b].bounding_radius_m;
+  });
+  const double r_max = shapes.empty() ? 0.0 : shapes[order.front()].bounding_radius_m;
+  const Vec3 box(o.box_x_m, o.box_y_m, o.height_m);
+  const double cell = std::max(2.0 * r_max, 1e-9);
+  const auto dim = [&](double len) { return std::max(1, static_cast<int>(len / cell)); };
+  const int nx = dim(box.x()), ny = dim(box.y()), nz = dim(box.z());
+  std::vector<std::vector<Index>> grid(static_cast<size_t>(nx) * static_cast<size_t>(ny) *
+                                       static_cast<size_t>(nz));
+  auto cell_of = [&](const Vec3& p, int axis, int n) {
+    return std::clamp(static_cast<int>(p[axis] / box[axis] * n), 0, n - 1);
+  };
+  std::vector<Vec3> centre;
+  std::vector<double> radius;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+
+  LooseSample sample;
+  sample.shape_names.clear();
+  for (size_t idx : order) {
+    const ParticleShape& p = shapes[idx];
+    const double r = p.bounding_radius_m;
+    bool placed = false;
+    Vec3 x;
+    for (int attempt = 0; attempt < o.insertion_attempts && !placed; ++attempt) {
+      for (int k = 0; k < 3; ++k) x[k] = r + (box[k] - 2.0 * r) * unit(rng);
+      const int cx = cell_of(x, 0, nx), cy = cell_of(x, 1, ny), cz = cell_of(x, 2, nz);
+      bool free = true;
+      for (int gx = std::max(0, cx - 1); gx <= std::min(nx - 1, cx + 1) && free; ++gx) {
+        for (int gy = std::max(0, cy - 1); gy <= std::min(ny - 1, cy + 1) && free; ++gy) {
+          for (int gz = std::max(0, cz - 1); gz <= std::min(nz - 1, cz + 1) && free; ++gz) {
+            for (Index other : grid[static_cast<size_t>((gx * ny + gy) * nz + gz)]) {
+              const double reach = r + radius[static_cast<size_t>(other)];
+              if ((x - centre[static_cast<size_t>(other)]).squaredNorm() < reach * reach) {
+                free = false;
+                break;
+              }
+            }
+          }
+        }
+      }
+      placed = free;
+    }
+    if (!placed) {
+      return InvalidArgument(
+          "specimen: could not insert particle " + std::to_string(centre.size() + 1) + " of " +
+          std::to_string(shapes.size()) + " without overlap after insertion_attempts = " +
+          std::to_string(o.insertion_attempts) +
+          " tries; enlarge height_m or box, or reduce count/total_mass_kg");
+    }
+    const Index id = static_cast<Index>(centre.size());
+    centre.push_back(x);
+    radius.push_back(r);
+    grid[static_cast<size_t>((cell_of(x, 0, nx) * ny + cell_of(x, 1, ny)) * nz +
+                             cell_of(x, 2, nz))]
+        .push_back(id);
+    const Index b = AddSphereBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(),
+                                  p.members.front().radius, o.density_kg_m3, 0);
+    sample.bodies.orientation[static_cast<size_t>(b)] = RandomOrientation(rng);
+    auto it = std::find(sample.shape_names.begin(), sample.shape_names.end(), p.name);
+    if (it == sample.shape_names.end()) {
+      sample.shape_names.push_back(p.name);
+      it = sample.shape_names.end() - 1;
+    }
+    sample.body_shape.push_back(static_cast<Index>(it - sample.shape_names.begin()));
+    sample.body_volume_m3.push_back(sample.bodies.mass[static_cast<size_t>(b)] / o.density_kg_m3);
+  }
+  return sample;
+}
+
+EquilibriumMeasures MeasureEquilibrium(const World& world,
+                                       const std::vector<ContactRecord>& contacts) {
+  EquilibriumMeasures m;
+  const Bodies& b = world.bodies();
+  double force_sum = 0.0;
+  for (const Vec3& f : b.force) force_sum += f.norm();
+  double fn_sum = 0.0, elastic = 0.0;
+  std::int64_t n = 0;
+  for (const ContactRecord& c : contacts) {
+    if (!(c.normal_force > 0.0)) continue;
+    fn_sum += c.normal_force;
+    elastic += 0.4 * c.normal_force * c.overlap;
+    ++n;
+  }
+  const double kinetic = world.TranslationalKineticEnergy() + world.RotationalKineticEnergy();
+  if (n > 0 && b.size() > 0 && fn_sum > 0.0) {
+    m.unbalanced_force_ratio =
+        (force_sum / static_cast<double>(b.size())) / (fn_sum / static_cast<double>(n));
+  } else {
+    m.unbalanced_force_ratio = 1.0;
+  }
+  m.kinetic_energy_ratio = elastic > 0.0 ? kinetic / elastic : 1.0;
+  return m;
+}
+
+SpecimenState MeasureSpecimenState(const World& world, double box_x, double box_y,
+                                   double density, double top_stress, double bottom_stress) {
+  SpecimenState s;
+  const auto& walls = world.walls();
+  s.height_m = walls[kSpecimenTop].point.z() - walls[kSpecimenBottom].point.z();
+  s.top_stress_pa = top_stress;
+  s.bottom_stress_pa = bottom_stress;
+  const double side_x_area = box_y * s.height_m;
+  const double side_y_area = box_x * s.height_m;
+  s.side_stress_x_pa = 0.5 * (WallNormalStress(world, kSpecimenXMin, side_x_area) +
+                              WallNormalStress(world, kSpecimenXMax, side_x_area));
+  s.side_stress_y_pa = 0.5 * (WallNormalStress(world, kSpecimenYMin, side_y_area) +
+                              WallNormalStress(world, kSpecimenYMax, side_y_area));
+  const std::vector<ContactRecord> all = world.Contacts();
+  const std::vector<ContactRecord> pp = ParticleContacts(all);
+  const double volume = box_x * box_y * s.height_m;
+  s.contact_stress_pa = ContactStressTensor(world, pp, volume);
+  s.solid_volume_m3 = SolidVolume(world.bodies(), density);
+  s.void_ratio = VoidRatio(volume, s.solid_volume_m3);
+  s.coordination = ComputeCoordinationNumber(world.bodies().size(), pp);
+  const EquilibriumMeasures m = MeasureEquilibrium(world, all);
+  s.unbalanced_force_ratio = m.unbalanced_force_ratio;
+  s.kinetic_energy_ratio = m.kinetic_energy_ratio;
+  return s;
+}
+
+StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const SpecimenOptions& o) {
+  if (Status s = ValidateSpecimenOptions(o); !s.ok()) return s;
+  if (sample.bodies.size() == 0) return InvalidArgument("specimen: the loose sample is empty");
+  const auto start = std::chrono::steady_clock::now();
+  const double lx = o.box_x_m, ly = o.box_y_m, h = o.height_m;
+  std::vector<Wall> walls = {Plane("bottom", Vec3::Zero(), Vec3::UnitZ()),
+                             Plane("top", Vec3(0, 0, h), -Vec3::UnitZ()),
+                             Plane("x_min", Vec3::Zero(), Vec3::UnitX()),
+                             Plane("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
+                             Plane("y_min", Vec3::Zero(), Vec3::UnitY()),
+                             Plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  // Paper §4: "the initial friction coefficient of the particles was set to zero".
+  Material frictionless = o.material;
+  frictionless.friction = 0.0;
+  frictionless.rolling_friction = 0.0;
+  double r_min = std::numeric_limits<double>::max();
+  for (double r : sample.members.radius) r_min = std::min(r_min, r);
+  const double t_r = RayleighTime(r_min, o.density_kg_m3, o.material.youngs_modulus_pa,
+                                  o.material.poisson_ratio);
+  WorldSettings settings;
+  settings.gravity = o.gravity;
+  settings.time_step = o.rayleigh_fraction * t_r;
+  const ConsolidationOptions& c = o.consolidation;
+  settings.max_speed =
+      10.0 * (c.wall_speed_m_s + c.servo.max_speed_m_s + std::sqrt(2.0 * o.gravity.norm() * h)) +
+      1.0;
+  World world(MaterialTable({frictionless}), sample.bodies, sample.members, walls, settings);
+
+  const double area = lx * ly;
+  auto control = std::make_unique<ConsolidationControl>(c, area);
+  ConsolidationControl* ctrl = control.get();
+  const auto max_steps = static_cast<std::int64_t>(std::ceil(c.max_time_s / settings.time_step));
+  Stage stage("consolidation", max_steps);
+  AddDynamicsElements(stage);
+  stage.Add(std::move(control));
+  if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
+  Status s = stage.Run(world);
+  if (!s.ok() && !(s.code() == kStageDone && ctrl->done())) return s;
+  if (!ctrl->servo_on()) {
+    return FailedPrecondition(
+        "consolidation: the vertical stress did not reach target_stress_pa = " +
+        Num(c.target_stress_pa) + " Pa within max_time_s = " + Num(c.max_time_s) +
+        " s; raise max_time_s or wall_speed_m_s, or add particles");
+  }
+  for (Wall& w : world.walls()) w.velocity.setZero();
+
+  Specimen sp;
+  sp.box_x_m = lx;
+  sp.box_y_m = ly;
+  sp.density_kg_m3 = o.density_kg_m3;
+  sp.material = o.material;
+  sp.gravity = o.gravity;
+  sp.seed = o.seed;
+  sp.target_stress_pa = c.target_stress_pa;
+  sp.shape_source = o.shape_source ? o.shape_source->name() : std::string("spheres");
+  sp.state = MeasureSpecimenState(world, lx, ly, o.density_kg_m3, ctrl->last_top(),
+                                  ctrl->last_bottom());
+  sp.state.equilibrium = ctrl->done();
+  sp.bodies = world.bodies();
+  sp.members = world.members();
+  sp.shape_names = sample.shape_names;
+  sp.body_shape = sample.body_shape;
+  sp.body_volume_m3 = sample.body_volume_m3;
+  sp.walls = world.walls();
+  sp.run.time_step_s = settings.time_step;
+  sp.run.rayleigh_time_s = t_r;
+  sp.run.approach_time_s = ctrl->approach_time();
+  sp.run.servo_time_s = world.time() - ctrl->approach_time();
+  sp.run.steps = world.step_count();
+  sp.run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return sp;
+}
+
+StatusOr<Specimen> MakeSpecimen(const SpecimenOptions& options) {
+  StatusOr<LooseSample> sample = InsertLooseSample(options);
+  if (!sample.ok()) return sample.status();
+  return ConsolidateSpecimen(sample.value(), options);
+}
+
+}  // namespace graindem

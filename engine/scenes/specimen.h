@@ -1,0 +1,183 @@
+// Specimen generation (paper §4, Fig. 7a–b): loose random insertion of particles without
+// overlaps in a box, then frictionless consolidation — top and bottom walls approach each other
+// at constant speed until the vertical stress reaches the target, then a servo holds the top
+// wall at the target until the specimen is in equilibrium.
+//
+// Conventions the paper leaves open are named options (docs/direct-shear.md):
+//   - size distribution uniform between d_min and d_max either by number or by mass,
+//     size = volume-equivalent sphere diameter (for a sphere, its diameter);
+//   - the servo law (engine/scenes/servo.h);
+//   - the equilibrium criterion: the top-wall stress within `stress_tolerance` of the target
+//     (averaged over a check interval), the unbalanced-force ratio
+//       UFR = mean_b |F_b| / mean_c f_n
+//     (mean resultant force on the bodies over the mean contact normal force, the PFC measure)
+//     below `max_unbalanced_force_ratio`, and the kinetic energy over the elastic energy stored
+//     in the contacts, E_k / Σ_c (2/5) f_n δ_n (Hertz: U = 2/5 F δ), below
+//     `max_kinetic_energy_ratio`; all three on `consecutive_checks` checks in a row.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "engine/analysis/coordination_number.h"
+#include "engine/core/status.h"
+#include "engine/geometry/sphere.h"
+#include "engine/physics/material.h"
+#include "engine/physics/world.h"
+#include "engine/scenes/servo.h"
+
+namespace graindem {
+
+enum class SizeBasis {
+  kByNumber,  // every particle's d drawn uniformly from [d_min, d_max]
+  kByMass,    // the mass (volume) is spread uniformly over [d_min, d_max]: number density ∝ d⁻³
+};
+
+struct SizeDistribution {
+  double diameter_min_m = 1e-3;  // volume-equivalent diameter
+  double diameter_max_m = 2e-3;
+  SizeBasis basis = SizeBasis::kByNumber;
+};
+
+// One particle in its body frame (origin at the centre of mass, principal axes).
+struct ParticleShape {
+  std::string name;               // "sphere", or the template's name
+  std::vector<Sphere> members;    // body frame [m]
+  double volume_m3 = 0.0;         // of the real particle (for a clump: its template's volume)
+  Vec3 principal_moments_per_density = Vec3::Zero();  // [m⁵]
+  double bounding_radius_m = 0.0;  // from the body origin, covering every member
+};
+
+// Where particle shapes come from: plain spheres, or (with clumps) a template library whose
+// templates are scaled to the drawn equivalent diameter.
+class ShapeSource {
+ public:
+  virtual ~ShapeSource() = default;
+  virtual std::string name() const = 0;
+  virtual ParticleShape Make(double equivalent_diameter_m, std::mt19937_64& rng) const = 0;
+};
+
+class SphereShapeSource final : public ShapeSource {
+ public:
+  std::string name() const override { return "spheres"; }
+  ParticleShape Make(double equivalent_diameter_m, std::mt19937_64& rng) const override;
+};
+
+struct EquilibriumCriterion {
+  double stress_tolerance = 0.01;             // |σ_top − σ_target| / σ_target
+  double max_unbalanced_force_ratio = 0.01;
+  double max_kinetic_energy_ratio = 1e-4;
+  std::int64_t check_interval_steps = 500;
+  int consecutive_checks = 3;
+};
+
+struct ConsolidationOptions {
+  double target_stress_pa = 50e3;  // σ_v, any value > 0 (paper: 25, 50, 75, 100 kPa)
+  double wall_speed_m_s = 0.1;     // each of top and bottom, towards each other
+  ServoOptions servo;              // target_stress_pa is taken from above
+  EquilibriumCriterion equilibrium;
+  double max_time_s = 2.0;         // simulated time limit for approach + servo
+};
+
+struct SpecimenOptions {
+  double box_x_m = 25e-3;
+  double box_y_m = 25e-3;
+  double height_m = 60e-3;   // initial height of the insertion box
+  int count = 0;             // particle count, or…
+  double total_mass_kg = 18.29e-3;  // …total mass (paper Table 2: 18.29 g); count wins if > 0
+  SizeDistribution sizes;
+  double density_kg_m3 = 2600.0;
+  Material material{"paper_sand", 5e7, 0.15, 0.3, 0.4, 0.0};  // Table 2
+  std::shared_ptr<const ShapeSource> shape_source;  // null → plain spheres
+  std::uint64_t seed = 1;
+  int insertion_attempts = 2000;  // random tries per particle before giving up
+  Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // [m/s²]
+  double rayleigh_fraction = 0.1;  // Δt = fraction × smallest Rayleigh time (paper: 1/10)
+  ConsolidationOptions consolidation;
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+Status ValidateSpecimenOptions(const SpecimenOptions& options);
+
+// Particles inserted at random, at rest, without overlaps.
+struct LooseSample {
+  Bodies bodies;
+  MemberSpheres members;
+  std::vector<std::string> shape_names;  // distinct shapes
+  std::vector<Index> body_shape;         // index into shape_names per body
+  std::vector<double> body_volume_m3;
+};
+
+// Wall indices of a specimen (consolidation box).
+inline constexpr Index kSpecimenBottom = 0, kSpecimenTop = 1, kSpecimenXMin = 2,
+                       kSpecimenXMax = 3, kSpecimenYMin = 4, kSpecimenYMax = 5;
+
+struct SpecimenState {
+  double height_m = 0.0;            // top − bottom wall
+  double top_stress_pa = 0.0;       // interval average at the last check
+  double bottom_stress_pa = 0.0;
+  double side_stress_x_pa = 0.0;    // mean of the two x walls
+  double side_stress_y_pa = 0.0;
+  Mat3 contact_stress_pa = Mat3::Zero();  // Love–Weber, particle–particle contacts
+  double solid_volume_m3 = 0.0;
+  double void_ratio = 0.0;
+  CoordinationNumber coordination;
+  double unbalanced_force_ratio = 0.0;
+  double kinetic_energy_ratio = 0.0;
+  bool equilibrium = false;
+};
+
+struct SpecimenRun {
+  double time_step_s = 0.0;
+  double rayleigh_time_s = 0.0;
+  double approach_time_s = 0.0;   // constant-speed phase
+  double servo_time_s = 0.0;      // until equilibrium
+  std::int64_t steps = 0;
+  double wall_seconds = 0.0;
+};
+
+struct Specimen {
+  double box_x_m = 0.0, box_y_m = 0.0;
+  double density_kg_m3 = 0.0;
+  Material material;  // as given (with its friction); consolidation ran with μ = 0
+  Vec3 gravity = Vec3::Zero();
+  std::uint64_t seed = 0;
+  double target_stress_pa = 0.0;
+  std::string shape_source;
+  Bodies bodies;
+  MemberSpheres members;
+  std::vector<std::string> shape_names;
+  std::vector<Index> body_shape;
+  std::vector<double> body_volume_m3;
+  std::vector<Wall> walls;  // bottom, top, x_min, x_max, y_min, y_max (at rest)
+  SpecimenState state;
+  SpecimenRun run;
+};
+
+// Draws the particle sizes and inserts them (largest first) at random without overlaps.
+StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& options);
+
+// Frictionless consolidation of `sample` to options.consolidation.target_stress_pa.
+StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const SpecimenOptions& options);
+
+// Both.
+StatusOr<Specimen> MakeSpecimen(const SpecimenOptions& options);
+
+// Measures the state of a world holding a specimen box (walls as in kSpecimen*), with the
+// given top/bottom stresses (e.g. interval averages).
+SpecimenState MeasureSpecimenState(const World& world, double box_x, double box_y,
+                                   double density, double top_stress, double bottom_stress);
+
+// Equilibrium measures of the last force computation.
+struct EquilibriumMeasures {
+  double unbalanced_force_ratio = 0.0;
+  double kinetic_energy_ratio = 0.0;
+};
+EquilibriumMeasures MeasureEquilibrium(const World& world,
+                                       const std::vector<ContactRecord>& contacts);
+
+}  // namespace graindem
