@@ -39,8 +39,8 @@ struct ContactGeometry {
 
 struct ContactKinematics {
   Vec3 relative_velocity;  // vi − vj of the centres (wall: vi − vwall)
-  Vec3 omega_i;
-  Vec3 omega_j;            // zero for walls
+  const Vec3& omega_i;     // references: the kernel reads them in place
+  const Vec3& omega_j;     // zero for walls
 };
 
 struct ContactForce {
