@@ -136,8 +136,8 @@ class ShearRecorder final : public StepElement {
     const double ratio = Displacement(world) / g_.lx;
     const bool last = ratio >= o_.max_shear_ratio - 1e-12;
     if (step % sample_every_ == 0 || last) {
-      const double tau = CurrentShearStress();
       Sample(world);
+      const double tau = CurrentShearStress();
       if (o_.peak_snapshot && tau > best_tau_) {
         best_tau_ = tau;
         peak_ = TakeSnapshot(world, "peak", ratio, tau);
@@ -385,7 +385,10 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   WorldSettings settings;
   settings.gravity = sp.gravity;
   settings.time_step = o.rayleigh_fraction * t_r;
-  settings.max_speed = 10.0 * (o.shear_velocity_m_s + o.servo.max_speed_m_s) + 1.0;
+  // Blow-up guard. Particles straddling the shear plane are dragged against the edge of the
+  // fixed half's side wall and can be flung off it at speeds well above the box's (seen: 2 m/s
+  // at 50 mm/s in a frictionless sample), so the guard sits far above any such event.
+  settings.max_speed = 100.0 * (o.shear_velocity_m_s + o.servo.max_speed_m_s) + 5.0;
   World world(MaterialTable({particle, wall}), sp.bodies, sp.members, std::move(walls), settings);
 
   ShearResult result;

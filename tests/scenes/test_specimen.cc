@@ -1,0 +1,233 @@
+// Specimen generation: insertion without overlaps, the size distribution by number and by
+// mass, frictionless consolidation to the target stress and a dense random packing, the servo
+// holding a constant target, input validation and the specimen file.
+//
+// Speed knobs (docs/direct-shear.md): 200–500 spheres in 8–11 mm boxes, walls approaching at
+// 0.2 m/s, time step 0.2 t_R. Each consolidation takes well under a second in Release.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "engine/io/specimen_file.h"
+#include "engine/scenes/servo.h"
+#include "engine/scenes/specimen.h"
+#include "engine/scenes/stage.h"
+
+namespace graindem {
+namespace {
+
+SpecimenOptions Small(int count, double box, double height, double stress) {
+  SpecimenOptions o;
+  o.count = count;
+  o.box_x_m = o.box_y_m = box;
+  o.height_m = height;
+  o.rayleigh_fraction = 0.2;
+  o.consolidation.wall_speed_m_s = 0.2;
+  o.consolidation.target_stress_pa = stress;
+  o.consolidation.max_time_s = 0.5;
+  return o;
+}
+
+TEST(Insertion, NoOverlapsAndEveryParticleInsideTheBox) {
+  SpecimenOptions o = Small(400, 10e-3, 30e-3, 50e3);
+  auto s = InsertLooseSample(o);
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  const auto& x = s->bodies.position;
+  const auto& r = s->members.radius;
+  ASSERT_EQ(s->bodies.size(), 400);
+  for (size_t i = 0; i < x.size(); ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const double len = k == 2 ? o.height_m : o.box_x_m;
+      EXPECT_GE(x[i][k], r[i]);
+      EXPECT_LE(x[i][k], len - r[i]);
+    }
+    for (size_t j = 0; j < i; ++j) EXPECT_GE((x[i] - x[j]).norm(), r[i] + r[j]);
+    EXPECT_GE(2.0 * r[i], o.sizes.diameter_min_m);
+    EXPECT_LE(2.0 * r[i], o.sizes.diameter_max_m);
+    EXPECT_NEAR(s->body_volume_m3[i], 4.0 / 3.0 * std::numbers::pi * r[i] * r[i] * r[i], 1e-20);
+  }
+  // Same seed, same sample.
+  auto again = InsertLooseSample(o);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->bodies.position, s->bodies.position);
+}
+
+double MassFractionBelow(const LooseSample& s, double d) {
+  double below = 0.0, total = 0.0;
+  for (size_t i = 0; i < s.body_volume_m3.size(); ++i) {
+    total += s.body_volume_m3[i];
+    if (2.0 * s.members.radius[i] < d) below += s.body_volume_m3[i];
+  }
+  return below / total;
+}
+
+TEST(Insertion, SizeDistributionByNumberAndByMass) {
+  // Uniform 1–2 mm. By number: mean d = 1.5 mm, mass below 1.5 mm = (1.5⁴ − 1)/(2⁴ − 1) = 0.271.
+  // By mass: mass below 1.5 mm = 0.5, number density ∝ d⁻³ so mean d = 4/3 mm.
+  SpecimenOptions o = Small(4000, 40e-3, 40e-3, 50e3);
+  auto by_number = InsertLooseSample(o);
+  ASSERT_TRUE(by_number.ok());
+  o.sizes.basis = SizeBasis::kByMass;
+  auto by_mass = InsertLooseSample(o);
+  ASSERT_TRUE(by_mass.ok());
+  auto mean_d = [](const LooseSample& s) {
+    double sum = 0.0;
+    for (double r : s.members.radius) sum += 2.0 * r;
+    return sum / static_cast<double>(s.members.radius.size());
+  };
+  EXPECT_NEAR(mean_d(by_number.value()), 1.5e-3, 0.015e-3);
+  EXPECT_NEAR(MassFractionBelow(by_number.value(), 1.5e-3), 0.271, 0.02);
+  EXPECT_NEAR(mean_d(by_mass.value()), 4.0 / 3.0 * 1e-3, 0.015e-3);
+  EXPECT_NEAR(MassFractionBelow(by_mass.value(), 1.5e-3), 0.5, 0.02);
+}
+
+TEST(Insertion, TotalMassIsMetToWithinOneParticle) {
+  SpecimenOptions o = Small(0, 10e-3, 30e-3, 50e3);
+  o.total_mass_kg = 1e-3;  // 1 g
+  auto s = InsertLooseSample(o);
+  ASSERT_TRUE(s.ok());
+  double mass = 0.0;
+  for (double m : s->bodies.mass) mass += m;
+  const double largest = 2600.0 * std::numbers::pi / 6.0 * 8e-9;
+  EXPECT_LE(std::abs(mass - o.total_mass_kg), 0.5 * largest);
+}
+
+TEST(SpecimenOptions, BadInputNamesTheFieldAndItsRange) {
+  SpecimenOptions o = Small(100, 10e-3, 30e-3, 50e3);
+  o.sizes.diameter_max_m = 0.5e-3;
+  Status s = ValidateSpecimenOptions(o);
+  EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(s.message().find("specimen.sizes.diameter_max_m"), std::string::npos);
+  EXPECT_NE(s.message().find("allowed range"), std::string::npos);
+  o = Small(100, 10e-3, 30e-3, -1.0);
+  EXPECT_NE(ValidateSpecimenOptions(o).message().find("consolidation.target_stress_pa"),
+            std::string::npos);
+  o = Small(100, 10e-3, 30e-3, 50e3);
+  o.consolidation.servo.gain_fraction = 1.5;
+  EXPECT_NE(ValidateSpecimenOptions(o).message().find("consolidation.servo.gain_fraction"),
+            std::string::npos);
+  // Too many particles for the box: a clear error, not an endless loop.
+  o = Small(2000, 8e-3, 8e-3, 50e3);
+  o.insertion_attempts = 50;
+  auto crowded = InsertLooseSample(o);
+  ASSERT_FALSE(crowded.ok());
+  EXPECT_NE(crowded.status().message().find("insertion_attempts"), std::string::npos);
+}
+
+// Solid fraction of the spheres inside the box `lo`–`hi`, sampled on a regular grid of points:
+// the bulk packing, away from the wall layers where the packing is looser.
+double SolidFraction(const Specimen& sp, const Vec3& lo, const Vec3& hi, int n) {
+  std::int64_t inside = 0, total = 0;
+  for (int a = 0; a < n; ++a) {
+    for (int b = 0; b < n; ++b) {
+      for (int c = 0; c < n; ++c) {
+        const Vec3 p = lo + Vec3((a + 0.5) / n, (b + 0.5) / n, (c + 0.5) / n).cwiseProduct(hi - lo);
+        ++total;
+        for (Index i = 0; i < sp.bodies.size(); ++i) {
+          const double r = sp.members.radius[static_cast<size_t>(i)];
+          if ((p - sp.bodies.position[static_cast<size_t>(i)]).squaredNorm() < r * r) {
+            ++inside;
+            break;
+          }
+        }
+      }
+    }
+  }
+  return static_cast<double>(inside) / static_cast<double>(total);
+}
+
+TEST(Consolidation, FrictionlessCompactionReachesTargetAndADenseRandomPacking) {
+  const double target = 50e3;
+  auto sp = MakeSpecimen(Small(500, 11e-3, 30e-3, target));
+  ASSERT_TRUE(sp.ok()) << sp.status().message();
+  const SpecimenState& s = sp->state;
+  EXPECT_TRUE(s.equilibrium);
+  EXPECT_NEAR(s.top_stress_pa, target, 0.01 * target);
+  // Bottom carries the top load plus the specimen's weight.
+  double mass = 0.0;
+  for (double m : sp->bodies.mass) mass += m;
+  EXPECT_NEAR(s.bottom_stress_pa - s.top_stress_pa, mass * 9.81 / (11e-3 * 11e-3),
+              0.01 * target);
+  EXPECT_LT(s.unbalanced_force_ratio, 0.01);
+  EXPECT_LT(s.kinetic_energy_ratio, 1e-4);
+  // Frictionless spheres are isostatic at jamming: Z_m ≈ 6 (fewer contacts near the walls).
+  EXPECT_GT(s.coordination.z_mechanical, 5.5);
+  EXPECT_LT(s.coordination.z_mechanical, 6.6);
+  // Frictionless polydisperse spheres: random close packing φ ≈ 0.64–0.67 (e ≈ 0.49–0.56) for
+  // rigid grains. These grains are soft (Y = 50 MPa): at 50 kPa the mean contact overlap is a
+  // few per cent of the diameter, which packs the bulk further to φ ≈ 0.68–0.71 (measured
+  // e_bulk = 0.44). The whole box, with its looser wall layers (~5 d wide here), has a larger e.
+  const double d = 2e-3;
+  const double z0 = sp->walls[kSpecimenBottom].point.z(), z1 = sp->walls[kSpecimenTop].point.z();
+  const double phi = SolidFraction(sp.value(), Vec3(d, d, z0 + d), Vec3(11e-3 - d, 11e-3 - d, z1 - d), 40);
+  const double e_bulk = 1.0 / phi - 1.0;
+  EXPECT_GT(e_bulk, 0.38);
+  EXPECT_LT(e_bulk, 0.56);
+  EXPECT_GT(s.void_ratio, e_bulk);
+  EXPECT_LT(s.void_ratio, 0.70);
+  // Solid volume from the body volumes, void ratio from the wall gap.
+  EXPECT_NEAR(s.void_ratio, 11e-3 * 11e-3 * s.height_m / s.solid_volume_m3 - 1.0, 1e-12);
+  // Frictionless: a higher stress packs denser.
+  auto dense = MakeSpecimen(Small(500, 11e-3, 30e-3, 4.0 * target));
+  ASSERT_TRUE(dense.ok());
+  EXPECT_LT(dense->state.void_ratio, s.void_ratio);
+}
+
+TEST(Servo, HoldsAConstantTargetWithinTwoPercentOnceSettled) {
+  const double target = 40e3;
+  auto sp = MakeSpecimen(Small(250, 9e-3, 25e-3, target));
+  ASSERT_TRUE(sp.ok()) << sp.status().message();
+  // A fresh world from the specimen, the servo on the top wall, then a step of the target.
+  Material m = sp->material;
+  m.friction = 0.0;
+  WorldSettings settings;
+  settings.gravity = sp->gravity;
+  settings.time_step = sp->run.time_step_s;
+  settings.max_speed = 10.0;
+  World world(MaterialTable({m}), sp->bodies, sp->members, sp->walls, settings);
+  const double area = 9e-3 * 9e-3;
+  for (double goal : {target, 1.25 * target}) {
+    ServoOptions so;
+    so.target_stress_pa = goal;
+    WallServo servo(kSpecimenTop, area, so);
+    double worst = 0.0;
+    Stage stage("servo", 12000);
+    AddDynamicsElements(stage);
+    stage.Add(MakeServoElement(&servo));
+    // Settling: 4000 steps (15 ms); then every step's wall stress is checked.
+    stage.Add(MakePeriodic("check", 1, [&](World& w, std::int64_t step) {
+      if (step > 4000) worst = std::max(worst, std::abs(servo.MeasuredStress(w) - goal) / goal);
+      return Status::Ok();
+    }));
+    ASSERT_TRUE(stage.Run(world).ok());
+    EXPECT_LT(worst, 0.02) << "target " << goal << " Pa";
+  }
+}
+
+TEST(SpecimenFile, RoundTrip) {
+  auto sp = MakeSpecimen(Small(150, 8e-3, 25e-3, 25e3));
+  ASSERT_TRUE(sp.ok()) << sp.status().message();
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "graindem_test_specimen.h5").string();
+  ASSERT_TRUE(WriteSpecimenFile(path, sp.value()).ok());
+  auto back = ReadSpecimenFile(path);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->bodies.position, sp->bodies.position);
+  EXPECT_EQ(back->bodies.mass, sp->bodies.mass);
+  EXPECT_EQ(back->members.radius, sp->members.radius);
+  EXPECT_EQ(back->walls.size(), sp->walls.size());
+  EXPECT_EQ(back->walls[kSpecimenTop].point, sp->walls[kSpecimenTop].point);
+  EXPECT_EQ(back->state.void_ratio, sp->state.void_ratio);
+  EXPECT_EQ(back->state.coordination.contacts, sp->state.coordination.contacts);
+  EXPECT_EQ(back->state.contact_stress_pa, sp->state.contact_stress_pa);
+  EXPECT_EQ(back->shape_names, sp->shape_names);
+  EXPECT_EQ(back->seed, sp->seed);
+  EXPECT_EQ(back->material.friction, 0.4);
+  std::filesystem::remove(path);
+  EXPECT_EQ(ReadSpecimenFile(path).status().code(), StatusCode::kNotFound);
+}
+
+}  // namespace
+}  // namespace graindem
