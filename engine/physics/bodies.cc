@@ -29,4 +29,30 @@ Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position
   return b;
 }
 
+Index AddClumpBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
+                   const Vec3& velocity, const Vec3& angular_velocity, const Quat& orientation,
+                   double mass, const Vec3& principal_inertia, const std::vector<Vec3>& offsets,
+                   const std::vector<double>& radii, Index material) {
+  const Index b = bodies.size();
+  if (bodies.first_member.empty()) bodies.first_member.push_back(0);
+  bodies.position.push_back(position);
+  bodies.velocity.push_back(velocity);
+  bodies.angular_velocity.push_back(angular_velocity);
+  bodies.orientation.push_back(orientation.normalized());
+  bodies.force.push_back(Vec3::Zero());
+  bodies.torque.push_back(Vec3::Zero());
+  bodies.mass.push_back(mass);
+  bodies.inv_mass.push_back(1.0 / mass);
+  bodies.inertia.push_back(principal_inertia);
+  bodies.inv_inertia.push_back(principal_inertia.cwiseInverse());
+  for (size_t k = 0; k < offsets.size(); ++k) {
+    members.body.push_back(b);
+    members.radius.push_back(radii[k]);
+    members.material.push_back(material);
+    members.offset.push_back(offsets[k]);
+  }
+  bodies.first_member.push_back(members.size());
+  return b;
+}
+
 }  // namespace graindem

@@ -44,4 +44,11 @@ Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position
                     const Vec3& velocity, const Vec3& angular_velocity, double radius,
                     double density, Index material);
 
+// Appends a rigid clump: members given in its principal body frame (origin at the centre of
+// mass), mass and principal moments from its shape template; returns its body index.
+Index AddClumpBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
+                   const Vec3& velocity, const Vec3& angular_velocity, const Quat& orientation,
+                   double mass, const Vec3& principal_inertia, const std::vector<Vec3>& offsets,
+                   const std::vector<double>& radii, Index material);
+
 }  // namespace graindem

@@ -1,5 +1,6 @@
 #include "engine/physics/world.h"
 #include "engine/physics/parallel.h"
+#include "engine/physics/rigid_rotation.h"
 
 #include <omp.h>
 
@@ -7,7 +8,6 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
-#include <stdexcept>
 
 namespace graindem {
 namespace {
@@ -25,10 +25,28 @@ World::World(MaterialTable materials, Bodies bodies, MemberSpheres members,
       members_(std::move(members)),
       walls_(std::move(walls)),
       settings_(settings) {
-  // This engine revision moves single-sphere bodies; multi-member clumps plug in as another
-  // body kind with its own member-update and reduction elements.
-  if (members_.size() != bodies_.size()) {
-    throw std::invalid_argument("World: every body must have exactly one member sphere");
+  for (Index b = 0; b < bodies_.size(); ++b) {
+    const Index first = bodies_.first_member[b], count = bodies_.first_member[b + 1] - first;
+    const Vec3& inertia = bodies_.inertia[b];
+    const bool isotropic = inertia.x() == inertia.y() && inertia.y() == inertia.z();
+    if (count != 1 || members_.offset[first].squaredNorm() != 0.0 || !isotropic) clumps_ = true;
+  }
+  if (clumps_) {
+    const size_t nb = static_cast<size_t>(bodies_.size());
+    angular_momentum_.resize(nb);
+    for (size_t b = 0; b < nb; ++b) {
+      angular_momentum_[b] = WorldAngularMomentum(bodies_.orientation[b], bodies_.inertia[b],
+                                                  bodies_.angular_velocity[b]);
+    }
+    const size_t nm = static_cast<size_t>(members_.size());
+    member_position_.resize(nm);
+    member_velocity_.resize(nm);
+    member_omega_.resize(nm);
+    member_force_.assign(nm, Vec3::Zero());
+    member_torque_.assign(nm, Vec3::Zero());
+    member_mass_.resize(nm);
+    for (size_t m = 0; m < nm; ++m) member_mass_[m] = bodies_.mass[members_.body[m]];
+    UpdateMembers();
   }
   if (settings_.neighbor_skin <= 0.0) {
     double r_min = std::numeric_limits<double>::max();
@@ -54,7 +72,8 @@ void World::SelectKernels(bool force_general) {
   const bool rolling =
       settings_.rolling_resistance && (force_general || materials_.any_rolling_friction());
   const bool limit = settings_.limit_force;
-  const bool gravity = force_general || settings_.gravity.squaredNorm() > 0.0;
+  // Clump worlds add the weight per body when member forces are summed, not per member.
+  const bool gravity = !clumps_ && (force_general || settings_.gravity.squaredNorm() > 0.0);
   // The explicit table of specialisations (friction × rolling × limit_force × gravity).
   static constexpr Kernel kTable[2][2][2][2] = {
       {{{&World::ComputeSphereForces<false, false, false, false>,
@@ -74,9 +93,10 @@ void World::SelectKernels(bool force_general) {
         {&World::ComputeSphereForces<true, true, true, false>,
          &World::ComputeSphereForces<true, true, true, true>}}}};
   kernel_ = kTable[friction][rolling][limit][gravity];
-  kernel_name_ = std::string("spheres") + (friction ? "+friction" : "") +
+  const bool any_gravity = settings_.gravity.squaredNorm() > 0.0;
+  kernel_name_ = std::string(clumps_ ? "clumps" : "spheres") + (friction ? "+friction" : "") +
                  (rolling ? "+rolling" : "") + (limit ? "+limit_force" : "") +
-                 (gravity ? "+gravity" : "");
+                 (gravity || (clumps_ && any_gravity) ? "+gravity" : "");
   forces_valid_ = false;
 }
 
@@ -95,19 +115,71 @@ void World::InitialIntegrate() {
   const Vec3* t = bodies_.torque.data();
   const double* inv_m = bodies_.inv_mass.data();
   const Vec3* inv_i = bodies_.inv_inertia.data();
-  const Vec3* ref = neighbors_.reference_position().data();
-  double worst = 0.0;
+  if (clumps_) {
+    Quat* q = bodies_.orientation.data();
+    Vec3* l = angular_momentum_.data();
+    const Vec3* inertia = bodies_.inertia.data();
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+    for (Index b = 0; b < n; ++b) {
+      v[b] += (half * inv_m[b]) * f[b];
+      l[b] += half * t[b];
+      x[b] += dt * v[b];
+      FreeRotation(inertia[b], l[b], dt, q[b]);
+      w[b] = WorldAngularVelocity(q[b], inv_i[b], l[b]);
+    }
+    UpdateMembers();
+  } else {
+    const Vec3* ref = neighbors_.reference_position().data();
+    double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
-  for (Index b = 0; b < n; ++b) {
-    v[b] += (half * inv_m[b]) * f[b];
-    w[b] += half * inv_i[b].cwiseProduct(t[b]);
-    x[b] += dt * v[b];
-    worst = std::max(worst, (x[b] - ref[b]).squaredNorm());
+    for (Index b = 0; b < n; ++b) {
+      v[b] += (half * inv_m[b]) * f[b];
+      w[b] += half * inv_i[b].cwiseProduct(t[b]);
+      x[b] += dt * v[b];
+      worst = std::max(worst, (x[b] - ref[b]).squaredNorm());
+    }
+    max_displacement2_ = worst;
   }
-  max_displacement2_ = worst;
   for (Wall& wall : walls_) wall.point += dt * wall.velocity;
   time_ += dt;
   ++step_;
+}
+
+void World::UpdateMembers() {
+  const Index n = bodies_.size();
+  const Vec3* ref = neighbors_.built() ? neighbors_.reference_position().data() : nullptr;
+  double worst = 0.0;
+#pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
+  for (Index b = 0; b < n; ++b) {
+    const Quat& q = bodies_.orientation[b];
+    const Vec3& xb = bodies_.position[b];
+    const Vec3& vb = bodies_.velocity[b];
+    const Vec3& wb = bodies_.angular_velocity[b];
+    for (Index m = bodies_.first_member[b]; m < bodies_.first_member[b + 1]; ++m) {
+      const Vec3 arm = q * members_.offset[m];
+      member_position_[m] = xb + arm;
+      member_velocity_[m] = vb + wb.cross(arm);
+      member_omega_[m] = wb;
+      if (ref != nullptr) worst = std::max(worst, (member_position_[m] - ref[m]).squaredNorm());
+    }
+  }
+  max_displacement2_ = ref != nullptr ? worst : std::numeric_limits<double>::infinity();
+}
+
+void World::ReduceMemberForces() {
+  const Index n = bodies_.size();
+  const bool gravity = settings_.gravity.squaredNorm() > 0.0;
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (Index b = 0; b < n; ++b) {
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (Index m = bodies_.first_member[b]; m < bodies_.first_member[b + 1]; ++m) {
+      f += member_force_[m];
+      t += (member_position_[m] - bodies_.position[b]).cross(member_force_[m]) + member_torque_[m];
+    }
+    if (gravity) f += bodies_.mass[b] * settings_.gravity;
+    bodies_.force[b] = f;
+    bodies_.torque[b] = t;
+  }
 }
 
 void World::UpdateNeighbors() {
@@ -122,8 +194,9 @@ void World::UpdateNeighbors() {
     }
     if (d_s <= 0.5 * skin && d_s + d_w <= skin) return;
   }
-  neighbors_.Build(bodies_.position.data(), members_.radius.data(), nullptr, members_.size(),
-                   skin);
+  const Vec3* xs = sphere_positions();
+  neighbors_.Build(xs, members_.radius.data(), clumps_ ? members_.body.data() : nullptr,
+                   members_.size(), skin);
   max_displacement2_ = 0.0;
   const size_t p = static_cast<size_t>(neighbors_.pair_count());
   pair_force_.resize(p);
@@ -142,7 +215,7 @@ void World::UpdateNeighbors() {
   for (Index s = 0; s < n; ++s) {
     for (Index w = 0; w < nw; ++w) {
       const size_t slot = static_cast<size_t>(s * nw + w);
-      if (TouchWall(walls_[w], bodies_.position[s], members_.radius[s] + skin)) {
+      if (TouchWall(walls_[w], xs[s], members_.radius[s] + skin)) {
         wall_candidates_.push_back(w);
         wall_touching_[slot] = 1;
       } else if (wall_touching_[slot]) {
@@ -159,6 +232,7 @@ void World::ComputeForces() {
   // The set-up computation at the start of a run (or after a kernel change) leaves the
   // tangential history as it is, as LIGGGHTS' setup does.
   (this->*kernel_)();
+  if (clumps_) ReduceMemberForces();
   forces_valid_ = true;
 }
 
@@ -168,10 +242,11 @@ void World::ComputeSphereForces() {
   const bool update_shear = forces_valid_;
   const Index n = members_.size();
   const Index n_pairs = neighbors_.pair_count();
-  const Vec3* x = bodies_.position.data();
-  const Vec3* v = bodies_.velocity.data();
-  const Vec3* w = bodies_.angular_velocity.data();
-  const double* m = bodies_.mass.data();
+  // Per member sphere: a plain sphere is its body; a clump member has its own kinematics.
+  const Vec3* x = sphere_positions();
+  const Vec3* v = clumps_ ? member_velocity_.data() : bodies_.velocity.data();
+  const Vec3* w = clumps_ ? member_omega_.data() : bodies_.angular_velocity.data();
+  const double* m = clumps_ ? member_mass_.data() : bodies_.mass.data();
   const double* rad = members_.radius.data();
   const Index* mat = members_.material.data();
   const Index* row_start = neighbors_.row_start().data();
@@ -182,8 +257,8 @@ void World::ComputeSphereForces() {
   const Index* cand = wall_candidates_.data();
   Vec3* shear = neighbors_.shear().data();
   std::uint8_t* touching = pair_touching_.data();
-  Vec3* force = bodies_.force.data();
-  Vec3* torque = bodies_.torque.data();
+  Vec3* force = clumps_ ? member_force_.data() : bodies_.force.data();
+  Vec3* torque = clumps_ ? member_torque_.data() : bodies_.torque.data();
   const Vec3 zero = Vec3::Zero();
   const Index nw = static_cast<Index>(walls_.size());
   const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
@@ -301,12 +376,24 @@ Status World::FinalIntegrate() {
   const double limit2 = settings_.max_speed > 0.0 ? settings_.max_speed * settings_.max_speed
                                                   : std::numeric_limits<double>::max();
   int bad = 0;
+  if (clumps_) {
+    Vec3* l = angular_momentum_.data();
+    const Quat* q = bodies_.orientation.data();
 #pragma omp parallel for schedule(static) reduction(| : bad) if (n > kParallelThreshold)
-  for (Index b = 0; b < n; ++b) {
-    v[b] += (half * inv_m[b]) * f[b];
-    w[b] += half * inv_i[b].cwiseProduct(t[b]);
-    // Written so that NaN fails the test.
-    if (!(v[b].squaredNorm() <= limit2) || !std::isfinite(w[b].squaredNorm())) bad = 1;
+    for (Index b = 0; b < n; ++b) {
+      v[b] += (half * inv_m[b]) * f[b];
+      l[b] += half * t[b];
+      w[b] = WorldAngularVelocity(q[b], inv_i[b], l[b]);
+      if (!(v[b].squaredNorm() <= limit2) || !std::isfinite(w[b].squaredNorm())) bad = 1;
+    }
+  } else {
+#pragma omp parallel for schedule(static) reduction(| : bad) if (n > kParallelThreshold)
+    for (Index b = 0; b < n; ++b) {
+      v[b] += (half * inv_m[b]) * f[b];
+      w[b] += half * inv_i[b].cwiseProduct(t[b]);
+      // Written so that NaN fails the test.
+      if (!(v[b].squaredNorm() <= limit2) || !std::isfinite(w[b].squaredNorm())) bad = 1;
+    }
   }
   if (bad) return ReportBlowUp();
   return Status::Ok();
@@ -348,6 +435,7 @@ WorldState World::ExportState() const {
   s.velocity = bodies_.velocity;
   s.angular_velocity = bodies_.angular_velocity;
   s.orientation = bodies_.orientation;
+  s.angular_momentum = angular_momentum_;
   s.force = bodies_.force;
   s.torque = bodies_.torque;
   for (const Wall& w : walls_) {
@@ -378,6 +466,9 @@ Status World::ImportState(const WorldState& s) {
     return InvalidArgument("state: body count " + std::to_string(s.position.size()) +
                            " does not match the world's " + std::to_string(n));
   }
+  if (s.angular_momentum.size() != angular_momentum_.size()) {
+    return InvalidArgument("state: angular momentum count does not match the world's bodies");
+  }
   if (s.wall_point.size() != walls_.size() || s.wall_velocity.size() != walls_.size()) {
     return InvalidArgument("state: wall count does not match the world's");
   }
@@ -391,6 +482,7 @@ Status World::ImportState(const WorldState& s) {
   bodies_.velocity = s.velocity;
   bodies_.angular_velocity = s.angular_velocity;
   bodies_.orientation = s.orientation;
+  angular_momentum_ = s.angular_momentum;
   bodies_.force = s.force;
   bodies_.torque = s.torque;
   for (size_t w = 0; w < walls_.size(); ++w) {
@@ -399,6 +491,7 @@ Status World::ImportState(const WorldState& s) {
   }
   max_displacement2_ = std::numeric_limits<double>::infinity();  // force a rebuild
   neighbors_ = NeighborList();
+  if (clumps_) UpdateMembers();
   UpdateNeighbors();
   auto& shear = neighbors_.shear();
   std::fill(shear.begin(), shear.end(), Vec3::Zero());
@@ -450,7 +543,7 @@ double World::RotationalKineticEnergy() const {
 
 std::vector<ContactRecord> World::Contacts() const {
   std::vector<ContactRecord> out;
-  const auto& pos = bodies_.position;
+  const Vec3* pos = sphere_positions();
   const auto& rad = members_.radius;
   const auto& first = neighbors_.first();
   const auto& partner = neighbors_.partner();

@@ -51,6 +51,7 @@ struct WorldState {
   std::int64_t step = 0;
   std::vector<Vec3> position, velocity, angular_velocity, force, torque;
   std::vector<Quat> orientation;
+  std::vector<Vec3> angular_momentum;  // world frame; clump worlds only
   std::vector<Vec3> wall_point, wall_velocity;
   std::vector<Index> pair_i, pair_j;  // member spheres of contacts with history
   std::vector<Vec3> pair_shear;
@@ -91,6 +92,14 @@ class World {
   const std::vector<Vec3>& wall_forces() const { return wall_force_; }
   const NeighborList& neighbors() const { return neighbors_; }
   std::string kernel_name() const { return kernel_name_; }
+  // True when some body is a multi-sphere clump (or has an off-centre member or anisotropic
+  // inertia): such worlds integrate orientation and gather member forces on bodies. A world of
+  // plain spheres takes the sphere path and pays nothing for clump support.
+  bool has_clumps() const { return clumps_; }
+  // Current world positions of the member spheres.
+  const Vec3* sphere_positions() const {
+    return clumps_ ? member_position_.data() : bodies_.position.data();
+  }
 
   WorldState ExportState() const;
   // Restores a state exported from a world built from the same scene (same bodies and walls).
@@ -106,6 +115,10 @@ class World {
   template <bool kFriction, bool kRolling, bool kLimitForce, bool kGravity>
   void ComputeSphereForces();
   Status ReportBlowUp() const;
+  // Clumps: member positions/velocities from the bodies (and the largest member displacement
+  // since the last neighbour build); member forces and torques summed on the bodies.
+  void UpdateMembers();
+  void ReduceMemberForces();
 
   MaterialTable materials_;
   Bodies bodies_;
@@ -115,6 +128,12 @@ class World {
   double time_ = 0.0;
   std::int64_t step_ = 0;
   bool forces_valid_ = false;
+
+  bool clumps_ = false;
+  std::vector<Vec3> angular_momentum_;  // world frame, per body (clump worlds)
+  std::vector<Vec3> member_position_, member_velocity_, member_omega_, member_force_,
+      member_torque_;
+  std::vector<double> member_mass_;  // mass of the member's body
 
   NeighborList neighbors_;
   double max_displacement2_ = 0.0;

@@ -3,6 +3,7 @@ graindem_test(engine_tests
     test_contact_theory.cc
     test_friction.cc
     test_world.cc
+    test_clumps.cc
   LIBS graindem_engine)
 
 # Same scenes run by LIGGGHTS (skipped where it is not installed; CI installs it).
