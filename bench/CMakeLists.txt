@@ -11,3 +11,7 @@ target_compile_definitions(bench_shape_omcm_table PRIVATE GRAINDEM_SOURCE_DIR="$
 add_executable(bench_shape_sampling shape_sampling_bench.cc)
 target_link_libraries(bench_shape_sampling PRIVATE graindem_shape graindem_warnings)
 target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The paper's sphere direct shear campaign at a documented reduced cost (docs/validation.md).
+add_executable(bench_direct_shear_campaign direct_shear_campaign.cc)
+target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_engine graindem_warnings)
