@@ -1,15 +1,19 @@
 // graindem: command-line client. `run --local` runs a scene in-process (no server) through the
-// same job layer the server uses; `demo` runs the built-in settling sphere bed.
+// same job runner the server uses (server/jobs/scene_job_runner.h), so a local run and a
+// server run of one scene give the same datasets; `demo` runs the built-in settling sphere bed;
+// `submit | status | list | watch | cancel | fetch` talk to graindemd (client/service_commands.h).
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <string>
 
+#include "client/service_commands.h"
 #include "client/templates_command.h"
 #include "engine/scenes/scene_runner.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/scene_from_proto.h"
+#include "server/jobs/scene_job_runner.h"
 
 namespace {
 
@@ -57,14 +61,16 @@ int main(int argc, char** argv) {
   demo->add_option("--spheres", bed.count, "number of spheres")->check(CLI::Range(1, 1000000));
   demo->add_option("--duration", bed.duration, "simulated time [s]")->check(CLI::PositiveNumber);
   graindem::client::TemplatesCommand templates(app);
+  graindem::client::ServiceCommands service(app);
   CLI11_PARSE(app, argc, argv);
   if (templates.Selected()) return templates.Run();
+  if (service.Selected()) return service.Run();
 
   graindem::RunOptions options;
   options.threads = threads;
   if (*run) {
     if (!local) {
-      spdlog::error("run: server mode comes with graindemd's job service; use --local");
+      spdlog::error("run: add --local to run in-process, or use `graindem submit` for graindemd");
       return 2;
     }
     std::string json;
@@ -73,14 +79,16 @@ int main(int argc, char** argv) {
       spdlog::error("{}", scene.status().message());
       return ExitCodeFor(scene.status());
     }
-    options.output_path = out_path;
-    options.scene_json = json;
-    auto summary = graindem::RunScene(scene.value(), options);
-    if (!summary.ok()) {
-      spdlog::error("{}", summary.status().message());
-      return ExitCodeFor(summary.status());
+    graindem::jobs::SceneJobOptions job;
+    job.output_path = out_path;
+    job.scene_json = json;
+    job.threads = threads;
+    auto result = graindem::jobs::RunSceneJob(scene.value(), job);
+    if (!result.ok()) {
+      spdlog::error("{}", result.status().message());
+      return ExitCodeFor(result.status());
     }
-    PrintSummary("run", summary.value(), out_path);
+    PrintSummary("run", result->summary, out_path);
     return 0;
   }
   options.output_path = demo_out;

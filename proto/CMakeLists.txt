@@ -6,7 +6,7 @@ set(GRAINDEM_PROTOS
   ${CMAKE_CURRENT_SOURCE_DIR}/graindem/v1/templates.proto)
 add_library(graindem_proto ${GRAINDEM_PROTOS})
 target_link_libraries(graindem_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
-target_include_directories(graindem_proto PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+target_include_directories(graindem_proto SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
 get_target_property(GRPC_CPP_PLUGIN gRPC::grpc_cpp_plugin LOCATION)
 protobuf_generate(TARGET graindem_proto LANGUAGE cpp
   IMPORT_DIRS ${CMAKE_CURRENT_SOURCE_DIR}

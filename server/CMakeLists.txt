@@ -10,7 +10,26 @@ add_library(graindem_jobs
 target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 
-# The long-running server (grows with the service issue).
+# Pieces the server and the client share: digests and the engine → gRPC status mapping.
+add_library(graindem_service_common sha256.cc service_status.cc)
+target_link_libraries(graindem_service_common PUBLIC graindem_jobs gRPC::grpc++
+  PRIVATE OpenSSL::Crypto graindem_warnings)
+
+# The server: services, job manager, durable store, template catalog, auth.
+add_library(graindem_server
+  auth.cc
+  blocking_pool.cc
+  job_manager.cc
+  job_validation.cc
+  jobs_service.cc
+  page_token.cc
+  store/job_store.cc
+  template_catalog.cc
+  templates_service.cc)
+target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_jobs graindem_shape
+  gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)
+
 add_executable(graindemd main.cc)
-target_link_libraries(graindemd PRIVATE graindem_jobs gRPC::grpc++ gRPC::grpc++_reflection
+target_link_libraries(graindemd PRIVATE graindem_server gRPC::grpc++_reflection
   CLI11::CLI11 spdlog::spdlog graindem_warnings)
+set_target_properties(graindemd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

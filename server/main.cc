@@ -1,42 +1,157 @@
-// graindemd: the long-running graindem server. This revision serves the gRPC health service
-// and server reflection; the job and template services arrive with the service issue.
+// graindemd: the long-running graindem server. Serves graindem.v1.Jobs and graindem.v1.Templates,
+// the gRPC health service and server reflection (grpcurl works). Jobs, results and checkpoints
+// live in --data-dir; a restart resumes what was running. SIGTERM/SIGINT drain: running jobs
+// checkpoint and stop, and continue when the server starts again.
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/grpcpp.h>
 #include <grpcpp/health_check_service_interface.h>
 #include <spdlog/spdlog.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
+
+#include "server/auth.h"
+#include "server/blocking_pool.h"
+#include "server/job_manager.h"
+#include "server/jobs_service.h"
+#include "server/store/atomic_file.h"
+#include "server/template_catalog.h"
+#include "server/templates_service.h"
 
 namespace {
+
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
+
+std::vector<std::string> LibrariesIn(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".h5") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"graindemd: graindem DEM server"};
+  CLI::App app{"graindemd: graindem DEM server (jobs, template library, live progress)"};
   std::string listen = "127.0.0.1:50051";
-  app.add_option("--listen", listen, "address:port to bind (loopback by default)");
+  std::string data_dir = "graindemd-data";
+  std::string token_file, port_file, tls_cert, tls_key;
+  std::vector<std::string> libraries;
+  graindem::server::JobManagerOptions jobs;
+  int max_message_bytes = 16 << 20;
+  int read_chunk_bytes = 256 << 10;
+  app.add_option("--listen", listen, "address:port to bind; port 0 picks a free one (loopback by default)");
+  app.add_option("--data-dir", data_dir, "folder for the job store, results, checkpoints and templates");
+  app.add_option("--workers", jobs.workers, "jobs run at the same time")->check(CLI::Range(1, 256));
+  app.add_option("--engine-threads", jobs.engine_threads, "engine (OpenMP) threads per job")
+      ->check(CLI::Range(1, 1024));
+  app.add_option("--queue-limit", jobs.queue_limit, "queued jobs beyond which SubmitJob is refused")
+      ->check(CLI::Range(1, 1000000));
+  app.add_option("--max-bodies", jobs.limits.max_bodies, "largest scene accepted [bodies]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-steps", jobs.limits.max_steps, "longest job accepted [time steps]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-message-bytes", max_message_bytes, "largest request message [bytes]")
+      ->check(CLI::Range(4096, 1 << 30));
+  app.add_option("--read-chunk-bytes", read_chunk_bytes, "ReadResult chunk size [bytes]")
+      ->check(CLI::Range(1024, 4 << 20));
+  app.add_option("--checkpoint-interval", jobs.checkpoint_interval_s,
+                 "wall-clock time between checkpoints of a running job [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--progress-interval", jobs.progress_interval_s,
+                 "wall-clock time between live progress updates [s]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--templates", libraries, "template library files (graindem templates build)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--token-file", token_file, "file holding the bearer token clients must send")
+      ->check(CLI::ExistingFile);
+  app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS")->check(CLI::ExistingFile);
+  app.add_option("--tls-key", tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile);
+  app.add_option("--port-file", port_file, "write the bound port here once listening");
   CLI11_PARSE(app, argc, argv);
+  if (tls_cert.empty() != tls_key.empty()) {
+    spdlog::error("--tls-cert and --tls-key go together");
+    return 2;
+  }
+
+  graindem::server::BearerAuth auth;
+  if (!token_file.empty()) {
+    auto a = graindem::server::BearerAuth::FromFile(token_file);
+    if (!a.ok()) {
+      spdlog::error("{}", a.status().message());
+      return 2;
+    }
+    auth = a.value();
+  }
+  auto store = graindem::store::JobStore::Open(data_dir);
+  if (!store.ok()) {
+    spdlog::error("{}", store.status().message());
+    return 2;
+  }
+  std::filesystem::create_directories(data_dir + "/templates");
+  for (const std::string& f : LibrariesIn(data_dir + "/templates")) libraries.push_back(f);
+
+  std::vector<std::string> log;
+  graindem::server::TemplateCatalog catalog(libraries, &log);
+  graindem::server::JobManager manager(std::move(store.value()), jobs, &log);
+  for (const std::string& line : log) spdlog::info("{}", line);
+  graindem::server::BlockingPool pool(2);
+  graindem::server::JobsService jobs_service(manager, auth, pool, read_chunk_bytes);
+  graindem::server::TemplatesService templates_service(catalog, auth);
+
+  std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
+  if (!tls_cert.empty()) {
+    auto cert = graindem::store::ReadWholeFile(tls_cert);
+    auto key = graindem::store::ReadWholeFile(tls_key);
+    if (!cert.ok() || !key.ok()) {
+      spdlog::error("cannot read --tls-cert / --tls-key");
+      return 2;
+    }
+    grpc::SslServerCredentialsOptions ssl;
+    ssl.pem_key_cert_pairs.push_back({key.value(), cert.value()});
+    credentials = grpc::SslServerCredentials(ssl);
+  }
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
   int port = 0;
-  builder.AddListeningPort(listen, grpc::InsecureServerCredentials(), &port);
+  builder.AddListeningPort(listen, credentials, &port);
+  builder.SetMaxReceiveMessageSize(max_message_bytes);
+  builder.RegisterService(&jobs_service);
+  builder.RegisterService(&templates_service);
   std::unique_ptr<grpc::Server> server = builder.BuildAndStart();
   if (!server || port == 0) {
     spdlog::error("cannot listen on {}", listen);
     return 1;
   }
-  spdlog::info("graindemd listening on {} (port {})", listen, port);
+  manager.Start();
+  spdlog::info("graindemd listening on {} (port {}), data in {}, {} workers x {} engine threads{}{}",
+               listen, port, data_dir, jobs.workers, jobs.engine_threads,
+               auth.enabled() ? ", token required" : "", tls_cert.empty() ? "" : ", TLS");
+  if (!port_file.empty()) {
+    if (auto s = graindem::store::WriteFileAtomically(port_file, std::to_string(port) + "\n");
+        !s.ok()) {
+      spdlog::error("{}", s.message());
+      return 1;
+    }
+  }
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  spdlog::info("shutting down");
-  server->Shutdown();
+  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  spdlog::info("draining: running jobs checkpoint and resume after a restart");
+  manager.Shutdown();
+  server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
+  spdlog::info("stopped");
   return 0;
 }

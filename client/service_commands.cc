@@ -1,0 +1,450 @@
+#include "client/service_commands.h"
+
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "graindem/v1/jobs.grpc.pb.h"
+#include "server/sha256.h"
+
+namespace graindem::client {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr int kExitOther = 1, kExitInvalid = 2, kExitNotFound = 3, kExitPrecondition = 4,
+              kExitCancelled = 5, kExitJobFailed = 6, kExitUnavailable = 7,
+              kExitUnauthenticated = 8, kExitExhausted = 9, kExitOutOfRange = 10,
+              kExitDigest = 11;
+
+int ExitCodeFor(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::OK: return 0;
+    case grpc::StatusCode::INVALID_ARGUMENT: return kExitInvalid;
+    case grpc::StatusCode::NOT_FOUND: return kExitNotFound;
+    case grpc::StatusCode::ALREADY_EXISTS: return kExitInvalid;
+    case grpc::StatusCode::FAILED_PRECONDITION: return kExitPrecondition;
+    case grpc::StatusCode::CANCELLED: return kExitCancelled;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return kExitUnavailable;
+    case grpc::StatusCode::UNAUTHENTICATED: return kExitUnauthenticated;
+    case grpc::StatusCode::RESOURCE_EXHAUSTED: return kExitExhausted;
+    case grpc::StatusCode::OUT_OF_RANGE: return kExitOutOfRange;
+    case grpc::StatusCode::DATA_LOSS: return kExitDigest;
+    default: return kExitOther;
+  }
+}
+
+const char* CodeName(grpc::StatusCode code) {
+  static const char* const kNames[] = {
+      "OK", "CANCELLED", "UNKNOWN", "INVALID_ARGUMENT", "DEADLINE_EXCEEDED", "NOT_FOUND",
+      "ALREADY_EXISTS", "PERMISSION_DENIED", "RESOURCE_EXHAUSTED", "FAILED_PRECONDITION",
+      "ABORTED", "OUT_OF_RANGE", "UNIMPLEMENTED", "INTERNAL", "UNAVAILABLE", "DATA_LOSS",
+      "UNAUTHENTICATED"};
+  const int k = static_cast<int>(code);
+  return k >= 0 && k <= 16 ? kNames[k] : "UNKNOWN";
+}
+
+int Report(const grpc::Status& s) {
+  std::fprintf(stderr, "error: %s: %s\n", CodeName(s.error_code()),
+               s.error_message().c_str());
+  return ExitCodeFor(s.error_code());
+}
+
+std::string ToJson(const google::protobuf::Message& m) {
+  google::protobuf::util::JsonPrintOptions o;
+  o.preserve_proto_field_names = true;
+  std::string out;
+  (void)google::protobuf::util::MessageToJsonString(m, &out, o);
+  return out;
+}
+
+std::string JobName(const std::string& given) {
+  return given.rfind("jobs/", 0) == 0 ? given : "jobs/" + given;
+}
+
+std::unique_ptr<v1::Jobs::Stub> Connect(const ConnectionOptions& c) {
+  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+  if (!c.tls_ca.empty()) {
+    std::ifstream in(c.tls_ca);
+    std::stringstream pem;
+    pem << in.rdbuf();
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = pem.str();
+    creds = grpc::SslCredentials(ssl);
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  return v1::Jobs::NewStub(grpc::CreateCustomChannel(c.server, creds, args));
+}
+
+void Prepare(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline) {
+  if (!c.token.empty()) ctx.AddMetadata("authorization", "Bearer " + c.token);
+  if (deadline) {
+    ctx.set_deadline(std::chrono::system_clock::now() +
+                     std::chrono::milliseconds(static_cast<long long>(c.timeout_s * 1000.0)));
+  }
+}
+
+const char* StateText(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
+
+int ExitForJob(const v1::Job& job) {
+  switch (job.state()) {
+    case v1::SUCCEEDED: return 0;
+    case v1::CANCELLED: return kExitCancelled;
+    case v1::FAILED: return kExitJobFailed;
+    default: return 0;
+  }
+}
+
+void PrintJob(const v1::Job& j) {
+  const v1::Progress& p = j.progress();
+  std::printf("%s  %s  %s  step %lld/%lld  t = %.6g s of %.6g s  (%.1f %%)", j.name().c_str(),
+              StateText(j.state()), p.stage().c_str(), static_cast<long long>(p.step()),
+              static_cast<long long>(p.total_steps()), p.simulated_time_s(), p.duration_s(),
+              100.0 * p.fraction());
+  if (j.state() == v1::RUNNING) {
+    std::printf("  kinetic energy %.4e J  ETA %.1f s", p.kinetic_energy_j(), p.eta_s());
+  }
+  std::printf("\n");
+  if (!j.display_name().empty()) std::printf("  name: %s\n", j.display_name().c_str());
+  if (j.has_error() && j.error().code() != 0) {
+    std::printf("  error: %s: %s\n",
+                CodeName(static_cast<grpc::StatusCode>(j.error().code())),
+                j.error().message().c_str());
+  }
+  if (j.state() == v1::SUCCEEDED) {
+    const v1::ResultInfo& r = j.result();
+    std::printf("  result: %s, %lld bytes, sha256 %s; %d bodies, %lld steps, t = %.6g s, "
+                "kinetic energy %.4e J, compute %.3f s\n",
+                r.file_name().c_str(), static_cast<long long>(r.size_bytes()),
+                r.sha256_hex().c_str(), r.bodies(), static_cast<long long>(r.steps()),
+                r.simulated_time_s(), r.kinetic_energy_final_j(), r.compute_time_s());
+  }
+}
+
+std::string RandomRequestId() {
+  std::mt19937_64 rng(std::random_device{}());
+  char id[40];
+  std::snprintf(id, sizeof(id), "cli-%016llx", static_cast<unsigned long long>(rng()));
+  return id;
+}
+
+void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c) {
+  cmd->add_option("--server", c.server, "graindemd address host:port (env GRAINDEM_SERVER)");
+  cmd->add_option("--token", c.token, "bearer token (env GRAINDEM_TOKEN)");
+  cmd->add_option("--tls-ca", c.tls_ca, "PEM root certificates: connect with TLS")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--json", c.json, "machine-readable JSON output");
+  cmd->add_option("--timeout", c.timeout_s, "deadline of each call [s]")->check(CLI::PositiveNumber);
+}
+
+}  // namespace
+
+ServiceCommands::ServiceCommands(CLI::App& app) {
+  const char* server = std::getenv("GRAINDEM_SERVER");
+  connection_.server = server != nullptr ? server : "127.0.0.1:50051";
+  const char* token = std::getenv("GRAINDEM_TOKEN");
+  if (token != nullptr) connection_.token = token;
+
+  submit_ = app.add_subcommand("submit", "submit a scene job (JSON, graindem.v1.Scene) to graindemd");
+  submit_->add_option("scene", scene_path_, "scene JSON file")->required()->check(CLI::ExistingFile);
+  submit_->add_option("--request-id", request_id_,
+                      "idempotency key: resubmitting with it returns the same job (default: random)");
+  submit_->add_option("--job-id", job_id_, "job id to use (jobs/{id}, [a-z0-9-])");
+  submit_->add_option("--name", display_name_, "display name");
+  submit_->add_flag("--watch", submit_watch_, "watch the job until it ends");
+  status_ = app.add_subcommand("status", "show a job");
+  status_->add_option("job", name_, "job name (jobs/{id} or {id})")->required();
+  list_ = app.add_subcommand("list", "list jobs, newest first");
+  list_->add_option("--state", states_, "only these states (QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED)");
+  list_->add_option("--kind", kinds_, "only these kinds (JOB_KIND_SCENE, ...)");
+  list_->add_option("--page-size", page_size_, "jobs per page")->check(CLI::Range(1, 1000));
+  list_->add_option("--page-token", page_token_, "continue from a previous page");
+  list_->add_flag("--all", all_pages_, "fetch every page");
+  watch_ = app.add_subcommand("watch", "follow a job's progress until it ends");
+  watch_->add_option("job", name_, "job name")->required();
+  watch_->add_option("--force-chains", force_chain_interval_s_,
+                     "force-chain snapshot every this much simulated time [s] (0: none)")
+      ->check(CLI::NonNegativeNumber);
+  cancel_ = app.add_subcommand("cancel", "cancel a queued or running job");
+  cancel_->add_option("job", name_, "job name")->required();
+  fetch_ = app.add_subcommand("fetch", "download a job's result file (resumes, verifies SHA-256)");
+  fetch_->add_option("job", name_, "job name")->required();
+  fetch_->add_option("-o,--output", output_, "file to write")->required();
+  fetch_->add_option("--max-bytes", max_bytes_,
+                     "stop after this many bytes, keeping OUTPUT.part to resume later (0: all)")
+      ->check(CLI::NonNegativeNumber);
+  for (CLI::App* cmd : {submit_, status_, list_, watch_, cancel_, fetch_}) {
+    AddConnectionOptions(cmd, connection_);
+  }
+}
+
+bool ServiceCommands::Selected() const {
+  for (const CLI::App* cmd : {submit_, status_, list_, watch_, cancel_, fetch_}) {
+    if (cmd->parsed()) return true;
+  }
+  return false;
+}
+
+int ServiceCommands::Run() const {
+  if (submit_->parsed()) return Submit();
+  if (status_->parsed()) return Status();
+  if (list_->parsed()) return List();
+  if (watch_->parsed()) return Watch(JobName(name_));
+  if (cancel_->parsed()) return Cancel();
+  if (fetch_->parsed()) return Fetch();
+  return kExitOther;
+}
+
+int ServiceCommands::Submit() const {
+  std::ifstream in(scene_path_, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  v1::SubmitJobRequest request;
+  request.mutable_spec()->set_scene_json(text.str());
+  request.mutable_spec()->set_display_name(display_name_.empty() ? fs::path(scene_path_).filename().string()
+                                                                 : display_name_);
+  request.set_request_id(request_id_.empty() ? RandomRequestId() : request_id_);
+  if (!job_id_.empty()) request.set_job_id(JobName(job_id_));
+  auto stub = Connect(connection_);
+  v1::Job job;
+  grpc::Status s;
+  // Retries of an unanswered call are safe: the request id makes them idempotent.
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    grpc::ClientContext ctx;
+    Prepare(ctx, connection_, true);
+    s = stub->SubmitJob(&ctx, request, &job);
+    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
+  }
+  if (!s.ok()) return Report(s);
+  if (connection_.json) {
+    job.clear_spec();
+    std::printf("%s\n", ToJson(job).c_str());
+  } else {
+    std::printf("%s %s (request id %s)\n", job.name().c_str(), StateText(job.state()),
+                job.request_id().c_str());
+  }
+  std::fflush(stdout);
+  return submit_watch_ ? Watch(job.name()) : 0;
+}
+
+int ServiceCommands::Status() const {
+  auto stub = Connect(connection_);
+  grpc::ClientContext ctx;
+  Prepare(ctx, connection_, true);
+  v1::GetJobRequest request;
+  request.set_name(JobName(name_));
+  v1::Job job;
+  if (grpc::Status s = stub->GetJob(&ctx, request, &job); !s.ok()) return Report(s);
+  if (connection_.json) {
+    std::printf("%s\n", ToJson(job).c_str());
+  } else {
+    PrintJob(job);
+  }
+  return 0;
+}
+
+int ServiceCommands::List() const {
+  v1::ListJobsRequest request;
+  request.set_page_size(page_size_);
+  request.set_page_token(page_token_);
+  for (const std::string& st : states_) {
+    v1::JobState v;
+    if (!v1::JobState_Parse(st, &v)) {
+      std::fprintf(stderr, "error: --state %s: not a job state\n", st.c_str());
+      return kExitInvalid;
+    }
+    request.add_states(v);
+  }
+  for (const std::string& k : kinds_) {
+    v1::JobKind v;
+    if (!v1::JobKind_Parse(k, &v)) {
+      std::fprintf(stderr, "error: --kind %s: not a job kind\n", k.c_str());
+      return kExitInvalid;
+    }
+    request.add_kinds(v);
+  }
+  auto stub = Connect(connection_);
+  for (int page = 0; page < 100000; ++page) {
+    grpc::ClientContext ctx;
+    Prepare(ctx, connection_, true);
+    v1::ListJobsResponse response;
+    if (grpc::Status s = stub->ListJobs(&ctx, request, &response); !s.ok()) return Report(s);
+    if (connection_.json) {
+      std::printf("%s\n", ToJson(response).c_str());
+    } else {
+      for (const v1::Job& j : response.jobs()) {
+        std::printf("%-24s %-10s %5.1f %%  %s\n", j.name().c_str(), StateText(j.state()),
+                    100.0 * j.progress().fraction(), j.display_name().c_str());
+      }
+      if (!all_pages_ && !response.next_page_token().empty()) {
+        std::printf("next page: --page-token %s\n", response.next_page_token().c_str());
+      }
+    }
+    if (!all_pages_ || response.next_page_token().empty()) break;
+    request.set_page_token(response.next_page_token());
+  }
+  return 0;
+}
+
+int ServiceCommands::Watch(const std::string& name) const {
+  auto stub = Connect(connection_);
+  grpc::ClientContext ctx;
+  Prepare(ctx, connection_, false);
+  v1::WatchJobRequest request;
+  request.set_name(name);
+  request.set_force_chain_interval_s(force_chain_interval_s_);
+  auto reader = stub->WatchJob(&ctx, request);
+  const bool tty = !connection_.json && ::isatty(STDOUT_FILENO) != 0;
+  v1::JobUpdate update;
+  v1::Job last;
+  std::string last_line;
+  while (reader->Read(&update)) {
+    last = update.job();
+    const v1::Progress& p = last.progress();
+    if (connection_.json) {
+      std::printf("%s\n", ToJson(update).c_str());
+    } else if (tty) {
+      const int width = 30;
+      const int filled = static_cast<int>(p.fraction() * width);
+      std::printf("\r[%s%s] %5.1f %%  t = %.4g s  KE %.3e J  ETA %.1f s  %s   ",
+                  std::string(static_cast<size_t>(filled), '#').c_str(),
+                  std::string(static_cast<size_t>(width - filled), ' ').c_str(),
+                  100.0 * p.fraction(), p.simulated_time_s(), p.kinetic_energy_j(), p.eta_s(),
+                  StateText(last.state()));
+    } else {
+      char line[256];
+      std::snprintf(line, sizeof(line),
+                    "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
+                    last.name().c_str(), StateText(last.state()),
+                    static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
+                    p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
+      if (line != last_line) std::printf("%s\n", line);
+      last_line = line;
+    }
+    if (update.has_force_chains() && !connection_.json) {
+      const v1::ForceChainSnapshot& f = update.force_chains();
+      std::printf("%sforce chains at t = %.6g s: %d contacts, %d strong (mean normal force %.4e N)\n",
+                  tty ? "\n" : "", f.simulated_time_s(), f.contact_count(), f.strong_size(),
+                  f.mean_normal_force_n());
+    }
+    std::fflush(stdout);
+  }
+  if (tty) std::printf("\n");
+  grpc::Status s = reader->Finish();
+  if (!s.ok()) return Report(s);
+  if (!connection_.json) PrintJob(last);
+  return ExitForJob(last);
+}
+
+int ServiceCommands::Cancel() const {
+  auto stub = Connect(connection_);
+  grpc::ClientContext ctx;
+  Prepare(ctx, connection_, true);
+  v1::CancelJobRequest request;
+  request.set_name(JobName(name_));
+  v1::Job job;
+  if (grpc::Status s = stub->CancelJob(&ctx, request, &job); !s.ok()) return Report(s);
+  if (connection_.json) {
+    job.clear_spec();
+    std::printf("%s\n", ToJson(job).c_str());
+  } else {
+    std::printf("%s cancel requested (state %s)\n", job.name().c_str(), StateText(job.state()));
+  }
+  return 0;
+}
+
+int ServiceCommands::Fetch() const {
+  const std::string part = output_ + ".part";
+  std::error_code ec;
+  std::int64_t have = fs::exists(part, ec) ? static_cast<std::int64_t>(fs::file_size(part, ec)) : 0;
+  const std::int64_t resumed_at = have;
+  auto stub = Connect(connection_);
+  std::int64_t total = -1;
+  std::string digest;
+  std::int64_t fetched_now = 0;
+  // A broken stream is resumed from what is on disk; bounded so a dead server ends the loop.
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    std::ofstream out(part, std::ios::binary | std::ios::app);
+    if (!out) {
+      std::fprintf(stderr, "error: cannot write '%s'\n", part.c_str());
+      return kExitOther;
+    }
+    grpc::ClientContext ctx;
+    Prepare(ctx, connection_, false);
+    v1::ReadResultRequest request;
+    request.set_name(JobName(name_));
+    request.set_read_offset(have);
+    if (max_bytes_ > 0) request.set_read_limit(std::max<std::int64_t>(1, max_bytes_ - fetched_now));
+    auto reader = stub->ReadResult(&ctx, request);
+    v1::ReadResultResponse chunk;
+    while (reader->Read(&chunk)) {
+      if (chunk.offset() != have) {
+        ctx.TryCancel();
+        break;
+      }
+      out.write(chunk.data().data(), static_cast<std::streamsize>(chunk.data().size()));
+      have += static_cast<std::int64_t>(chunk.data().size());
+      fetched_now += static_cast<std::int64_t>(chunk.data().size());
+      total = chunk.total_size_bytes();
+      digest = chunk.sha256_hex();
+    }
+    out.close();
+    grpc::Status s = reader->Finish();
+    if (!s.ok() && s.error_code() != grpc::StatusCode::UNAVAILABLE &&
+        s.error_code() != grpc::StatusCode::CANCELLED) {
+      if (s.error_code() == grpc::StatusCode::OUT_OF_RANGE) {
+        std::fprintf(stderr, "note: '%s' does not match this result; remove it to start over\n",
+                     part.c_str());
+      }
+      return Report(s);
+    }
+    if (s.ok()) break;
+  }
+  if (total < 0) {
+    std::fprintf(stderr, "error: UNAVAILABLE: the download did not start\n");
+    return kExitUnavailable;
+  }
+  if (have < total) {
+    std::printf("%lld of %lld bytes in %s; run fetch again to resume\n",
+                static_cast<long long>(have), static_cast<long long>(total), part.c_str());
+    return max_bytes_ > 0 ? 0 : kExitUnavailable;
+  }
+  StatusOr<std::string> local = server::Sha256OfFile(part);
+  if (!local.ok() || local.value() != digest) {
+    std::fprintf(stderr, "error: DATA_LOSS: SHA-256 of '%s' is %s, the server's is %s; removed it\n",
+                 part.c_str(), local.ok() ? local.value().c_str() : "unreadable", digest.c_str());
+    fs::remove(part, ec);
+    return kExitDigest;
+  }
+  fs::rename(part, output_, ec);
+  if (ec) {
+    std::fprintf(stderr, "error: cannot rename to '%s': %s\n", output_.c_str(), ec.message().c_str());
+    return kExitOther;
+  }
+  if (connection_.json) {
+    std::printf("{\"path\": \"%s\", \"size_bytes\": %lld, \"resumed_at_bytes\": %lld, \"sha256_hex\": \"%s\"}\n",
+                output_.c_str(), static_cast<long long>(total), static_cast<long long>(resumed_at),
+                digest.c_str());
+  } else {
+    std::printf("%s: %lld bytes%s, sha256 %s verified\n", output_.c_str(),
+                static_cast<long long>(total),
+                resumed_at > 0 ? (" (resumed at " + std::to_string(resumed_at) + " bytes)").c_str() : "",
+                digest.c_str());
+  }
+  return 0;
+}
+
+}  // namespace graindem::client

@@ -1,0 +1,61 @@
+// The client side of graindemd: `graindem submit | status | list | watch | cancel | fetch`.
+// Every command takes --server, --token (or GRAINDEM_SERVER / GRAINDEM_TOKEN), --tls-ca and
+// --json (machine-readable output). Exit codes (also in docs/service.md):
+//   0 ok (watch: job SUCCEEDED)     1 other error                 2 invalid argument
+//   3 not found                     4 failed precondition         5 job cancelled
+//   6 job failed                    7 server unavailable          8 unauthenticated
+//   9 resource exhausted            10 out of range               11 digest mismatch
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace graindem::client {
+
+struct ConnectionOptions {
+  std::string server;   // host:port
+  std::string token;    // bearer token; empty → none
+  std::string tls_ca;   // PEM file; non-empty → TLS
+  bool json = false;
+  double timeout_s = 30.0;  // per unary call [s]
+};
+
+class ServiceCommands {
+ public:
+  explicit ServiceCommands(CLI::App& app);
+  ServiceCommands(const ServiceCommands&) = delete;
+  ServiceCommands& operator=(const ServiceCommands&) = delete;
+
+  bool Selected() const;
+  int Run() const;
+
+ private:
+  int Submit() const;
+  int Status() const;
+  int List() const;
+  int Watch(const std::string& name) const;
+  int Cancel() const;
+  int Fetch() const;
+
+  ConnectionOptions connection_;
+  CLI::App* submit_ = nullptr;
+  CLI::App* status_ = nullptr;
+  CLI::App* list_ = nullptr;
+  CLI::App* watch_ = nullptr;
+  CLI::App* cancel_ = nullptr;
+  CLI::App* fetch_ = nullptr;
+  std::string scene_path_, request_id_, job_id_, display_name_;
+  bool submit_watch_ = false;
+  std::string name_;
+  std::vector<std::string> states_, kinds_;
+  int page_size_ = 50;
+  bool all_pages_ = false;
+  std::string page_token_;
+  double force_chain_interval_s_ = 0.0;
+  std::string output_;
+  std::int64_t max_bytes_ = 0;
+};
+
+}  // namespace graindem::client

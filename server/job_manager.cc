@@ -1,0 +1,508 @@
+#include "server/job_manager.h"
+
+#include <omp.h>
+#include <spdlog/spdlog.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <random>
+
+#include "server/page_token.h"
+#include "server/service_status.h"
+#include "server/sha256.h"
+
+namespace graindem::server {
+
+namespace {
+
+std::int64_t NowUnixMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+const char* StateName(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
+
+// Newest first; ties (same millisecond) by id, so the order is total and pages are stable.
+bool NewerFirst(const v1::Job& a, const v1::Job& b) {
+  if (a.create_time_unix_ms() != b.create_time_unix_ms()) {
+    return a.create_time_unix_ms() > b.create_time_unix_ms();
+  }
+  return a.name() > b.name();
+}
+
+v1::ForceChainSnapshot StrongContacts(const World& world, int max_contacts) {
+  v1::ForceChainSnapshot snap;
+  snap.set_step(world.step_count());
+  snap.set_simulated_time_s(world.time());
+  std::vector<ContactRecord> contacts = world.Contacts();
+  std::erase_if(contacts, [](const ContactRecord& c) { return c.overlap <= 0.0; });
+  double sum = 0.0;
+  for (const ContactRecord& c : contacts) sum += c.normal_force;
+  const double mean = contacts.empty() ? 0.0 : sum / static_cast<double>(contacts.size());
+  snap.set_mean_normal_force_n(mean);
+  snap.set_contact_count(static_cast<int>(contacts.size()));
+  std::erase_if(contacts, [mean](const ContactRecord& c) { return c.normal_force <= mean; });
+  std::sort(contacts.begin(), contacts.end(), [](const ContactRecord& a, const ContactRecord& b) {
+    return a.normal_force > b.normal_force;
+  });
+  if (contacts.size() > static_cast<size_t>(max_contacts)) contacts.resize(max_contacts);
+  for (const ContactRecord& c : contacts) {
+    v1::ContactForce* f = snap.add_strong();
+    f->set_body_i(c.body_i);
+    f->set_body_j(c.body_j);
+    f->mutable_point_m()->set_x(c.point.x());
+    f->mutable_point_m()->set_y(c.point.y());
+    f->mutable_point_m()->set_z(c.point.z());
+    f->set_normal_force_n(c.normal_force);
+  }
+  return snap;
+}
+
+}  // namespace
+
+bool IsTerminal(v1::JobState state) {
+  return state == v1::SUCCEEDED || state == v1::FAILED || state == v1::CANCELLED;
+}
+
+v1::Job WithoutSpec(const v1::Job& job) {
+  v1::Job copy = job;
+  copy.clear_spec();
+  return copy;
+}
+
+JobManager::JobManager(store::JobStore store, JobManagerOptions options,
+                       std::vector<std::string>* log)
+    : store_(std::move(store)), options_(std::move(options)) {
+  std::vector<std::string> problems;
+  std::vector<v1::Job> stored = store_.LoadAll(&problems);
+  if (log != nullptr) log->insert(log->end(), problems.begin(), problems.end());
+  std::sort(stored.begin(), stored.end(), [](const v1::Job& a, const v1::Job& b) {
+    return NewerFirst(b, a);  // oldest first: the queue order
+  });
+  for (v1::Job& job : stored) {
+    const std::string id = job.name().substr(5);
+    if (!job.request_id().empty()) by_request_id_[job.request_id()] = id;
+    if (job.state() == v1::QUEUED || job.state() == v1::RUNNING) {
+      const bool was_running = job.state() == v1::RUNNING;
+      job.set_state(v1::QUEUED);
+      job.mutable_progress()->set_stage(was_running ? "resuming" : "queued");
+      queue_.push_back(id);
+      if (log != nullptr) {
+        log->push_back(job.name() + (was_running ? ": was running; resumes from step " +
+                                                       std::to_string(job.checkpoint_step())
+                                                 : ": queued"));
+      }
+    }
+    auto entry = std::make_unique<Entry>();
+    entry->job = std::move(job);
+    jobs_.emplace(id, std::move(entry));
+  }
+}
+
+JobManager::~JobManager() { Shutdown(); }
+
+void JobManager::Start() {
+  std::lock_guard lock(mu_);
+  if (!workers_.empty() || stopping_) return;
+  for (int k = 0; k < std::max(1, options_.workers); ++k) {
+    workers_.emplace_back([this] { WorkerLoop(); });
+  }
+}
+
+void JobManager::Shutdown() {
+  {
+    std::lock_guard lock(mu_);
+    accepting_ = false;
+    stopping_ = true;
+  }
+  interrupt_ = true;
+  cv_.notify_all();
+  for (std::thread& t : workers_) {
+    if (t.joinable()) t.join();
+  }
+  workers_.clear();
+}
+
+std::string JobManager::NewJobId() {
+  // Random ids: no two servers sharing storage, and no restart, can hand out the same one.
+  static thread_local std::mt19937_64 rng(std::random_device{}());
+  for (;;) {
+    char id[32];
+    std::snprintf(id, sizeof(id), "job-%012llx",
+                  static_cast<unsigned long long>(rng() & 0xffffffffffffULL));
+    if (jobs_.count(id) == 0) return id;
+  }
+}
+
+Status JobManager::SaveEntry(Entry& entry) {
+  std::lock_guard save_lock(entry.save_mutex);
+  v1::Job copy;
+  {
+    std::lock_guard lock(mu_);
+    copy = entry.job;
+  }
+  return store_.Save(copy);
+}
+
+JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* status) const {
+  std::string id;
+  *status = ParseJobName(name, "name", &id);
+  if (!status->ok()) return nullptr;
+  auto it = jobs_.find(id);
+  if (it == jobs_.end()) {
+    *status = NotFoundError("name: no job '" + name + "'");
+    return nullptr;
+  }
+  return it->second.get();
+}
+
+grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* out) {
+  ValidatedJob validated;
+  if (grpc::Status s = ValidateSubmit(request, options_.limits, &validated); !s.ok()) return s;
+  Entry* entry = nullptr;
+  {
+    std::lock_guard lock(mu_);
+    if (!accepting_) return UnavailableError("the server is shutting down; retry later");
+    if (!request.request_id().empty()) {
+      auto known = by_request_id_.find(request.request_id());
+      if (known != by_request_id_.end()) {
+        const v1::Job& job = jobs_.at(known->second)->job;
+        if (job.spec().SerializeAsString() != request.spec().SerializeAsString()) {
+          return InvalidArgumentError("request_id: '" + request.request_id() +
+                                      "' was already used for " + job.name() +
+                                      " with a different spec");
+        }
+        *out = job;  // the retry of a request that already succeeded
+        return grpc::Status::OK;
+      }
+    }
+    std::string id;
+    if (!request.job_id().empty()) {
+      id = request.job_id().substr(5);
+      if (jobs_.count(id) != 0) {
+        return {grpc::StatusCode::ALREADY_EXISTS, "job_id: " + request.job_id() + " exists"};
+      }
+    } else {
+      id = NewJobId();
+    }
+    const auto queued = static_cast<int>(queue_.size());
+    if (queued >= options_.queue_limit) {
+      return ResourceExhaustedError("queue: " + std::to_string(queued) +
+                                    " jobs are waiting, the limit of this server; retry later");
+    }
+    auto e = std::make_unique<Entry>();
+    v1::Job& job = e->job;
+    job.set_name("jobs/" + id);
+    job.set_display_name(request.spec().display_name());
+    job.set_kind(validated.kind);
+    job.set_state(v1::QUEUED);
+    *job.mutable_spec() = request.spec();
+    job.set_request_id(request.request_id());
+    job.set_create_time_unix_ms(NowUnixMs());
+    job.set_engine_threads(options_.engine_threads);
+    job.mutable_progress()->set_stage("queued");
+    job.mutable_progress()->set_total_steps(validated.steps);
+    job.mutable_progress()->set_duration_s(validated.scene.duration);
+    entry = e.get();
+    jobs_.emplace(id, std::move(e));
+    if (!request.request_id().empty()) by_request_id_[request.request_id()] = id;
+  }
+  // Acknowledged only once it is on disk: an accepted job is never lost.
+  if (Status s = SaveEntry(*entry); !s.ok()) {
+    std::lock_guard lock(mu_);
+    by_request_id_.erase(request.request_id());
+    jobs_.erase(entry->job.name().substr(5));
+    return ToGrpcStatus(s);
+  }
+  {
+    std::lock_guard lock(mu_);
+    queue_.push_back(entry->job.name().substr(5));
+    *out = entry->job;
+  }
+  cv_.notify_one();
+  spdlog::info("{}: queued ({} steps)", out->name(), out->progress().total_steps());
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Get(const std::string& name, v1::Job* out) const {
+  std::lock_guard lock(mu_);
+  grpc::Status s;
+  const Entry* e = Find(name, &s);
+  if (e != nullptr) *out = e->job;
+  return s;
+}
+
+grpc::Status JobManager::List(const v1::ListJobsRequest& request,
+                              v1::ListJobsResponse* out) const {
+  if (request.page_size() < 0) return InvalidArgumentError("page_size: must be >= 0");
+  const int page_size = request.page_size() == 0 ? 50 : std::min(request.page_size(), 1000);
+  PagePosition after;
+  if (!request.page_token().empty() && !DecodePageToken(request.page_token(), &after)) {
+    return InvalidArgumentError("page_token: not a token returned by ListJobs");
+  }
+  auto wanted = [&](const v1::Job& j) {
+    const auto& st = request.states();
+    const auto& kd = request.kinds();
+    return (st.empty() || std::find(st.begin(), st.end(), j.state()) != st.end()) &&
+           (kd.empty() || std::find(kd.begin(), kd.end(), j.kind()) != kd.end());
+  };
+  std::vector<const v1::Job*> matching;
+  {
+    std::lock_guard lock(mu_);
+    for (const auto& [id, e] : jobs_) {
+      if (wanted(e->job)) matching.push_back(&e->job);
+    }
+    std::sort(matching.begin(), matching.end(),
+              [](const v1::Job* a, const v1::Job* b) { return NewerFirst(*a, *b); });
+    out->set_total_size(static_cast<int>(matching.size()));
+    auto it = matching.begin();
+    if (!request.page_token().empty()) {
+      v1::Job marker;
+      marker.set_create_time_unix_ms(after.create_time_unix_ms);
+      marker.set_name(after.name);
+      it = std::upper_bound(matching.begin(), matching.end(), &marker,
+                            [](const v1::Job* a, const v1::Job* b) { return NewerFirst(*a, *b); });
+    }
+    for (; it != matching.end() && out->jobs_size() < page_size; ++it) {
+      *out->add_jobs() = request.include_spec() ? **it : WithoutSpec(**it);
+    }
+    if (it != matching.end() && out->jobs_size() > 0) {
+      const v1::Job& last = out->jobs(out->jobs_size() - 1);
+      out->set_next_page_token(EncodePageToken({last.create_time_unix_ms(), last.name()}));
+    }
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Cancel(const std::string& name, v1::Job* out) {
+  Entry* e = nullptr;
+  bool save = false;
+  {
+    std::lock_guard lock(mu_);
+    grpc::Status s;
+    e = Find(name, &s);
+    if (e == nullptr) return s;
+    v1::Job& job = e->job;
+    if (IsTerminal(job.state())) {
+      return FailedPreconditionError("name: " + name + " is already " + StateName(job.state()) +
+                                     "; only QUEUED or RUNNING jobs can be cancelled");
+    }
+    e->cancel = true;
+    if (job.state() == v1::QUEUED) {
+      std::erase(queue_, job.name().substr(5));
+      job.set_state(v1::CANCELLED);
+      job.set_end_time_unix_ms(NowUnixMs());
+      job.mutable_progress()->set_stage("cancelled");
+      *job.mutable_error() = ToErrorStatus({grpc::StatusCode::CANCELLED, "cancelled while queued"});
+      save = true;
+    }
+    *out = job;  // a RUNNING job turns CANCELLED within milliseconds (AIP-151: asynchronous)
+  }
+  if (save) {
+    if (Status s = SaveEntry(*e); !s.ok()) return ToGrpcStatus(s);
+    PublishTerminal(*e);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Result(const std::string& name, std::string* path,
+                                v1::ResultInfo* info) const {
+  std::lock_guard lock(mu_);
+  grpc::Status s;
+  const Entry* e = Find(name, &s);
+  if (e == nullptr) return s;
+  if (e->job.state() != v1::SUCCEEDED) {
+    return FailedPreconditionError("name: " + name + " is " + StateName(e->job.state()) +
+                                   "; results exist only for SUCCEEDED jobs");
+  }
+  *path = store_.ResultPath(e->job.name().substr(5));
+  *info = e->job.result();
+  return grpc::Status::OK;
+}
+
+grpc::Status JobManager::Watch(const std::string& name, std::shared_ptr<WatchSink> sink,
+                               v1::Job* now) {
+  std::lock_guard lock(mu_);
+  grpc::Status s;
+  Entry* e = Find(name, &s);
+  if (e == nullptr) return s;
+  *now = WithoutSpec(e->job);
+  if (!IsTerminal(e->job.state())) e->watchers.push_back(std::move(sink));
+  return grpc::Status::OK;
+}
+
+void JobManager::Unwatch(const std::string& name, const WatchSink* sink) {
+  std::lock_guard lock(mu_);
+  grpc::Status s;
+  Entry* e = Find(name, &s);
+  if (e == nullptr) return;
+  std::erase_if(e->watchers, [sink](const auto& w) { return w.get() == sink; });
+}
+
+void JobManager::PublishTerminal(Entry& entry) {
+  std::vector<std::shared_ptr<WatchSink>> watchers;
+  v1::JobUpdate update;
+  {
+    std::lock_guard lock(mu_);
+    watchers.swap(entry.watchers);
+    *update.mutable_job() = WithoutSpec(entry.job);
+  }
+  for (const auto& w : watchers) w->Publish(update);
+}
+
+void JobManager::OnProgress(Entry& entry, const World& world, const jobs::SceneJobProgress& p) {
+  std::vector<std::shared_ptr<WatchSink>> watchers;
+  v1::JobUpdate update;
+  {
+    std::lock_guard lock(mu_);
+    v1::Progress* pr = entry.job.mutable_progress();
+    pr->set_stage("scene");
+    pr->set_step(p.step);
+    pr->set_total_steps(p.total_steps);
+    pr->set_simulated_time_s(p.time);
+    pr->set_duration_s(p.duration);
+    pr->set_fraction(p.total_steps > 0
+                         ? static_cast<double>(p.step) / static_cast<double>(p.total_steps)
+                         : 1.0);
+    pr->set_eta_s(p.eta_seconds);
+    pr->set_kinetic_energy_j(p.kinetic_energy);
+    pr->set_steps_per_second(p.steps_per_second);
+    if (entry.watchers.empty()) return;
+    watchers = entry.watchers;
+    *update.mutable_job() = WithoutSpec(entry.job);
+  }
+  // Snapshots cost a pass over the contacts: only when a watcher asked and is due.
+  std::unique_ptr<v1::ForceChainSnapshot> snapshot;
+  for (const auto& w : watchers) {
+    const double interval = w->force_chain_interval_s();
+    if (interval > 0.0 && world.time() - w->last_force_chain_time_s >= interval) {
+      if (!snapshot) {
+        snapshot = std::make_unique<v1::ForceChainSnapshot>(
+            StrongContacts(world, options_.max_strong_contacts));
+      }
+      w->last_force_chain_time_s = world.time();
+      v1::JobUpdate with = update;
+      *with.mutable_force_chains() = *snapshot;
+      with.mutable_job()->mutable_progress()->set_contact_count(snapshot->contact_count());
+      w->Publish(with);
+    } else {
+      w->Publish(update);
+    }
+  }
+}
+
+void JobManager::WorkerLoop() {
+  // Engine threads per job: OpenMP's thread count is per calling thread.
+  if (options_.engine_threads > 0) omp_set_num_threads(options_.engine_threads);
+  for (;;) {
+    Entry* entry = nullptr;
+    {
+      std::unique_lock lock(mu_);
+      cv_.wait(lock, [this] { return stopping_ || !queue_.empty(); });
+      if (stopping_) return;
+      const std::string id = queue_.front();
+      queue_.pop_front();
+      entry = jobs_.at(id).get();
+      v1::Job& job = entry->job;
+      if (job.state() != v1::QUEUED) continue;
+      job.set_state(v1::RUNNING);
+      if (job.start_time_unix_ms() == 0) job.set_start_time_unix_ms(NowUnixMs());
+      job.set_attempts(job.attempts() + 1);
+      job.mutable_progress()->set_stage("starting");
+    }
+    RunJob(*entry);
+  }
+}
+
+void JobManager::RunJob(Entry& entry) {
+  const std::string id = entry.job.name().substr(5);
+  if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
+  ValidatedJob spec;
+  grpc::Status status = SceneOfSpec(entry.job.spec(), &spec);
+  StatusOr<jobs::SceneJobResult> result = Status(StatusCode::kInternal, "not run");
+  if (status.ok()) {
+    jobs::SceneJobOptions o;
+    o.output_path = store_.ResultPath(id);
+    o.scene_json = spec.scene_json;
+    o.threads = options_.engine_threads;
+    o.cancel = &entry.cancel;
+    o.interrupt = &interrupt_;
+    o.work_dir = store_.WorkDir(id);
+    o.checkpoint_interval_s = options_.checkpoint_interval_s;
+    o.progress_interval_s = options_.progress_interval_s;
+    o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
+      OnProgress(entry, w, p);
+    };
+    o.checkpointed = [this, &entry](std::int64_t step) {
+      {
+        std::lock_guard lock(mu_);
+        entry.job.set_checkpoint_step(step);
+      }
+      if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
+    };
+    spdlog::info("{}: running (attempt {})", entry.job.name(), entry.job.attempts());
+    result = jobs::RunSceneJob(spec.scene, o);
+    status = ToGrpcStatus(result.status());
+  }
+  if (status.error_code() == grpc::StatusCode::UNAVAILABLE && interrupt_) {
+    // Drained: stays RUNNING on disk with its checkpoint, and resumes after the restart.
+    {
+      std::lock_guard lock(mu_);
+      entry.job.mutable_progress()->set_stage("interrupted");
+    }
+    if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
+    spdlog::info("{}: interrupted by shutdown at checkpoint step {}", entry.job.name(),
+                 entry.job.checkpoint_step());
+    return;
+  }
+  v1::ResultInfo info;
+  if (status.ok()) {
+    const std::string path = store_.ResultPath(id);
+    StatusOr<std::string> digest = Sha256OfFile(path);
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!digest.ok() || ec) {
+      status = InternalError("result: cannot read back '" + path + "'");
+    } else {
+      const RunSummary& s = result->summary;
+      info.set_file_name("result.h5");
+      info.set_size_bytes(static_cast<std::int64_t>(size));
+      info.set_sha256_hex(digest.value());
+      info.set_steps(s.steps);
+      info.set_simulated_time_s(s.simulated_time);
+      info.set_kinetic_energy_final_j(s.kinetic_energy_final);
+      info.set_compute_time_s(s.wall_seconds);
+      info.set_bodies(s.bodies);
+      info.set_walls(s.walls);
+    }
+  }
+  {
+    std::lock_guard lock(mu_);
+    v1::Job& job = entry.job;
+    job.set_end_time_unix_ms(NowUnixMs());
+    if (status.ok()) {
+      job.set_state(v1::SUCCEEDED);
+      *job.mutable_result() = info;
+      job.mutable_progress()->set_stage("done");
+      job.mutable_progress()->set_fraction(1.0);
+      job.mutable_progress()->set_eta_s(0.0);
+    } else {
+      job.set_state(status.error_code() == grpc::StatusCode::CANCELLED ? v1::CANCELLED
+                                                                       : v1::FAILED);
+      job.mutable_progress()->set_stage(job.state() == v1::CANCELLED ? "cancelled" : "failed");
+      *job.mutable_error() = ToErrorStatus(status);
+    }
+  }
+  if (Status s = SaveEntry(entry); !s.ok()) spdlog::error("{}: {}", entry.job.name(), s.message());
+  // The checkpoint and segments are no longer needed once the outcome is durable.
+  std::error_code ec;
+  std::filesystem::remove_all(store_.WorkDir(id), ec);
+  spdlog::info("{}: {}{}", entry.job.name(), StateName(entry.job.state()),
+               status.ok() ? "" : " (" + status.error_message() + ")");
+  PublishTerminal(entry);
+}
+
+}  // namespace graindem::server

@@ -1,0 +1,100 @@
+// The job manager: the in-memory job table over the durable store, the FIFO queue, the worker
+// threads that run jobs through the job runner, cancellation, idempotent submission, live
+// updates for watchers, and recovery after a restart (queued and running jobs are queued
+// again; running ones resume from their checkpoint). Every method returns at once except
+// Submit and Cancel, which wait for the job record to reach the disk.
+#pragma once
+
+#include <grpcpp/support/status.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <unordered_map>
+#include <vector>
+
+#include "engine/physics/world.h"
+#include "graindem/v1/jobs.pb.h"
+#include "server/job_validation.h"
+#include "server/jobs/scene_job_runner.h"
+#include "server/store/job_store.h"
+#include "server/watch_sink.h"
+
+namespace graindem::server {
+
+struct JobManagerOptions {
+  int workers = 1;                      // jobs run at the same time
+  int engine_threads = 1;               // OpenMP threads per job
+  int queue_limit = 64;                 // queued jobs; beyond → RESOURCE_EXHAUSTED
+  double checkpoint_interval_s = 30.0;  // wall clock [s]
+  double progress_interval_s = 0.05;    // wall clock between live updates [s]
+  int max_strong_contacts = 5000;       // per force-chain snapshot
+  ProblemLimits limits;
+};
+
+class JobManager {
+ public:
+  // Reads the store back; `log` receives one line per recovered or skipped job.
+  JobManager(store::JobStore store, JobManagerOptions options, std::vector<std::string>* log);
+  ~JobManager();
+  JobManager(const JobManager&) = delete;
+  JobManager& operator=(const JobManager&) = delete;
+
+  void Start();
+  // Stops accepting jobs, asks running jobs to checkpoint and stop (they resume after a
+  // restart), and joins the workers.
+  void Shutdown();
+
+  grpc::Status Submit(const v1::SubmitJobRequest& request, v1::Job* out);
+  grpc::Status Get(const std::string& name, v1::Job* out) const;
+  grpc::Status List(const v1::ListJobsRequest& request, v1::ListJobsResponse* out) const;
+  grpc::Status Cancel(const std::string& name, v1::Job* out);
+  // The result file of a SUCCEEDED job.
+  grpc::Status Result(const std::string& name, std::string* path, v1::ResultInfo* info) const;
+  // Registers `sink` and returns the job as it is now (without its spec).
+  grpc::Status Watch(const std::string& name, std::shared_ptr<WatchSink> sink, v1::Job* now);
+  void Unwatch(const std::string& name, const WatchSink* sink);
+
+  const JobManagerOptions& options() const { return options_; }
+
+ private:
+  struct Entry {
+    v1::Job job;
+    std::atomic<bool> cancel{false};
+    std::mutex save_mutex;  // orders the saves of one job
+    std::vector<std::shared_ptr<WatchSink>> watchers;
+  };
+
+  void WorkerLoop();
+  void RunJob(Entry& entry);
+  void OnProgress(Entry& entry, const World& world, const jobs::SceneJobProgress& p);
+  // Writes the newest state of the job (copied under the lock) to the store.
+  Status SaveEntry(Entry& entry);
+  void PublishTerminal(Entry& entry);
+  Entry* Find(const std::string& name, grpc::Status* status) const;
+  std::string NewJobId();
+
+  store::JobStore store_;
+  JobManagerOptions options_;
+  mutable std::mutex mu_;
+  std::condition_variable cv_;
+  std::map<std::string, std::unique_ptr<Entry>> jobs_;  // by job id
+  std::unordered_map<std::string, std::string> by_request_id_;
+  std::deque<std::string> queue_;
+  bool accepting_ = true;
+  bool stopping_ = false;
+  std::atomic<bool> interrupt_{false};
+  std::uint64_t id_counter_ = 0;
+  std::vector<std::thread> workers_;
+};
+
+// A job as shown to watchers and lists: everything but the (possibly large) spec.
+v1::Job WithoutSpec(const v1::Job& job);
+bool IsTerminal(v1::JobState state);
+
+}  // namespace graindem::server

@@ -1,0 +1,33 @@
+// The durable job table: one folder per job under `<data-dir>/jobs/<job_id>/` holding job.pb
+// (the Job resource as binary protobuf, replaced atomically on every state change), the result
+// file and the work folder (checkpoint and result segments). No database: a job is accepted
+// only after its job.pb is on disk, and a restart reads every folder back.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "engine/core/status.h"
+#include "graindem/v1/jobs.pb.h"
+
+namespace graindem::store {
+
+class JobStore {
+ public:
+  // Creates `<data_dir>/jobs` if needed.
+  static StatusOr<JobStore> Open(const std::string& data_dir);
+
+  Status Save(const v1::Job& job) const;
+  // Every stored job; unreadable entries are reported in `problems` and skipped.
+  std::vector<v1::Job> LoadAll(std::vector<std::string>* problems) const;
+
+  std::string JobDir(const std::string& job_id) const;
+  std::string ResultPath(const std::string& job_id) const;
+  std::string WorkDir(const std::string& job_id) const;
+
+ private:
+  explicit JobStore(std::string jobs_dir) : jobs_dir_(std::move(jobs_dir)) {}
+  std::string jobs_dir_;
+};
+
+}  // namespace graindem::store
