@@ -1,0 +1,48 @@
+// A real graindemd process for end-to-end tests: started on a free loopback port (port 0,
+// read back from --port-file), stopped with SIGTERM or killed with SIGKILL. Every wait is
+// bounded in time.
+#pragma once
+
+#include <sys/types.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graindem/v1/jobs.grpc.pb.h"
+#include "graindem/v1/templates.grpc.pb.h"
+
+namespace graindem::testing {
+
+class ServerProcess {
+ public:
+  ServerProcess(std::string data_dir, std::vector<std::string> extra_args);
+  ~ServerProcess();  // SIGKILL if still running
+  ServerProcess(const ServerProcess&) = delete;
+  ServerProcess& operator=(const ServerProcess&) = delete;
+
+  // Starts and waits (≤ 10 s) until the health service answers. False on failure.
+  bool Start();
+  void Kill();            // SIGKILL, then reap
+  int Terminate();        // SIGTERM, wait ≤ 10 s; returns the exit status (−1 on timeout)
+  const std::string& address() const { return address_; }
+  std::string log() const;
+
+  std::unique_ptr<v1::Jobs::Stub> Jobs() const;
+  std::unique_ptr<v1::Templates::Stub> Templates() const;
+
+ private:
+  std::string data_dir_;
+  std::vector<std::string> extra_args_;
+  std::string address_;
+  pid_t pid_ = -1;
+};
+
+// Runs the real graindem client; output is stdout and stderr together.
+struct CliResult {
+  int exit_code = -1;
+  std::string output;
+};
+CliResult RunClient(const std::string& args);
+
+}  // namespace graindem::testing
