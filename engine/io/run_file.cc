@@ -1,5 +1,6 @@
 #include "engine/io/run_file.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
 #include <vector>
@@ -80,16 +81,39 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         const Index nb = m.n_bodies;
         const hsize_t nbh = static_cast<hsize_t>(nb);
         H5::Group bodies = m.file.createGroup("/bodies");
-        std::vector<double> radius(nbh), mass(nbh);
-        std::vector<std::int64_t> material(nbh);
+        std::vector<double> radius(nbh), mass(nbh), volume(nbh);
+        std::vector<std::int64_t> material(nbh), clump_type(nbh, -1);
+        const auto& members = world.members();
         for (Index b = 0; b < nb; ++b) {
           const Index first = world.bodies().first_member[b];
-          radius[b] = world.members().radius[first];
+          // Radius of the sphere about the centre of mass that encloses every member.
+          double reach = 0.0;
+          for (Index k = first; k < world.bodies().first_member[b + 1]; ++k) {
+            reach = std::max(reach, members.offset[k].norm() + members.radius[k]);
+          }
+          radius[b] = reach;
           mass[b] = world.bodies().mass[b];
-          material[b] = world.members().material[first];
+          volume[b] = world.bodies().volume[b];
+          material[b] = members.material[first];
+          if (static_cast<size_t>(b) < meta.body_clump_type.size()) clump_type[b] = meta.body_clump_type[b];
         }
-        h5::WriteDataset(bodies, "radius_m", H5::PredType::NATIVE_DOUBLE, {nbh}, radius.data(), "m");
+        h5::WriteDataset(bodies, "radius_m", H5::PredType::NATIVE_DOUBLE, {nbh}, radius.data(),
+                         "m (bounding radius about the centre of mass)");
         h5::WriteDataset(bodies, "mass_kg", H5::PredType::NATIVE_DOUBLE, {nbh}, mass.data(), "kg");
+        h5::WriteDataset(bodies, "volume_m3", H5::PredType::NATIVE_DOUBLE, {nbh}, volume.data(), "m^3");
+        h5::WriteDataset(bodies, "clump_type", H5::PredType::NATIVE_INT64, {nbh}, clump_type.data(),
+                         "-1 = plain sphere");
+        std::string type_names;
+        for (const std::string& t : meta.clump_type_names) type_names += (type_names.empty() ? "" : ",") + t;
+        h5::WriteAttribute(bodies, "clump_type_names", type_names);
+
+        H5::Group mg = m.file.createGroup("/members");
+        const hsize_t nm = static_cast<hsize_t>(members.size());
+        std::vector<std::int64_t> member_body(members.body.begin(), members.body.end());
+        h5::WriteDataset(mg, "body", H5::PredType::NATIVE_INT64, {nm}, member_body.data(), "");
+        h5::WriteDataset(mg, "radius_m", H5::PredType::NATIVE_DOUBLE, {nm}, members.radius.data(), "m");
+        h5::WriteDataset(mg, "offset_m", H5::PredType::NATIVE_DOUBLE, {nm, 3}, members.offset.data(),
+                         "m, principal body frame");
         h5::WriteDataset(bodies, "material", H5::PredType::NATIVE_INT64, {nbh}, material.data(), "");
         std::vector<double> inertia(nbh * 3);
         for (Index b = 0; b < nb; ++b) {

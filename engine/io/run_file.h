@@ -4,7 +4,9 @@
 #pragma once
 
 #include <memory>
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/core/status.h"
 #include "engine/physics/world.h"
@@ -15,6 +17,8 @@ struct RunFileMetadata {
   std::string scene_json;  // the input, verbatim
   double rayleigh_time = 0.0;
   double rayleigh_fraction = 0.0;
+  std::vector<std::int64_t> body_clump_type;  // per body: clump type index, −1 plain sphere
+  std::vector<std::string> clump_type_names;
 };
 
 class RunFileWriter {

@@ -7,7 +7,8 @@ namespace graindem {
 Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
                     const Vec3& velocity, const Vec3& angular_velocity, double radius,
                     double density, Index material) {
-  const double mass = density * 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  const double volume = 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+  const double mass = density * volume;
   const double moment = 0.4 * mass * radius * radius;
   const Index b = bodies.size();
   if (bodies.first_member.empty()) bodies.first_member.push_back(0);
@@ -18,6 +19,7 @@ Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position
   bodies.force.push_back(Vec3::Zero());
   bodies.torque.push_back(Vec3::Zero());
   bodies.mass.push_back(mass);
+  bodies.volume.push_back(volume);
   bodies.inv_mass.push_back(1.0 / mass);
   bodies.inertia.push_back(Vec3::Constant(moment));
   bodies.inv_inertia.push_back(Vec3::Constant(1.0 / moment));
@@ -31,8 +33,9 @@ Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position
 
 Index AddClumpBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
                    const Vec3& velocity, const Vec3& angular_velocity, const Quat& orientation,
-                   double mass, const Vec3& principal_inertia, const std::vector<Vec3>& offsets,
-                   const std::vector<double>& radii, Index material) {
+                   double mass, double volume, const Vec3& principal_inertia,
+                   const std::vector<Vec3>& offsets, const std::vector<double>& radii,
+                   Index material) {
   const Index b = bodies.size();
   if (bodies.first_member.empty()) bodies.first_member.push_back(0);
   bodies.position.push_back(position);
@@ -42,6 +45,7 @@ Index AddClumpBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
   bodies.force.push_back(Vec3::Zero());
   bodies.torque.push_back(Vec3::Zero());
   bodies.mass.push_back(mass);
+  bodies.volume.push_back(volume);
   bodies.inv_mass.push_back(1.0 / mass);
   bodies.inertia.push_back(principal_inertia);
   bodies.inv_inertia.push_back(principal_inertia.cwiseInverse());

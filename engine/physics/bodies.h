@@ -22,6 +22,7 @@ struct Bodies {
   std::vector<Vec3> force;             // [N], accumulated each step
   std::vector<Vec3> torque;            // [N m]
   std::vector<double> mass;            // [kg]
+  std::vector<double> volume;          // solid volume [m³] (clumps: from the shape template)
   std::vector<double> inv_mass;
   std::vector<Vec3> inertia;           // principal moments [kg m²]
   std::vector<Vec3> inv_inertia;
@@ -48,7 +49,8 @@ Index AddSphereBody(Bodies& bodies, MemberSpheres& members, const Vec3& position
 // mass), mass and principal moments from its shape template; returns its body index.
 Index AddClumpBody(Bodies& bodies, MemberSpheres& members, const Vec3& position,
                    const Vec3& velocity, const Vec3& angular_velocity, const Quat& orientation,
-                   double mass, const Vec3& principal_inertia, const std::vector<Vec3>& offsets,
-                   const std::vector<double>& radii, Index material);
+                   double mass, double volume, const Vec3& principal_inertia,
+                   const std::vector<Vec3>& offsets, const std::vector<double>& radii,
+                   Index material);
 
 }  // namespace graindem

@@ -54,6 +54,60 @@ Status ValidateScene(const SceneDescription& scene) {
       return InvalidArgument(at + ".material does not name a defined material");
     }
   }
+  for (size_t t = 0; t < scene.clump_types.size(); ++t) {
+    const ClumpType& c = scene.clump_types[t];
+    const std::string at = Idx("clump_types", t);
+    if (c.member_offsets.empty() || c.member_offsets.size() != c.member_radii.size()) {
+      return InvalidArgument(at + ".members: a clump type needs at least one member sphere");
+    }
+    if (Status s = Positive(c.mass, at + ".mass_kg", "kg"); !s.ok()) return s;
+    if (Status s = Positive(c.volume, at + ".volume_m3", "m3"); !s.ok()) return s;
+    const Vec3& i = c.principal_inertia;
+    for (int k = 0; k < 3; ++k) {
+      if (!(i[k] > 0.0) || !std::isfinite(i[k])) {
+        return InvalidArgument(at + ".principal_inertia_kg_m2." + std::string(1, "xyz"[k]) +
+                               " = " + Num(i[k]) + " is outside the allowed range (0, inf) kg m2");
+      }
+    }
+    // Moments of a real body obey the triangle inequality: I1 + I2 ≥ I3 for every ordering.
+    for (int k = 0; k < 3; ++k) {
+      if (i[(k + 1) % 3] + i[(k + 2) % 3] < i[k] * (1.0 - 1e-12)) {
+        return InvalidArgument(at + ".principal_inertia_kg_m2 = (" + Num(i.x()) + ", " +
+                               Num(i.y()) + ", " + Num(i.z()) +
+                               ") violates the triangle inequality I1 + I2 >= I3 of a rigid body");
+      }
+    }
+    // A member far outside the body the mass and inertia describe is an input error: the size
+    // implied by them is √(5 I_max / 2m) (the radius of a sphere of that mass and moment).
+    const double size = std::sqrt(2.5 * i.maxCoeff() / c.mass);
+    for (size_t m = 0; m < c.member_offsets.size(); ++m) {
+      const std::string mat = at + ".members[" + std::to_string(m) + "]";
+      if (Status s = Positive(c.member_radii[m], mat + ".radius_m", "m"); !s.ok()) return s;
+      if (Status s = Finite(c.member_offsets[m], mat + ".offset_m"); !s.ok()) return s;
+      const double reach = c.member_offsets[m].norm() + c.member_radii[m];
+      if (reach > 3.0 * size) {
+        return InvalidArgument(mat + " reaches " + Num(reach) + " m from the centre of mass, more than 3 x the size " +
+                               Num(size) + " m implied by mass_kg and principal_inertia_kg_m2");
+      }
+    }
+  }
+  for (size_t i = 0; i < scene.clumps.size(); ++i) {
+    const ClumpSpec& c = scene.clumps[i];
+    const std::string at = Idx("clumps", i);
+    if (c.type < 0 || c.type >= static_cast<Index>(scene.clump_types.size())) {
+      return InvalidArgument(at + ".type does not name a defined clump type");
+    }
+    if (c.material < 0 || c.material >= n_mat) {
+      return InvalidArgument(at + ".material does not name a defined material");
+    }
+    if (Status s = Finite(c.position, at + ".position_m"); !s.ok()) return s;
+    if (Status s = Finite(c.velocity, at + ".velocity_m_s"); !s.ok()) return s;
+    if (Status s = Finite(c.angular_velocity, at + ".angular_velocity_rad_s"); !s.ok()) return s;
+    const double qn = c.orientation.coeffs().norm();
+    if (!(qn > 0.0) || !std::isfinite(qn)) {
+      return InvalidArgument(at + ".orientation must be a non-zero finite quaternion");
+    }
+  }
   for (size_t i = 0; i < scene.walls.size(); ++i) {
     const Wall& w = scene.walls[i];
     const std::string at = Idx("walls", i);
@@ -101,6 +155,15 @@ StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
     c.rayleigh_time = std::min(
         c.rayleigh_time, RayleighTime(b.radius, b.density, m.youngs_modulus_pa, m.poisson_ratio));
   }
+  for (const ClumpSpec& k : scene.clumps) {
+    const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
+    const Material& m = scene.materials[static_cast<size_t>(k.material)];
+    const double density = t.mass / t.volume;
+    for (double r : t.member_radii) {
+      c.rayleigh_time =
+          std::min(c.rayleigh_time, RayleighTime(r, density, m.youngs_modulus_pa, m.poisson_ratio));
+    }
+  }
   if (!std::isfinite(c.rayleigh_time)) {
     // No spheres: nothing constrains the step; use the given one or 1/1000 of the duration.
     c.time_step = scene.time_step > 0.0 ? scene.time_step : scene.duration / 1000.0;
@@ -134,8 +197,18 @@ double ChooseSpeedLimit(const SceneDescription& scene) {
     lo = lo.cwiseMin(b.position);
     hi = hi.cwiseMax(b.position);
   }
+  for (const ClumpSpec& k : scene.clumps) {
+    double reach = 0.0;
+    const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
+    for (size_t m = 0; m < t.member_offsets.size(); ++m) {
+      reach = std::max(reach, t.member_offsets[m].norm() + t.member_radii[m]);
+    }
+    v = std::max(v, k.velocity.norm() + k.angular_velocity.norm() * reach);
+    lo = lo.cwiseMin(k.position);
+    hi = hi.cwiseMax(k.position);
+  }
   for (const Wall& w : scene.walls) v = std::max(v, w.velocity.norm());
-  const double extent = scene.spheres.empty() ? 0.0 : (hi - lo).norm();
+  const double extent = scene.spheres.empty() && scene.clumps.empty() ? 0.0 : (hi - lo).norm();
   const double fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
   return 10.0 * (v + fall) + 1.0;
 }
@@ -149,6 +222,12 @@ StatusOr<World> BuildWorld(const SceneDescription& scene) {
   for (const SphereSpec& b : scene.spheres) {
     AddSphereBody(bodies, members, b.position, b.velocity, b.angular_velocity, b.radius, b.density,
                   b.material);
+  }
+  for (const ClumpSpec& c : scene.clumps) {
+    const ClumpType& t = scene.clump_types[static_cast<size_t>(c.type)];
+    AddClumpBody(bodies, members, c.position, c.velocity, c.angular_velocity,
+                 c.orientation.normalized(), t.mass, t.volume, t.principal_inertia,
+                 t.member_offsets, t.member_radii, c.material);
   }
   std::vector<Wall> walls = scene.walls;
   for (Wall& w : walls) {

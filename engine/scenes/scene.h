@@ -22,6 +22,27 @@ struct SphereSpec {
   Index material = 0;
 };
 
+// A rigid clump type: member spheres in the principal body frame (origin at the centre of mass),
+// with the mass, volume and principal moments of inertia of the shape it represents (from the
+// shape template; never summed over overlapping members).
+struct ClumpType {
+  std::string name;
+  std::vector<Vec3> member_offsets;  // [m]
+  std::vector<double> member_radii;  // [m]
+  double mass = 0.0;                 // [kg]
+  double volume = 0.0;               // [m³]
+  Vec3 principal_inertia = Vec3::Zero();  // [kg m²]
+};
+
+struct ClumpSpec {
+  Index type = 0;
+  Vec3 position = Vec3::Zero();          // centre of mass [m]
+  Vec3 velocity = Vec3::Zero();          // [m/s]
+  Vec3 angular_velocity = Vec3::Zero();  // world frame [rad/s]
+  Quat orientation = Quat::Identity();   // body → world
+  Index material = 0;
+};
+
 struct OutputSpec {
   double timeseries_interval = 0.0;  // [s]; 0 → every 1/1000 of the duration
   double trajectory_interval = 0.0;  // [s]; 0 → first and last state only
@@ -30,7 +51,9 @@ struct OutputSpec {
 
 struct SceneDescription {
   std::vector<Material> materials;
-  std::vector<SphereSpec> spheres;
+  std::vector<SphereSpec> spheres;  // bodies 0 .. S−1
+  std::vector<ClumpType> clump_types;
+  std::vector<ClumpSpec> clumps;    // bodies S .. S+C−1
   std::vector<Wall> walls;
   Vec3 gravity = Vec3::Zero();  // [m/s²]
   double time_step = 0.0;       // [s]; 0 → rayleigh_fraction × smallest Rayleigh time

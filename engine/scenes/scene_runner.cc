@@ -11,6 +11,18 @@
 
 namespace graindem {
 
+RunFileMetadata RunMetadataFor(const SceneDescription& scene, const TimeStepChoice& dt,
+                               const std::string& scene_json) {
+  RunFileMetadata meta;
+  meta.scene_json = scene_json;
+  meta.rayleigh_time = dt.rayleigh_time;
+  meta.rayleigh_fraction = dt.fraction;
+  meta.body_clump_type.assign(scene.spheres.size(), -1);
+  for (const ClumpSpec& c : scene.clumps) meta.body_clump_type.push_back(c.type);
+  for (const ClumpType& t : scene.clump_types) meta.clump_type_names.push_back(t.name);
+  return meta;
+}
+
 StatusOr<RunSummary> RunScene(const SceneDescription& scene, const RunOptions& options) {
   if (options.threads > 0) omp_set_num_threads(options.threads);
   StatusOr<TimeStepChoice> dt = ChooseTimeStep(scene);
@@ -30,8 +42,8 @@ StatusOr<RunSummary> RunScene(const SceneDescription& scene, const RunOptions& o
 
   std::unique_ptr<RunFileWriter> writer;
   if (!options.output_path.empty()) {
-    RunFileMetadata meta{options.scene_json, dt->rayleigh_time, dt->fraction};
-    auto w = RunFileWriter::Create(options.output_path, world, meta);
+    auto w = RunFileWriter::Create(options.output_path, world,
+                                   RunMetadataFor(scene, dt.value(), options.scene_json));
     if (!w.ok()) return w.status();
     writer = std::move(w.value());
   }
@@ -89,7 +101,7 @@ StatusOr<RunSummary> RunScene(const SceneDescription& scene, const RunOptions& o
       world.TranslationalKineticEnergy() + world.RotationalKineticEnergy();
   summary.wall_seconds = wall;
   summary.sphere_steps_per_second =
-      wall > 0.0 ? static_cast<double>(summary.steps) * summary.bodies / wall : 0.0;
+      wall > 0.0 ? static_cast<double>(summary.steps) * world.members().size() / wall : 0.0;
   summary.neighbor_rebuilds = world.neighbors().rebuild_count();
   return summary;
 }

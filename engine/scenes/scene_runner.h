@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/core/status.h"
+#include "engine/io/run_file.h"
 #include "engine/scenes/scene.h"
 
 namespace graindem {
@@ -43,5 +44,9 @@ struct RunSummary {
 };
 
 StatusOr<RunSummary> RunScene(const SceneDescription& scene, const RunOptions& options);
+
+// What a result file records about the scene (time step, clump types of the bodies, the input).
+RunFileMetadata RunMetadataFor(const SceneDescription& scene, const TimeStepChoice& dt,
+                               const std::string& scene_json);
 
 }  // namespace graindem

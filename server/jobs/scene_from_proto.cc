@@ -68,6 +68,48 @@ StatusOr<SceneDescription> SceneFromProto(const v1::Scene& in) {
     s.material = mat.value();
     out.spheres.push_back(s);
   }
+  for (int i = 0; i < in.clump_types_size(); ++i) {
+    const v1::ClumpType& t = in.clump_types(i);
+    ClumpType type;
+    type.name = t.name();
+    for (int k = 0; k < i; ++k) {
+      if (in.clump_types(k).name() == t.name()) {
+        return InvalidArgument(At("clump_types", i) + ".name = '" + t.name() + "' is used twice");
+      }
+    }
+    for (const v1::ClumpMember& m : t.members()) {
+      type.member_offsets.push_back(ToVec(m.offset_m()));
+      type.member_radii.push_back(m.radius_m());
+    }
+    type.mass = t.mass_kg();
+    type.volume = t.volume_m3();
+    type.principal_inertia = ToVec(t.principal_inertia_kg_m2());
+    out.clump_types.push_back(type);
+  }
+  for (int i = 0; i < in.clumps_size(); ++i) {
+    const v1::Clump& c = in.clumps(i);
+    ClumpSpec spec;
+    Index type = -1;
+    for (int k = 0; k < in.clump_types_size(); ++k) {
+      if (in.clump_types(k).name() == c.type()) type = k;
+    }
+    if (type < 0) {
+      return InvalidArgument(At("clumps", i) + ".type = '" + c.type() +
+                             "' is not a defined clump type name");
+    }
+    spec.type = type;
+    auto mat = MaterialIndex(table, c.material(), At("clumps", i) + ".material");
+    if (!mat.ok()) return mat.status();
+    spec.material = mat.value();
+    spec.position = ToVec(c.position_m());
+    spec.velocity = ToVec(c.velocity_m_s());
+    spec.angular_velocity = ToVec(c.angular_velocity_rad_s());
+    if (c.has_orientation()) {
+      const v1::Quaternion& q = c.orientation();
+      spec.orientation = Quat(q.w(), q.x(), q.y(), q.z());
+    }
+    out.clumps.push_back(spec);
+  }
   for (int i = 0; i < in.walls_size(); ++i) {
     const v1::Wall& w = in.walls(i);
     Wall wall;

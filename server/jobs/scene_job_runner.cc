@@ -99,7 +99,7 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
     }
   }
 
-  const RunFileMetadata meta{options.scene_json, dt->rayleigh_time, dt->fraction};
+  const RunFileMetadata meta = RunMetadataFor(scene, dt.value(), options.scene_json);
   std::unique_ptr<RunFileWriter> writer;
   auto open_writer = [&]() -> Status {
     if (!with_file) return Status::Ok();

@@ -33,7 +33,7 @@ World MakeClumpWorld(const std::vector<ClumpInit>& clumps, const std::vector<Wal
   MemberSpheres members;
   for (const ClumpInit& c : clumps) {
     AddClumpBody(bodies, members, c.position, c.velocity, c.omega, c.orientation, c.mass,
-                 c.inertia, c.offsets, c.radii, 0);
+                 c.mass / 2600.0, c.inertia, c.offsets, c.radii, 0);
   }
   return World(MaterialTable({material}), std::move(bodies), std::move(members), walls, settings);
 }

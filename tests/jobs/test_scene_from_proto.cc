@@ -2,6 +2,8 @@
 // message that names the field and the allowed range.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "server/jobs/scene_from_proto.h"
@@ -88,6 +90,58 @@ INSTANTIATE_TEST_SUITE_P(
                 "time_step.dt_s"},
         BadCase{"not_json", "{materials: ", "invalid scene JSON"}),
     [](const auto& p) { return std::string(p.param.name); });
+
+const std::string kClumpExample =
+    std::string(GRAINDEM_SOURCE_DIR) + "/docs/examples/clump_drop.json";
+
+TEST(SceneJson, ClumpExampleLoads) {
+  auto scene = LoadSceneFile(kClumpExample);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  ASSERT_EQ(scene->clump_types.size(), 1u);
+  EXPECT_EQ(scene->clump_types[0].member_radii.size(), 2u);
+  EXPECT_DOUBLE_EQ(scene->clump_types[0].principal_inertia.x(), 2.7227e-13);
+  ASSERT_EQ(scene->clumps.size(), 1u);
+  EXPECT_DOUBLE_EQ(scene->clumps[0].orientation.w(), 0.9553);
+  EXPECT_EQ(scene->spheres.size(), 1u);
+}
+
+// The clump example with one substitution, parsed and converted.
+Status ClumpSceneWith(const std::string& from, const std::string& to) {
+  std::ifstream in(kClumpExample);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto at = json.find(from);
+  if (at == std::string::npos) return Internal("test: '" + from + "' not in the example");
+  json.replace(at, from.size(), to);
+  auto proto = ParseSceneJson(json);
+  return proto.ok() ? SceneFromProto(proto.value()).status() : proto.status();
+}
+
+TEST(SceneJson, BadClumpTypesAreRejectedNamingTheProblem) {
+  struct Case {
+    std::string from, to, message;
+  };
+  const Case cases[] = {
+      {R"([{"offset_m": {"x": 0.0007}, "radius_m": 0.0005},
+                 {"offset_m": {"x": -0.0007}, "radius_m": 0.0005}])",
+       "[]", "clump_types[0].members: a clump type needs at least one member sphere"},
+      {R"("x": 2.7227e-13)", R"("x": -1e-13)",
+       "clump_types[0].principal_inertia_kg_m2.x = -1e-13 is outside the allowed range (0, inf)"},
+      {R"("x": 2.7227e-13, "y": 1.6064e-12, "z": 1.6064e-12)",
+       R"("x": 1e-13, "y": 1e-13, "z": 1.6064e-12)", "violates the triangle inequality"},
+      {R"("offset_m": {"x": -0.0007})", R"("offset_m": {"x": -0.007})",
+       "clump_types[0].members[1] reaches"},
+      {R"("type": "dumbbell", )", R"("type": "nope", )",
+       "clumps[0].type = 'nope' is not a defined clump type name"},
+      {R"("mass_kg": 2.7227e-6)", R"("mass_kg": 0)", "clump_types[0].mass_kg = 0 is outside"},
+      {R"("orientation": {"w": 0.9553, "y": 0.2955})", R"("orientation": {"w": 0})",
+       "clumps[0].orientation must be a non-zero finite quaternion"},
+  };
+  for (const Case& c : cases) {
+    const Status s = ClumpSceneWith(c.from, c.to);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << c.message << ": " << s.message();
+    EXPECT_NE(s.message().find(c.message), std::string::npos) << s.message();
+  }
+}
 
 TEST(SceneJson, MissingFileIsNotFound) {
   auto scene = LoadSceneFile("/nonexistent/scene.json");
