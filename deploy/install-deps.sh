@@ -8,7 +8,7 @@ PACKAGES=(
   libeigen3-dev libhdf5-dev hdf5-tools
   libgrpc++-dev libprotobuf-dev protobuf-compiler protobuf-compiler-grpc
   libgtest-dev libgmock-dev libbenchmark-dev
-  libcli11-dev libspdlog-dev
+  libcli11-dev libspdlog-dev libssl-dev
   liggghts openmpi-bin
 )
 
