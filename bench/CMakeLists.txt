@@ -15,3 +15,8 @@ target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${P
 # The paper's sphere direct shear campaign at a documented reduced cost (docs/validation.md).
 add_executable(bench_direct_shear_campaign direct_shear_campaign.cc)
 target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_engine graindem_warnings)
+
+if(TARGET graindem_shape)
+  add_executable(bench_clump_bed clump_bed_bench.cc)
+  target_link_libraries(bench_clump_bed PRIVATE graindem_engine graindem_shape graindem_warnings)
+endif()

@@ -151,12 +151,12 @@ void World::UpdateMembers() {
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
-    const Quat& q = bodies_.orientation[b];
+    const Mat3 rot = bodies_.orientation[b].toRotationMatrix();  // once per body, not member
     const Vec3& xb = bodies_.position[b];
     const Vec3& vb = bodies_.velocity[b];
     const Vec3& wb = bodies_.angular_velocity[b];
     for (Index m = bodies_.first_member[b]; m < bodies_.first_member[b + 1]; ++m) {
-      const Vec3 arm = q * members_.offset[m];
+      const Vec3 arm = rot * members_.offset[m];
       member_position_[m] = xb + arm;
       member_velocity_[m] = vb + wb.cross(arm);
       member_omega_[m] = wb;
