@@ -3,6 +3,8 @@
 # suite; then builds the engine and its tests with AddressSanitizer + UBSan and runs them.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+# ccache: paths relative to the checkout, so clones in other folders share the cache.
+export CCACHE_BASEDIR="$PWD" CCACHE_NOHASHDIR=1
 deploy/install-deps.sh
 jobs=$(nproc)
 
