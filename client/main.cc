@@ -1,6 +1,7 @@
 // graindem: command-line client. `run --local` runs a scene in-process (no server) through the
 // same job runner the server uses (server/jobs/scene_job_runner.h), so a local run and a
-// server run of one scene give the same datasets; `demo` runs the built-in settling sphere bed;
+// server run of one scene give the same datasets; `demo` runs the built-in settling sphere bed
+// the same way;
 // `submit | status | list | watch | cancel | fetch` talk to graindemd (client/service_commands.h).
 #include <spdlog/spdlog.h>
 
@@ -10,7 +11,6 @@
 
 #include "client/service_commands.h"
 #include "client/templates_command.h"
-#include "engine/scenes/scene_runner.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/scene_from_proto.h"
 #include "server/jobs/scene_job_runner.h"
@@ -66,8 +66,21 @@ int main(int argc, char** argv) {
   if (templates.Selected()) return templates.Run();
   if (service.Selected()) return service.Run();
 
-  graindem::RunOptions options;
-  options.threads = threads;
+  // `run --local` and `demo` go through the same job runner as graindemd.
+  auto run_scene = [&](const char* what, const graindem::SceneDescription& scene,
+                       const std::string& json, const std::string& output) {
+    graindem::jobs::SceneJobOptions job;
+    job.output_path = output;
+    job.scene_json = json;
+    job.threads = threads;
+    auto result = graindem::jobs::RunSceneJob(scene, job);
+    if (!result.ok()) {
+      spdlog::error("{}", result.status().message());
+      return ExitCodeFor(result.status());
+    }
+    PrintSummary(what, result->summary, output);
+    return 0;
+  };
   if (*run) {
     if (!local) {
       spdlog::error("run: add --local to run in-process, or use `graindem submit` for graindemd");
@@ -79,25 +92,9 @@ int main(int argc, char** argv) {
       spdlog::error("{}", scene.status().message());
       return ExitCodeFor(scene.status());
     }
-    graindem::jobs::SceneJobOptions job;
-    job.output_path = out_path;
-    job.scene_json = json;
-    job.threads = threads;
-    auto result = graindem::jobs::RunSceneJob(scene.value(), job);
-    if (!result.ok()) {
-      spdlog::error("{}", result.status().message());
-      return ExitCodeFor(result.status());
-    }
-    PrintSummary("run", result->summary, out_path);
-    return 0;
+    return run_scene("run", scene.value(), json, out_path);
   }
-  options.output_path = demo_out;
-  options.scene_json = "{\"builtin\": \"sphere_bed\", \"spheres\": " + std::to_string(bed.count) + "}";
-  auto summary = graindem::RunScene(graindem::MakeSphereBed(bed), options);
-  if (!summary.ok()) {
-    spdlog::error("{}", summary.status().message());
-    return ExitCodeFor(summary.status());
-  }
-  PrintSummary("demo (settling sphere bed)", summary.value(), demo_out);
-  return 0;
+  const std::string json =
+      "{\"builtin\": \"sphere_bed\", \"spheres\": " + std::to_string(bed.count) + "}";
+  return run_scene("demo (settling sphere bed)", graindem::MakeSphereBed(bed), json, demo_out);
 }

@@ -1,9 +1,9 @@
-// Runs a generic scene in-process and writes its HDF5 result file.
+// What a scene run reports and records. The run loop itself is the job runner
+// (server/jobs/scene_job_runner.h), shared by `graindem run --local`, `graindem demo` and
+// graindemd.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <string>
 
 #include "engine/core/status.h"
@@ -11,21 +11,6 @@
 #include "engine/scenes/scene.h"
 
 namespace graindem {
-
-struct RunProgress {
-  std::int64_t step = 0;
-  std::int64_t total_steps = 0;
-  double time = 0.0;  // simulated [s]
-  double kinetic_energy = 0.0;  // [J]
-};
-
-struct RunOptions {
-  std::string output_path;   // HDF5 file; empty → no file
-  std::string scene_json;    // stored verbatim in the file
-  int threads = 0;           // 0 → OpenMP default
-  const std::atomic<bool>* cancel = nullptr;
-  std::function<void(const RunProgress&)> progress;  // called at each time-series sample
-};
 
 struct RunSummary {
   Index bodies = 0;
@@ -38,12 +23,10 @@ struct RunSummary {
   double kinetic_energy_initial = 0.0;  // [J]
   double kinetic_energy_final = 0.0;    // [J]
   double wall_seconds = 0.0;
-  double sphere_steps_per_second = 0.0;
+  double sphere_steps_per_second = 0.0;  // member spheres × steps / wall time
   std::int64_t neighbor_rebuilds = 0;
   std::string kernel;
 };
-
-StatusOr<RunSummary> RunScene(const SceneDescription& scene, const RunOptions& options);
 
 // What a result file records about the scene (time step, clump types of the bodies, the input).
 RunFileMetadata RunMetadataFor(const SceneDescription& scene, const TimeStepChoice& dt,

@@ -67,7 +67,7 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
   if (!built.ok()) return built.status();
   World& world = built.value();
 
-  // The same step counts and record cadence as RunScene.
+  // Steps: duration / dt rounded; time series and frames at their cadence plus the last step.
   const auto steps = static_cast<std::int64_t>(std::llround(scene.duration / dt->time_step));
   auto every = [&](double interval, std::int64_t fallback) -> std::int64_t {
     if (interval <= 0.0) return fallback;
@@ -154,7 +154,7 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
   };
 
   if (!result.resumed) {
-    // Initial state: forces at t = 0, then the first record (as RunScene).
+    // Initial state: forces at t = 0, then the first record.
     world.UpdateNeighbors();
     world.ComputeForces();
     progress_state.kinetic_energy_initial =
@@ -241,7 +241,7 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
       world.TranslationalKineticEnergy() + world.RotationalKineticEnergy();
   summary.wall_seconds = wall;
   summary.sphere_steps_per_second =
-      wall > 0.0 ? static_cast<double>(summary.steps) * summary.bodies / wall : 0.0;
+      wall > 0.0 ? static_cast<double>(summary.steps) * world.members().size() / wall : 0.0;
   summary.neighbor_rebuilds = world.neighbors().rebuild_count();
   return result;
 }

@@ -1,11 +1,10 @@
-// Runs a generic scene job: the engine loop of RunScene (engine/scenes/scene_runner.h) plus what
-// a service needs on top — periodic durable checkpoints, resuming from the last one, graceful
+// Runs a generic scene job: the engine's stage loop (engine/scenes/stage.h) plus what a service
+// needs on top — periodic durable checkpoints, resuming from the last one, graceful
 // interruption, and progress with access to the live World (for force-chain snapshots).
 // `graindem run --local` and graindemd both run scenes through this function, so a local run
 // and a server run of one spec produce the same datasets.
 //
-// Without a work folder the result is written straight to `output_path` (a single segment,
-// like RunScene). With one, the result is written in segments (server/jobs/result_segments.h)
+// Without a work folder the result is written straight to `output_path` (a single segment). With one, the result is written in segments (server/jobs/result_segments.h)
 // and joined at the end; checkpoints go to `work_dir/checkpoint.bin`.
 #pragma once
 

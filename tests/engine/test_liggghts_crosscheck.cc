@@ -94,6 +94,13 @@ Deviation Compare(const SceneDescription& scene, double dt, long long steps) {
   return d;
 }
 
+// Round-off agreement: positions to 1e-9 of a diameter, velocities to 1e-7 of the largest.
+void ExpectRoundOffAgreement(const Deviation& d) {
+  EXPECT_LT(d.position, 1e-9);
+  EXPECT_LT(d.velocity, 1e-7);
+  EXPECT_LT(d.omega, 1e-7);
+}
+
 class LiggghtsCrossCheck : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -103,30 +110,22 @@ class LiggghtsCrossCheck : public ::testing::Test {
 
 TEST_F(LiggghtsCrossCheck, ObliqueImpactsWithSpinFrictionAndWall) {
   const Deviation d = Compare(ObliqueImpact(), 1e-7, 100000);
-  EXPECT_LT(d.position, 1e-9);
-  EXPECT_LT(d.velocity, 1e-7);
-  EXPECT_LT(d.omega, 1e-7);
+  ExpectRoundOffAgreement(d);
 }
 
 TEST_F(LiggghtsCrossCheck, SpheresThrownIntoABox) {
   const Deviation d = Compare(SmallBox(false, false), 5e-7, 4000);
-  EXPECT_LT(d.position, 1e-9);
-  EXPECT_LT(d.velocity, 1e-7);
-  EXPECT_LT(d.omega, 1e-7);
+  ExpectRoundOffAgreement(d);
 }
 
 TEST_F(LiggghtsCrossCheck, RollingResistance) {
   const Deviation d = Compare(SmallBox(true, false), 5e-7, 4000);
-  EXPECT_LT(d.position, 1e-9);
-  EXPECT_LT(d.velocity, 1e-7);
-  EXPECT_LT(d.omega, 1e-7);
+  ExpectRoundOffAgreement(d);
 }
 
 TEST_F(LiggghtsCrossCheck, LimitForce) {
   const Deviation d = Compare(SmallBox(false, true), 5e-7, 4000);
-  EXPECT_LT(d.position, 1e-9);
-  EXPECT_LT(d.velocity, 1e-7);
-  EXPECT_LT(d.omega, 1e-7);
+  ExpectRoundOffAgreement(d);
 }
 
 }  // namespace

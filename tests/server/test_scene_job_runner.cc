@@ -1,12 +1,14 @@
-// The job runner against the engine's own RunScene, and checkpoint / resume: a run interrupted
+// The job runner against a World stepped by hand, and checkpoint / resume: a run interrupted
 // at any point and resumed from its checkpoint gives the same datasets, bit for bit, as an
 // uninterrupted run.
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <filesystem>
 
-#include "engine/scenes/scene_runner.h"
+#include "engine/io/h5.h"
+#include "engine/scenes/scene.h"
 #include "server/jobs/checkpoint_file.h"
 #include "server/jobs/scene_from_proto.h"
 #include "server/jobs/scene_job_runner.h"
@@ -45,21 +47,33 @@ class SceneJobRunner : public ::testing::Test {
   SceneDescription scene_;
 };
 
-TEST_F(SceneJobRunner, WritesTheSameDatasetsAsRunScene) {
-  RunOptions engine;
-  engine.output_path = Path("engine.h5");
-  engine.scene_json = json_;
-  auto reference = RunScene(scene_, engine);
-  ASSERT_TRUE(reference.ok()) << reference.status().message();
-
+TEST_F(SceneJobRunner, EndsInTheStateOfTheWorldSteppedByHand) {
   SceneJobOptions job;
   job.output_path = Path("job.h5");
   job.scene_json = json_;
   auto run = RunSceneJob(scene_, job);
   ASSERT_TRUE(run.ok()) << run.status().message();
-  EXPECT_EQ(run->summary.steps, reference->steps);
-  EXPECT_EQ(run->summary.kinetic_energy_final, reference->kinetic_energy_final);
-  EXPECT_EQ(testing::CompareResultFiles(engine.output_path, job.output_path), "");
+
+  auto world = BuildWorld(scene_);
+  ASSERT_TRUE(world.ok());
+  const auto dt = ChooseTimeStep(scene_);
+  ASSERT_TRUE(dt.ok());
+  const auto steps = std::llround(scene_.duration / dt->time_step);
+  EXPECT_EQ(run->summary.steps, steps);
+  for (long long i = 0; i < steps; ++i) ASSERT_TRUE(world->Step().ok());
+  EXPECT_EQ(run->summary.kinetic_energy_final,
+            world->TranslationalKineticEnergy() + world->RotationalKineticEnergy());
+
+  H5::H5File file(job.output_path, H5F_ACC_RDONLY);
+  std::vector<hsize_t> dims;
+  const auto pos = h5::ReadDoubles(file, "/trajectory/position_m", &dims);
+  ASSERT_EQ(dims.size(), 3u);
+  const size_t last = (dims[0] - 1) * dims[1] * 3;
+  for (Index b = 0; b < world->bodies().size(); ++b) {
+    for (int k = 0; k < 3; ++k) {
+      ASSERT_EQ(pos[last + 3 * static_cast<size_t>(b) + k], world->bodies().position[b][k]);
+    }
+  }
 }
 
 TEST_F(SceneJobRunner, InterruptedAndResumedRunsEqualAnUninterruptedOne) {
