@@ -26,6 +26,7 @@ add_library(graindem_engine
   scenes/campaign.cc
   io/shear_result.cc
 )
+target_compile_options(graindem_engine PRIVATE -fno-math-errno)
 target_link_libraries(graindem_engine
   PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
