@@ -20,3 +20,8 @@ if(TARGET graindem_shape)
   add_executable(bench_clump_bed clump_bed_bench.cc)
   target_link_libraries(bench_clump_bed PRIVATE graindem_engine graindem_shape graindem_warnings)
 endif()
+
+if(TARGET graindem_shape)
+  add_executable(bench_virtual_sand virtual_sand_report.cc)
+  target_link_libraries(bench_virtual_sand PRIVATE graindem_shape graindem_warnings)
+endif()

@@ -19,6 +19,7 @@ add_library(graindem_shape
   shape_descriptors.cc
   clump_accuracy.cc
   shape_template.cc
+  virtual_sand.cc
   ../io/template_library.cc
 )
 target_link_libraries(graindem_shape

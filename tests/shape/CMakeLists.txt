@@ -9,6 +9,7 @@ graindem_test(shape_tests
     test_mass_properties.cc
     test_sphere_filling.cc
     test_shape_template.cc
+    test_virtual_sand.cc
   LIBS graindem_shape)
 
 # The `graindem templates` command, compiled here from its client source so that it is tested
