@@ -1,18 +1,16 @@
 // The real `graindem` executable: exit codes, messages, and the result file (real HDF5) — and no
 // partial or clobbered file when a run fails.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <H5Cpp.h>
 
-#include <array>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 
 #include "engine/io/h5.h"
+#include "tests/support/run_command.h"
 
 namespace {
 
@@ -20,21 +18,9 @@ namespace fs = std::filesystem;
 const std::string kCli = std::string(GRAINDEM_BINARY_DIR) + "/graindem";
 const std::string kExample = std::string(GRAINDEM_SOURCE_DIR) + "/docs/examples/oblique_impact.json";
 
-struct Result {
-  int exit_code = -1;
-  std::string output;  // stdout and stderr
-};
+using Result = graindem::testing::CommandResult;
 
-Result RunCli(const std::string& args) {
-  Result r;
-  FILE* pipe = popen((kCli + " " + args + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+Result RunCli(const std::string& args) { return graindem::testing::RunCommand(kCli + " " + args); }
 
 class Cli : public ::testing::Test {
  protected:

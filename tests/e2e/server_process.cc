@@ -115,15 +115,6 @@ std::unique_ptr<v1::Templates::Stub> ServerProcess::Templates() const {
   return v1::Templates::NewStub(Channel(address_));
 }
 
-CliResult RunClient(const std::string& args) {
-  CliResult r;
-  FILE* pipe = popen((kClient + " " + args + " 2>&1").c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), pipe) != nullptr) r.output += buf.data();
-  const int status = pclose(pipe);
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+CliResult RunClient(const std::string& args) { return RunCommand(kClient + " " + args); }
 
 }  // namespace graindem::testing

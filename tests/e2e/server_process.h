@@ -11,6 +11,7 @@
 
 #include "graindem/v1/jobs.grpc.pb.h"
 #include "graindem/v1/templates.grpc.pb.h"
+#include "tests/support/run_command.h"
 
 namespace graindem::testing {
 
@@ -39,10 +40,8 @@ class ServerProcess {
 };
 
 // Runs the real graindem client; output is stdout and stderr together.
-struct CliResult {
-  int exit_code = -1;
-  std::string output;
-};
+using CliResult = CommandResult;
+// The real graindem client with these arguments.
 CliResult RunClient(const std::string& args);
 
 }  // namespace graindem::testing

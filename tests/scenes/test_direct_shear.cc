@@ -14,21 +14,12 @@
 #include "engine/io/shear_result.h"
 #include "engine/scenes/campaign.h"
 #include "engine/scenes/direct_shear.h"
+#include "tests/scenes/specimen_test_options.h"
 
 namespace graindem {
 namespace {
 
-SpecimenOptions ShearSpecimenOptions(int count, double box, double height, double stress) {
-  SpecimenOptions o;
-  o.count = count;
-  o.box_x_m = o.box_y_m = box;
-  o.height_m = height;
-  o.rayleigh_fraction = 0.2;
-  o.consolidation.wall_speed_m_s = 0.2;
-  o.consolidation.target_stress_pa = stress;
-  o.consolidation.max_time_s = 0.5;
-  return o;
-}
+using testing::SmallSpecimen;
 
 DirectShearOptions FastShear(double friction) {
   DirectShearOptions d;
@@ -42,7 +33,7 @@ DirectShearOptions FastShear(double friction) {
 
 const Specimen& SharedSpecimen() {
   static const Specimen specimen = [] {
-    auto s = MakeSpecimen(ShearSpecimenOptions(400, 10e-3, 30e-3, 50e3));
+    auto s = MakeSpecimen(SmallSpecimen(400, 10e-3, 30e-3, 50e3));
     EXPECT_TRUE(s.ok()) << s.status().message();
     return s.value();
   }();
@@ -140,7 +131,7 @@ TEST(DirectShear, BadOptionsNameTheField) {
 
 TEST(Campaign, TwoStressesGiveAMohrCoulombLine) {
   CampaignOptions c;
-  c.specimen = ShearSpecimenOptions(200, 8e-3, 25e-3, 50e3);
+  c.specimen = SmallSpecimen(200, 8e-3, 25e-3, 50e3);
   c.shear = FastShear(0.4);
   c.shear.max_shear_ratio = 0.1;
   c.shear.residual_from_ratio = 0.08;

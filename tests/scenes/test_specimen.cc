@@ -14,24 +14,15 @@
 #include "engine/scenes/servo.h"
 #include "engine/scenes/specimen.h"
 #include "engine/scenes/stage.h"
+#include "tests/scenes/specimen_test_options.h"
 
 namespace graindem {
 namespace {
 
-SpecimenOptions Small(int count, double box, double height, double stress) {
-  SpecimenOptions o;
-  o.count = count;
-  o.box_x_m = o.box_y_m = box;
-  o.height_m = height;
-  o.rayleigh_fraction = 0.2;
-  o.consolidation.wall_speed_m_s = 0.2;
-  o.consolidation.target_stress_pa = stress;
-  o.consolidation.max_time_s = 0.5;
-  return o;
-}
+using testing::SmallSpecimen;
 
 TEST(Insertion, NoOverlapsAndEveryParticleInsideTheBox) {
-  SpecimenOptions o = Small(400, 10e-3, 30e-3, 50e3);
+  SpecimenOptions o = SmallSpecimen(400, 10e-3, 30e-3, 50e3);
   auto s = InsertLooseSample(o);
   ASSERT_TRUE(s.ok()) << s.status().message();
   const auto& x = s->bodies.position;
@@ -66,7 +57,7 @@ double MassFractionBelow(const LooseSample& s, double d) {
 TEST(Insertion, SizeDistributionByNumberAndByMass) {
   // Uniform 1–2 mm. By number: mean d = 1.5 mm, mass below 1.5 mm = (1.5⁴ − 1)/(2⁴ − 1) = 0.271.
   // By mass: mass below 1.5 mm = 0.5, number density ∝ d⁻³ so mean d = 4/3 mm.
-  SpecimenOptions o = Small(4000, 40e-3, 40e-3, 50e3);
+  SpecimenOptions o = SmallSpecimen(4000, 40e-3, 40e-3, 50e3);
   auto by_number = InsertLooseSample(o);
   ASSERT_TRUE(by_number.ok());
   o.sizes.basis = SizeBasis::kByMass;
@@ -84,7 +75,7 @@ TEST(Insertion, SizeDistributionByNumberAndByMass) {
 }
 
 TEST(Insertion, TotalMassIsMetToWithinOneParticle) {
-  SpecimenOptions o = Small(0, 10e-3, 30e-3, 50e3);
+  SpecimenOptions o = SmallSpecimen(0, 10e-3, 30e-3, 50e3);
   o.total_mass_kg = 1e-3;  // 1 g
   auto s = InsertLooseSample(o);
   ASSERT_TRUE(s.ok());
@@ -95,21 +86,21 @@ TEST(Insertion, TotalMassIsMetToWithinOneParticle) {
 }
 
 TEST(SpecimenOptions, BadInputNamesTheFieldAndItsRange) {
-  SpecimenOptions o = Small(100, 10e-3, 30e-3, 50e3);
+  SpecimenOptions o = SmallSpecimen(100, 10e-3, 30e-3, 50e3);
   o.sizes.diameter_max_m = 0.5e-3;
   Status s = ValidateSpecimenOptions(o);
   EXPECT_EQ(s.code(), StatusCode::kInvalidArgument);
   EXPECT_NE(s.message().find("specimen.sizes.diameter_max_m"), std::string::npos);
   EXPECT_NE(s.message().find("allowed range"), std::string::npos);
-  o = Small(100, 10e-3, 30e-3, -1.0);
+  o = SmallSpecimen(100, 10e-3, 30e-3, -1.0);
   EXPECT_NE(ValidateSpecimenOptions(o).message().find("consolidation.target_stress_pa"),
             std::string::npos);
-  o = Small(100, 10e-3, 30e-3, 50e3);
+  o = SmallSpecimen(100, 10e-3, 30e-3, 50e3);
   o.consolidation.servo.gain_fraction = 1.5;
   EXPECT_NE(ValidateSpecimenOptions(o).message().find("consolidation.servo.gain_fraction"),
             std::string::npos);
   // Too many particles for the box: a clear error, not an endless loop.
-  o = Small(2000, 8e-3, 8e-3, 50e3);
+  o = SmallSpecimen(2000, 8e-3, 8e-3, 50e3);
   o.insertion_attempts = 50;
   auto crowded = InsertLooseSample(o);
   ASSERT_FALSE(crowded.ok());
@@ -140,7 +131,7 @@ double SolidFraction(const Specimen& sp, const Vec3& lo, const Vec3& hi, int n) 
 
 TEST(Consolidation, FrictionlessCompactionReachesTargetAndADenseRandomPacking) {
   const double target = 50e3;
-  auto sp = MakeSpecimen(Small(500, 11e-3, 30e-3, target));
+  auto sp = MakeSpecimen(SmallSpecimen(500, 11e-3, 30e-3, target));
   ASSERT_TRUE(sp.ok()) << sp.status().message();
   const SpecimenState& s = sp->state;
   EXPECT_TRUE(s.equilibrium);
@@ -170,14 +161,14 @@ TEST(Consolidation, FrictionlessCompactionReachesTargetAndADenseRandomPacking) {
   // Solid volume from the body volumes, void ratio from the wall gap.
   EXPECT_NEAR(s.void_ratio, 11e-3 * 11e-3 * s.height_m / s.solid_volume_m3 - 1.0, 1e-12);
   // Frictionless: a higher stress packs denser.
-  auto dense = MakeSpecimen(Small(500, 11e-3, 30e-3, 4.0 * target));
+  auto dense = MakeSpecimen(SmallSpecimen(500, 11e-3, 30e-3, 4.0 * target));
   ASSERT_TRUE(dense.ok());
   EXPECT_LT(dense->state.void_ratio, s.void_ratio);
 }
 
 TEST(Servo, HoldsAConstantTargetWithinTwoPercentOnceSettled) {
   const double target = 40e3;
-  auto sp = MakeSpecimen(Small(250, 9e-3, 25e-3, target));
+  auto sp = MakeSpecimen(SmallSpecimen(250, 9e-3, 25e-3, target));
   ASSERT_TRUE(sp.ok()) << sp.status().message();
   // A fresh world from the specimen, the servo on the top wall, then a step of the target.
   Material m = sp->material;
@@ -207,7 +198,7 @@ TEST(Servo, HoldsAConstantTargetWithinTwoPercentOnceSettled) {
 }
 
 TEST(SpecimenFile, RoundTrip) {
-  auto sp = MakeSpecimen(Small(150, 8e-3, 25e-3, 25e3));
+  auto sp = MakeSpecimen(SmallSpecimen(150, 8e-3, 25e-3, 25e3));
   ASSERT_TRUE(sp.ok()) << sp.status().message();
   const std::string path =
       (std::filesystem::temp_directory_path() / "graindem_test_specimen.h5").string();
