@@ -100,4 +100,10 @@ double ReadDoubleAttribute(const H5::H5Object& obj, const std::string& name) {
   return v;
 }
 
+std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name) {
+  std::int64_t v = 0;
+  obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
+  return v;
+}
+
 }  // namespace graindem::h5

@@ -40,5 +40,6 @@ std::vector<double> ReadDoubles(const H5::H5File& file, const std::string& path,
 std::vector<std::int64_t> ReadInt64s(const H5::H5File& file, const std::string& path);
 std::string ReadStringAttribute(const H5::H5Object& obj, const std::string& name);
 double ReadDoubleAttribute(const H5::H5Object& obj, const std::string& name);
+std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name);
 
 }  // namespace graindem::h5

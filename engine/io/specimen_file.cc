@@ -40,12 +40,6 @@ std::vector<std::string> Split(const std::string& s) {
   return out;
 }
 
-std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name) {
-  std::int64_t v = 0;
-  obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
-  return v;
-}
-
 void WriteVec3s(H5::Group& g, const std::string& name, const std::vector<Vec3>& v,
                 const std::string& units) {
   const std::vector<double> flat = Flatten(v);
@@ -191,7 +185,7 @@ StatusOr<Specimen> ReadSpecimenFile(const std::string& path) {
     sp.box_x_m = h5::ReadDoubleAttribute(root, "box_x_m");
     sp.box_y_m = h5::ReadDoubleAttribute(root, "box_y_m");
     sp.density_kg_m3 = h5::ReadDoubleAttribute(root, "density_kg_m3");
-    sp.seed = static_cast<std::uint64_t>(ReadInt64Attribute(root, "seed"));
+    sp.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(root, "seed"));
     sp.target_stress_pa = h5::ReadDoubleAttribute(root, "target_stress_pa");
     sp.shape_source = h5::ReadStringAttribute(root, "shape_source");
     for (int k = 0; k < 3; ++k) {
@@ -201,7 +195,7 @@ StatusOr<Specimen> ReadSpecimenFile(const std::string& path) {
     sp.run.rayleigh_time_s = h5::ReadDoubleAttribute(root, "rayleigh_time_s");
     sp.run.approach_time_s = h5::ReadDoubleAttribute(root, "approach_time_s");
     sp.run.servo_time_s = h5::ReadDoubleAttribute(root, "servo_time_s");
-    sp.run.steps = ReadInt64Attribute(root, "steps");
+    sp.run.steps = h5::ReadInt64Attribute(root, "steps");
     sp.run.wall_seconds = h5::ReadDoubleAttribute(root, "wall_time_s");
 
     H5::Group mat = file.openGroup("/material");
@@ -274,11 +268,11 @@ StatusOr<Specimen> ReadSpecimenFile(const std::string& path) {
     s.void_ratio = h5::ReadDoubleAttribute(state, "void_ratio");
     s.coordination.z = h5::ReadDoubleAttribute(state, "coordination_number");
     s.coordination.z_mechanical = h5::ReadDoubleAttribute(state, "mechanical_coordination_number");
-    s.coordination.contacts = ReadInt64Attribute(state, "contacts");
-    s.coordination.rattlers = ReadInt64Attribute(state, "rattlers");
+    s.coordination.contacts = h5::ReadInt64Attribute(state, "contacts");
+    s.coordination.rattlers = h5::ReadInt64Attribute(state, "rattlers");
     s.unbalanced_force_ratio = h5::ReadDoubleAttribute(state, "unbalanced_force_ratio");
     s.kinetic_energy_ratio = h5::ReadDoubleAttribute(state, "kinetic_energy_ratio");
-    s.equilibrium = ReadInt64Attribute(state, "equilibrium") != 0;
+    s.equilibrium = h5::ReadInt64Attribute(state, "equilibrium") != 0;
     const std::vector<double> cs = h5::ReadDoubles(file, "/state/contact_stress_pa");
     for (int k = 0; k < 9 && k < static_cast<int>(cs.size()); ++k) {
       s.contact_stress_pa.data()[k] = cs[static_cast<size_t>(k)];

@@ -35,12 +35,6 @@ Mat3 ReadMat3(const H5::H5File& f, const std::string& path) {
   return m;
 }
 
-std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name) {
-  std::int64_t v = 0;
-  obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
-  return v;
-}
-
 void WriteSampled(H5::Group& parent, const std::string& name, const SampledMassProperties& s) {
   H5::Group g = parent.createGroup(name);
   h5::WriteAttribute(g, "method", std::string(SamplingMethodName(s.method)));
@@ -65,10 +59,10 @@ SampledMassProperties ReadSampled(const H5::H5File& f, const std::string& path) 
   s.estimate.volume = h5::ReadDoubleAttribute(g, "volume");
   s.volume_error = h5::ReadDoubleAttribute(g, "volume_standard_error");
   s.centroid_error = h5::ReadDoubleAttribute(g, "centroid_standard_error");
-  s.points = ReadInt64Attribute(g, "points");
-  s.inside = ReadInt64Attribute(g, "points_inside");
-  s.replicas = static_cast<int>(ReadInt64Attribute(g, "replicas"));
-  s.seed = static_cast<std::uint64_t>(ReadInt64Attribute(g, "seed"));
+  s.points = h5::ReadInt64Attribute(g, "points");
+  s.inside = h5::ReadInt64Attribute(g, "points_inside");
+  s.replicas = static_cast<int>(h5::ReadInt64Attribute(g, "replicas"));
+  s.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(g, "seed"));
   s.estimate.centroid = ReadVec3(f, path + "/centroid");
   s.estimate.inertia = ReadMat3(f, path + "/inertia");
   s.principal = ComputePrincipalFrame(s.estimate.inertia);
@@ -205,7 +199,7 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
     if (!root.attrExists("format") || h5::ReadStringAttribute(root, "format") != kTemplateLibraryFormat) {
       return InvalidArgument(path + ": not a graindem template library (format attribute missing)");
     }
-    const std::int64_t version = ReadInt64Attribute(root, "format_version");
+    const std::int64_t version = h5::ReadInt64Attribute(root, "format_version");
     if (version != kTemplateLibraryVersion) {
       return InvalidArgument(path + ": template library format version " + std::to_string(version) +
                              " is not supported (expected " + std::to_string(kTemplateLibraryVersion) + ")");
@@ -227,23 +221,23 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
       t.source = h5::ReadStringAttribute(g, "source");
       t.build_seconds = h5::ReadDoubleAttribute(g, "build_seconds");
       H5::Group sh = file.openGroup(base + "/sh");
-      const int degree = static_cast<int>(ReadInt64Attribute(sh, "degree"));
+      const int degree = static_cast<int>(h5::ReadInt64Attribute(sh, "degree"));
       const std::vector<double> c = h5::ReadDoubles(file, base + "/sh/coefficients");
       auto surface = ShSurface::Create(degree, Eigen::Map<const Eigen::VectorXd>(c.data(), static_cast<Eigen::Index>(c.size())));
       if (!surface.ok()) return InvalidArgument(path + ": template " + name + ": " + surface.status().message());
       t.surface = surface.value();
 
       H5::Group gen = file.openGroup(base + "/generation");
-      t.mesh_level = static_cast<int>(ReadInt64Attribute(gen, "mesh_level"));
+      t.mesh_level = static_cast<int>(h5::ReadInt64Attribute(gen, "mesh_level"));
       t.filling.d_min = h5::ReadDoubleAttribute(gen, "d_min");
       t.filling.r_min = h5::ReadDoubleAttribute(gen, "r_min");
       t.filling.p_max = h5::ReadDoubleAttribute(gen, "p_max");
-      t.filling.seed = static_cast<std::uint64_t>(ReadInt64Attribute(gen, "seed"));
+      t.filling.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(gen, "seed"));
       auto order = ParseFillingOrder(h5::ReadStringAttribute(gen, "order"));
       if (!order.ok()) return InvalidArgument(path + ": template " + name + ": " + order.status().message());
       t.filling.order = order.value();
-      t.filling.max_spheres = static_cast<int>(ReadInt64Attribute(gen, "max_spheres"));
-      t.sampled_vertices = static_cast<int>(ReadInt64Attribute(gen, "sampled_vertices"));
+      t.filling.max_spheres = static_cast<int>(h5::ReadInt64Attribute(gen, "max_spheres"));
+      t.sampled_vertices = static_cast<int>(h5::ReadInt64Attribute(gen, "sampled_vertices"));
 
       std::vector<hsize_t> dims;
       const std::vector<double> s = h5::ReadDoubles(file, base + "/spheres", &dims);

@@ -67,12 +67,6 @@ void AppendRows(H5::DataSet& base, const Rows& rows, hsize_t from_row) {
   }
 }
 
-std::int64_t ReadInt64Attribute(const H5::Group& root, const char* name) {
-  std::int64_t v = 0;
-  root.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
-  return v;
-}
-
 void ReplaceAttribute(H5::Group& root, const char* name, double value) {
   if (root.attrExists(name)) root.removeAttr(name);
   h5::WriteAttribute(root, name, value);
@@ -96,8 +90,8 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
     H5::H5File base(tmp, H5F_ACC_RDWR);
     H5::Group root = base.openGroup("/");
     double wall_seconds = h5::ReadDoubleAttribute(root, "wall_time_s");
-    std::int64_t rebuilds = ReadInt64Attribute(root, "neighbor_rebuilds");
-    std::int64_t steps = ReadInt64Attribute(root, "steps");
+    std::int64_t rebuilds = h5::ReadInt64Attribute(root, "neighbor_rebuilds");
+    std::int64_t steps = h5::ReadInt64Attribute(root, "steps");
     double simulated = h5::ReadDoubleAttribute(root, "simulated_time_s");
     for (size_t k = 1; k < segments.size(); ++k) {
       H5::H5File part(segments[k], H5F_ACC_RDONLY);
@@ -124,8 +118,8 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
         }
       }
       wall_seconds += h5::ReadDoubleAttribute(part_root, "wall_time_s");
-      rebuilds += ReadInt64Attribute(part_root, "neighbor_rebuilds");
-      steps = ReadInt64Attribute(part_root, "steps");
+      rebuilds += h5::ReadInt64Attribute(part_root, "neighbor_rebuilds");
+      steps = h5::ReadInt64Attribute(part_root, "steps");
       simulated = h5::ReadDoubleAttribute(part_root, "simulated_time_s");
     }
     ReplaceAttribute(root, "steps", steps);
