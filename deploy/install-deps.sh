@@ -10,6 +10,8 @@ PACKAGES=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev libspdlog-dev libssl-dev
   liggghts openmpi-bin
+  libtiff-dev libcpp-httplib-dev
+  gnuplot-nox chromium python3-h5py python3-numpy
 )
 
 missing=()
