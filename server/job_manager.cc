@@ -126,6 +126,18 @@ void JobManager::Shutdown() {
   workers_.clear();
 }
 
+JobManager::Stats JobManager::stats() const {
+  std::lock_guard lock(mu_);
+  Stats s;
+  for (const auto& [id, e] : jobs_) {
+    ++s.jobs_by_state[e->job.state()];
+    s.watchers += static_cast<int>(e->watchers.size());
+  }
+  s.queue_length = static_cast<int>(queue_.size());
+  s.accepting = accepting_ && !stopping_ && !workers_.empty();
+  return s;
+}
+
 std::string JobManager::NewJobId() {
   // Random ids: no two servers sharing storage, and no restart, can hand out the same one.
   static thread_local std::mt19937_64 rng(std::random_device{}());

@@ -62,6 +62,15 @@ class JobManager {
 
   const JobManagerOptions& options() const { return options_; }
 
+  // Counts for metrics and health checks, taken under one lock.
+  struct Stats {
+    std::map<v1::JobState, int> jobs_by_state;  // every job in the table
+    int queue_length = 0;                       // jobs waiting for a worker
+    int watchers = 0;                           // open WatchJob streams
+    bool accepting = false;                     // started and not shutting down
+  };
+  Stats stats() const;
+
  private:
   struct Entry {
     v1::Job job;
