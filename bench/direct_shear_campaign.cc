@@ -1,5 +1,5 @@
-// The paper's sphere campaign (§5.1, Fig. 8–10): one loose sample consolidated to 25, 50, 75
-// and 100 kPa, each sheared to 20%; peak and residual friction angles (Mohr–Coulomb) next to
+// The paper's direct shear campaign (§5.1, Fig. 8–10): one loose sample consolidated to 25, 50,
+// 75 and 100 kPa, each sheared to 20%; peak and residual friction angles (Mohr–Coulomb) next to
 // the paper's, void ratios per σn, wall time. Results: docs/validation.md.
 //
 // Reduced cost (defaults; each a flag):
@@ -8,8 +8,12 @@
 //   --velocity_mm_s 20   shear velocity (paper 1 mm/s); the printed inertial number shows the
 //                        test stays quasi-static (I < 1e-3 averaged over the height)
 //   --fraction 0.2       time step / Rayleigh time (paper 0.1)
-// Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --wall_friction
-// (default 0.4, paper), --threads, --seed, --output (campaign HDF5 file).
+// Variants (one at a time, docs/validation.md): --wall_friction (default 0.4, paper),
+// --friction (particles in shear, 0.4), --consolidation_friction (0, paper), --peak_window
+// (moving-average width in shear ratio, 0.01), --moving_half lower|upper, --force
+// moving|fixed|mean, --area nominal|corrected, --servo_gain (0.3), --stresses_kpa 25,50,75,100.
+// Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --seed,
+// --output (campaign HDF5 file).
 #include <omp.h>
 
 #include <chrono>
@@ -17,7 +21,9 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <vector>
 
+#include "engine/analysis/mohr_coulomb.h"
 #include "engine/io/shear_result.h"
 #include "engine/scenes/campaign.h"
 
@@ -25,7 +31,10 @@ using namespace graindem;
 
 int main(int argc, char** argv) {
   double box_mm = 15.0, height_mm = 0.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
-  double wall_friction = 0.4;
+  double wall_friction = 0.4, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
+  double servo_gain = 0.3;
+  std::string moving_half = "lower", force = "moving", area = "nominal";
+  std::vector<double> stresses_kpa = {25, 50, 75, 100};
   int count = 770, threads = 0;
   unsigned long seed = 1;
   std::string output;
@@ -39,6 +48,22 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--velocity_mm_s")) velocity_mm_s = std::atof(v);
     else if (!std::strcmp(f, "--fraction")) fraction = std::atof(v);
     else if (!std::strcmp(f, "--wall_friction")) wall_friction = std::atof(v);
+    else if (!std::strcmp(f, "--friction")) friction = std::atof(v);
+    else if (!std::strcmp(f, "--consolidation_friction")) consolidation_friction = std::atof(v);
+    else if (!std::strcmp(f, "--peak_window")) peak_window = std::atof(v);
+    else if (!std::strcmp(f, "--servo_gain")) servo_gain = std::atof(v);
+    else if (!std::strcmp(f, "--moving_half")) moving_half = v;
+    else if (!std::strcmp(f, "--force")) force = v;
+    else if (!std::strcmp(f, "--area")) area = v;
+    else if (!std::strcmp(f, "--stresses_kpa")) {
+      stresses_kpa.clear();
+      for (const char* p = v; *p != '\0';) {
+        char* end = nullptr;
+        stresses_kpa.push_back(std::strtod(p, &end));
+        if (end == p) break;
+        p = *end == ',' ? end + 1 : end;
+      }
+    }
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--output")) output = v;
@@ -61,17 +86,43 @@ int main(int argc, char** argv) {
   c.shear.shear_velocity_m_s = velocity_mm_s * 1e-3;
   c.shear.rayleigh_fraction = fraction;
   c.shear.wall_friction = wall_friction;
+  c.shear.friction = friction;
+  c.shear.peak_window_ratio = peak_window;
+  c.shear.servo.gain_fraction = servo_gain;
+  s.consolidation.friction = consolidation_friction;
+  c.normal_stresses_pa.clear();
+  for (double k : stresses_kpa) c.normal_stresses_pa.push_back(k * 1e3);
+  if (moving_half == "upper") c.shear.moving_half = ShearedHalf::kUpper;
+  else if (moving_half != "lower") {
+    std::fprintf(stderr, "--moving_half %s: allowed lower, upper\n", moving_half.c_str());
+    return 2;
+  }
+  if (force == "fixed") c.shear.force_measure = ShearForceMeasure::kFixedHalf;
+  else if (force == "mean") c.shear.force_measure = ShearForceMeasure::kMeanOfHalves;
+  else if (force != "moving") {
+    std::fprintf(stderr, "--force %s: allowed moving, fixed, mean\n", force.c_str());
+    return 2;
+  }
+  if (area == "corrected") c.shear.area = ShearArea::kCorrected;
+  else if (area != "nominal") {
+    std::fprintf(stderr, "--area %s: allowed nominal, corrected\n", area.c_str());
+    return 2;
+  }
   c.shear.keep_force_chains = !output.empty();
   c.progress = [](const std::string& line) {
     std::printf("  %s\n", line.c_str());
     std::fflush(stdout);
   };
   std::printf("direct shear campaign (spheres): box %.1f mm x %.1f mm, %s, v = %.1f mm/s, "
-              "dt = %.2f t_R, wall friction %.2f, %d threads\n",
+              "dt = %.2f t_R, friction %.2f, wall friction %.2f, consolidation friction %.2f, "
+              "peak window %.2f%%, moving half %s, force on %s half, %s area, servo gain %.2f, "
+              "%d threads\n",
               box_mm, box_mm,
               count > 0 ? (std::to_string(count) + " spheres").c_str()
                         : (std::to_string(mass_g) + " g").c_str(),
-              velocity_mm_s, fraction, wall_friction, omp_get_max_threads());
+              velocity_mm_s, fraction, friction, wall_friction, consolidation_friction,
+              100.0 * peak_window, moving_half.c_str(), force.c_str(), area.c_str(), servo_gain,
+              omp_get_max_threads());
   const auto t0 = std::chrono::steady_clock::now();
   auto r = RunCampaign(c);
   if (!r.ok()) {
@@ -103,6 +154,64 @@ int main(int argc, char** argv) {
               r->residual_fit.friction_angle_deg, r->residual_fit.cohesion_pa / 1e3,
               r->residual_fit.r_squared);
   std::printf("wall time: %.1f s\n", wall);
+
+  // The same tests read with other conventions (no new simulation): raw peak (largest 0.2%
+  // interval), force on the fixed half, per-test secant angles atan(τ/σn), the line through
+  // the origin, and τ over the measured mean σn instead of the target.
+  std::vector<double> sn, peak, raw, fixed_peak, res, fixed_res, sn_meas;
+  double sec_peak = 0.0, sec_res = 0.0;
+  std::printf("\nper test: sigma_n [kPa], raw peak [kPa], smoothed peak [kPa], noise rms [kPa], "
+              "fixed-half peak [kPa], fixed-half residual [kPa], secant peak/resid [deg], "
+              "mean measured sigma_n [kPa]\n");
+  for (const CampaignTest& t : r->tests) {
+    std::vector<ShearSample> fixed = t.shear.series;
+    double fr = 0.0;
+    int frn = 0;
+    for (ShearSample& p : fixed) {
+      p.shear_stress_pa = p.shear_stress_fixed_nominal_pa;
+      if (p.shear_ratio >= c.shear.residual_from_ratio - 1e-12) {
+        fr += p.shear_stress_pa;
+        ++frn;
+      }
+    }
+    const PeakPick fp = PickPeak(fixed, c.shear.peak_window_ratio, c.shear.sample_interval_ratio);
+    sn.push_back(t.normal_stress_pa);
+    peak.push_back(t.shear.peak_shear_stress_pa);
+    raw.push_back(t.shear.peak_shear_stress_raw_pa);
+    res.push_back(t.shear.residual_shear_stress_pa);
+    fixed_peak.push_back(fp.peak_pa);
+    fixed_res.push_back(frn > 0 ? fr / frn : 0.0);
+    sn_meas.push_back(t.shear.normal_stress_mean_pa);
+    sec_peak += t.shear.peak_friction_angle_deg / static_cast<double>(r->tests.size());
+    sec_res += t.shear.residual_friction_angle_deg / static_cast<double>(r->tests.size());
+    std::printf("%8.1f %10.2f %10.2f %8.2f %10.2f %10.2f %8.1f %6.1f %10.2f\n",
+                t.normal_stress_pa / 1e3, t.shear.peak_shear_stress_raw_pa / 1e3,
+                t.shear.peak_shear_stress_pa / 1e3, t.shear.shear_stress_noise_pa / 1e3,
+                fp.peak_pa / 1e3, fixed_res.back() / 1e3, t.shear.peak_friction_angle_deg,
+                t.shear.residual_friction_angle_deg, t.shear.normal_stress_mean_pa / 1e3);
+  }
+  auto fit = [](const std::vector<double>& x, const std::vector<double>& y,
+                MohrCoulombIntercept i) {
+    auto f = FitMohrCoulomb(x, y, i);
+    return f.ok() ? f.value() : MohrCoulombFit{};
+  };
+  const auto free_line = MohrCoulombIntercept::kFree, origin = MohrCoulombIntercept::kThroughOrigin;
+  const MohrCoulombFit f_raw = fit(sn, raw, free_line), f_fix = fit(sn, fixed_peak, free_line),
+                       f_fixr = fit(sn, fixed_res, free_line), f_po = fit(sn, peak, origin),
+                       f_ro = fit(sn, res, origin), f_pm = fit(sn_meas, peak, free_line),
+                       f_rm = fit(sn_meas, res, free_line);
+  std::printf("conventions [deg]: raw-peak fit %.1f (c %.2f kPa) | fixed-half fit peak %.1f "
+              "resid %.1f | through origin peak %.1f resid %.1f | mean secant peak %.1f resid "
+              "%.1f | vs measured sigma_n peak %.1f resid %.1f\n",
+              f_raw.friction_angle_deg, f_raw.cohesion_pa / 1e3, f_fix.friction_angle_deg,
+              f_fixr.friction_angle_deg, f_po.friction_angle_deg, f_ro.friction_angle_deg,
+              sec_peak, sec_res, f_pm.friction_angle_deg, f_rm.friction_angle_deg);
+  std::printf("SUMMARY peak %.1f deg (c %.2f kPa, R2 %.3f) residual %.1f deg (c %.2f kPa, R2 "
+              "%.3f) e0 %.3f..%.3f wall %.0f s\n",
+              r->peak_fit.friction_angle_deg, r->peak_fit.cohesion_pa / 1e3,
+              r->peak_fit.r_squared, r->residual_fit.friction_angle_deg,
+              r->residual_fit.cohesion_pa / 1e3, r->residual_fit.r_squared,
+              r->tests.back().specimen.void_ratio, r->tests.front().specimen.void_ratio, wall);
   // The curves of docs/validation.md: shear stress and dilation vs shear ratio.
   std::printf("\ncurves: shear ratio [%%], then tau [kPa] and dilation [%%] per sigma_n\n");
   const size_t n = r->tests.front().shear.series.size();

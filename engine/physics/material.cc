@@ -62,6 +62,28 @@ MaterialTable::MaterialTable(std::vector<Material> materials) : materials_(std::
   }
 }
 
+Status MaterialTable::SetPairFriction(int a, int b, double friction, double rolling_friction) {
+  const std::string where = "material_pair(" + std::to_string(a) + ", " + std::to_string(b) + ")";
+  if (a < 0 || a >= size() || b < 0 || b >= size()) {
+    return InvalidArgument(where + ": material index outside the allowed range [0, " +
+                           std::to_string(size()) + ")");
+  }
+  if (!(friction >= 0.0) || !std::isfinite(friction)) {
+    return InvalidArgument(where + ".friction = " + Num(friction) +
+                           " is outside the allowed range [0, inf)");
+  }
+  if (!std::isfinite(rolling_friction)) {
+    return InvalidArgument(where + ".rolling_friction = " + Num(rolling_friction) +
+                           " is outside the allowed range [0, inf)");
+  }
+  for (PairCoefficients* p : {&pairs_[static_cast<size_t>(a * size() + b)],
+                              &pairs_[static_cast<size_t>(b * size() + a)]}) {
+    p->friction = friction;
+    if (rolling_friction >= 0.0) p->rolling_friction = rolling_friction;
+  }
+  return Status::Ok();
+}
+
 int MaterialTable::find(const std::string& name) const {
   for (int i = 0; i < size(); ++i) {
     if (materials_[static_cast<size_t>(i)].name == name) return i;

@@ -35,6 +35,9 @@ struct PairCoefficients {
 
 // The pair table. Pair restitution and friction follow LIGGGHTS' `peratomtypepair`: here taken
 // as the mean of the two materials' values (identical materials give that material's value).
+// A pair's friction can be overridden afterwards (SetPairFriction), e.g. frictionless walls in
+// a frictional specimen, which the mean rule cannot express; without overrides the table is the
+// mean rule exactly.
 class MaterialTable {
  public:
   MaterialTable() = default;
@@ -45,6 +48,10 @@ class MaterialTable {
   const PairCoefficients& pair(int a, int b) const {
     return pairs_[static_cast<size_t>(a * size() + b)];
   }
+  // Sets μ (and, if given ≥ 0, μr) of the pair (a, b) and (b, a). INVALID_ARGUMENT naming the
+  // field for an index outside [0, size) or a coefficient that is negative or not finite; the
+  // table is unchanged then.
+  Status SetPairFriction(int a, int b, double friction, double rolling_friction = -1.0);
   // Index of the named material, or −1.
   int find(const std::string& name) const;
   // True when any pair has μ > 0 / μr > 0 (kernel selection).

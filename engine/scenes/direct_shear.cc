@@ -101,8 +101,6 @@ std::vector<Index> HalfWalls(ShearedHalf half, bool moving) {
   return w;
 }
 
-constexpr StatusCode kStageDone = StatusCode::kOutOfRange;
-
 class ShearRecorder final : public StepElement {
  public:
   ShearRecorder(const DirectShearOptions& o, const BoxGeometry& g, double density,
@@ -144,7 +142,7 @@ class ShearRecorder final : public StepElement {
       }
     }
     TakeDueSnapshots(world, ratio, out_->series.empty() ? 0.0 : out_->series.back().shear_stress_pa);
-    if (last) return {kStageDone, "final shear ratio reached"};
+    if (last) StopStage("final shear ratio reached");
     return Status::Ok();
   }
 
@@ -292,6 +290,34 @@ Index CountEscaped(const World& world, const BoxGeometry& g, ShearedHalf half, d
 
 }  // namespace
 
+PeakPick PickPeak(const std::vector<ShearSample>& series, double window_ratio,
+                  double sample_interval_ratio) {
+  PeakPick p;
+  if (series.size() < 2) return p;
+  // k = 0 is the state before shearing (no interval average): not part of the pick.
+  const size_t first = 1, n = series.size();
+  const auto half = static_cast<size_t>(
+      std::max(0.0, std::floor(0.5 * window_ratio / sample_interval_ratio + 1e-9)));
+  double noise2 = 0.0;
+  p.peak_pa = -std::numeric_limits<double>::max();
+  p.raw_peak_pa = -std::numeric_limits<double>::max();
+  for (size_t k = first; k < n; ++k) {
+    const size_t lo = k >= first + half ? k - half : first, hi = std::min(n - 1, k + half);
+    double sum = 0.0;
+    for (size_t j = lo; j <= hi; ++j) sum += series[j].shear_stress_pa;
+    const double smooth = sum / static_cast<double>(hi - lo + 1);
+    const double raw = series[k].shear_stress_pa;
+    noise2 += (raw - smooth) * (raw - smooth);
+    if (smooth > p.peak_pa) {
+      p.peak_pa = smooth;
+      p.peak_ratio = series[k].shear_ratio;
+    }
+    p.raw_peak_pa = std::max(p.raw_peak_pa, raw);
+  }
+  p.noise_pa = std::sqrt(noise2 / static_cast<double>(n - first));
+  return p;
+}
+
 Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   auto positive = [](double v, const char* field, const char* unit) -> Status {
     if (v > 0.0 && std::isfinite(v)) return Status::Ok();
@@ -339,6 +365,10 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   if (o.rose_bins < 1 || o.mobilisation_bins < 1) {
     return InvalidArgument("direct_shear.rose_bins and mobilisation_bins must be in [1, inf)");
   }
+  if (!(o.peak_window_ratio >= 0.0 && o.peak_window_ratio <= o.max_shear_ratio)) {
+    return InvalidArgument("direct_shear.peak_window_ratio = " + Num(o.peak_window_ratio) +
+                           " is outside the allowed range [0, max_shear_ratio]");
+  }
   if (!(o.residual_from_ratio >= 0.0 && o.residual_from_ratio < o.max_shear_ratio)) {
     return InvalidArgument("direct_shear.residual_from_ratio = " + Num(o.residual_from_ratio) +
                            " is outside the allowed range [0, max_shear_ratio)");
@@ -367,17 +397,13 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   g.wing_length = o.max_shear_ratio * g.lx + 2.0 * g.margin;
 
   // Paper §4: "the inter-particle friction coefficient was reset to 0.4". Material 0: particles,
-  // material 1: walls (the mean rule of MaterialTable gives the wall pair μ_w exactly only if
-  // the wall material carries 2 μ_w − μ).
+  // material 1: walls (same elastic properties); the particle–wall pair's μ is set directly.
   Material particle = sp.material;
   particle.friction = o.friction;
-  Material wall = sp.material;
+  Material wall = particle;
   wall.name = sp.material.name + "_wall";
-  wall.friction = 2.0 * o.wall_friction - o.friction;
-  if (wall.friction < 0.0) {
-    return InvalidArgument("direct_shear.wall_friction = " + Num(o.wall_friction) +
-                           " below friction/2 cannot be expressed with the mean pair rule");
-  }
+  MaterialTable table({particle, wall});
+  if (Status st = table.SetPairFriction(0, 1, o.wall_friction); !st.ok()) return st;
   std::vector<Wall> walls = BuildShearBox(g, 1);
 
   const double t_r = RayleighTime(r_min, sp.density_kg_m3, sp.material.youngs_modulus_pa,
@@ -389,7 +415,7 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   // fixed half's side wall and can be flung off it at speeds well above the box's (seen: 2 m/s
   // at 50 mm/s in a frictionless sample), so the guard sits far above any such event.
   settings.max_speed = 100.0 * (o.shear_velocity_m_s + o.servo.max_speed_m_s) + 5.0;
-  World world(MaterialTable({particle, wall}), sp.bodies, sp.members, std::move(walls), settings);
+  World world(std::move(table), sp.bodies, sp.members, std::move(walls), settings);
 
   ShearResult result;
   result.options = o;
@@ -419,19 +445,20 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   stage.Add(std::move(recorder));
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   Status s = stage.Run(world);
-  if (!s.ok() && s.code() != kStageDone) return s;
+  if (!s.ok()) return s;
   if (rec->has_peak()) result.snapshots.push_back(rec->take_peak());
 
   // Macro summary.
   const std::vector<ShearSample>& series = result.series;
   double res_sum = 0.0, dev2 = 0.0, sig_sum = 0.0;
   int res_n = 0, n = 0;
+  const PeakPick pick = PickPeak(series, o.peak_window_ratio, o.sample_interval_ratio);
+  result.peak_shear_stress_pa = pick.peak_pa;
+  result.peak_shear_ratio = pick.peak_ratio;
+  result.peak_shear_stress_raw_pa = pick.raw_peak_pa;
+  result.shear_stress_noise_pa = pick.noise_pa;
   for (size_t k = 1; k < series.size(); ++k) {  // k = 0 is the state before shearing
     const ShearSample& p = series[k];
-    if (p.shear_stress_pa > result.peak_shear_stress_pa) {
-      result.peak_shear_stress_pa = p.shear_stress_pa;
-      result.peak_shear_ratio = p.shear_ratio;
-    }
     if (p.shear_ratio >= o.residual_from_ratio - 1e-12) {
       res_sum += p.shear_stress_pa;
       ++res_n;

@@ -16,7 +16,8 @@
 //   - σn is the top wall force over the nominal area (the top platen spans the upper box);
 //   - volume change = upper-box volume change, A (z_top − z_top,0) (paper §4: the lower box
 //     keeps its volume), dilation = ΔV / V0 of the whole specimen;
-//   - peak = largest interval-averaged shear stress; residual = mean over shear ratios
+//   - peak = largest value of the interval-averaged shear stress after a centred moving average
+//     over peak_window_ratio of shear ratio; residual = mean over shear ratios
 //     ≥ residual_from_ratio.
 #pragma once
 
@@ -61,6 +62,10 @@ struct DirectShearOptions {
   int rose_bins = 18;             // 10° bins over [0°, 180°)
   int mobilisation_bins = 10;     // over I_m ∈ [0, 1]
   double residual_from_ratio = 0.15;
+  // Peak = largest value of the τ series after a centred moving average over this width of
+  // shear ratio (0 → the largest single sample interval, biased up by the noise of a small
+  // box). Default 1% = 5 samples of 0.2%: measured in docs/validation.md.
+  double peak_window_ratio = 0.01;
   bool keep_force_chains = true;  // contact lists in the snapshots (for viewing)
   const std::atomic<bool>* cancel = nullptr;
 };
@@ -109,8 +114,11 @@ struct ShearResult {
   std::vector<ShearSample> series;
   std::vector<MicroSnapshot> snapshots;  // at snapshot_ratios, then "peak"
   double normal_stress_target_pa = 0.0;
-  double peak_shear_stress_pa = 0.0;
+  double peak_shear_stress_pa = 0.0;   // of the smoothed series (peak_window_ratio)
   double peak_shear_ratio = 0.0;
+  double peak_shear_stress_raw_pa = 0.0;  // largest single interval average
+  // RMS of the series about its moving average [Pa]: the sample noise the peak pick sees.
+  double shear_stress_noise_pa = 0.0;
   double residual_shear_stress_pa = 0.0;
   double peak_friction_angle_deg = 0.0;      // atan(τ_peak / σn) of this test alone
   double residual_friction_angle_deg = 0.0;
@@ -132,6 +140,19 @@ struct ShearResult {
 // Wall indices of the shear box.
 inline constexpr Index kShearBottom = 0, kShearTop = 1, kShearLowerFirst = 2, kShearUpperFirst = 6,
                        kShearMovingWing = 10, kShearFixedWing = 11, kShearWallCount = 12;
+
+// The peak of a series (samples 1…: sample 0 is the state before shearing): the largest value
+// of the centred moving average of shear_stress_pa over `window_ratio` of shear ratio (windows
+// truncated at the ends; 0 → no smoothing), the largest raw sample, and the RMS of the raw
+// samples about the moving average.
+struct PeakPick {
+  double peak_pa = 0.0;
+  double peak_ratio = 0.0;
+  double raw_peak_pa = 0.0;
+  double noise_pa = 0.0;
+};
+PeakPick PickPeak(const std::vector<ShearSample>& series, double window_ratio,
+                  double sample_interval_ratio);
 
 StatusOr<ShearResult> RunDirectShear(const Specimen& specimen, const DirectShearOptions& options);
 

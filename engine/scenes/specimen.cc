@@ -62,9 +62,6 @@ Wall Plane(const char* name, const Vec3& point, const Vec3& normal) {
   return w;
 }
 
-// The stage ends when this status comes back from the control element.
-constexpr StatusCode kStageDone = StatusCode::kOutOfRange;
-
 // Approach at constant speed, then servo on the top wall until the equilibrium criterion holds.
 class ConsolidationControl final : public StepElement {
  public:
@@ -111,7 +108,8 @@ class ConsolidationControl final : public StepElement {
     if (passed_ < c.consecutive_checks) return Status::Ok();
     done_ = true;
     servo_.Halt(world);
-    return {kStageDone, "equilibrium reached"};
+    StopStage("equilibrium reached");
+    return Status::Ok();
   }
 
   bool done() const { return done_; }
@@ -204,6 +202,10 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
   if (Status s = PositiveField(c.wall_speed_m_s, "consolidation.wall_speed_m_s", "m/s"); !s.ok()) {
     return s;
   }
+  if (!(c.friction >= 0.0) || !std::isfinite(c.friction)) {
+    return InvalidArgument("consolidation.friction = " + Num(c.friction) +
+                           " is outside the allowed range [0, inf)");
+  }
   ServoOptions servo = c.servo;
   servo.target_stress_pa = c.target_stress_pa;
   if (Status s = ValidateServoOptions(servo, "consolidation.servo"); !s.ok()) return s;
@@ -254,13 +256,6 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
     if (shapes.size() > 10'000'000) {
       return InvalidArgument("specimen.total_mass_kg = " + Num(o.total_mass_kg) +
                              " kg needs more than 10^7 particles");
-    }
-  }
-  for (const ParticleShape& p : shapes) {
-    if (p.members.size() != 1) {
-      return FailedPrecondition("specimen.shape_source '" + source->name() +
-                                "': multi-sphere bodies (clumps) are not supported by this "
-                                "engine's World (one member sphere per body)");
     }
   }
   // 2. Largest first: random sequential addition jams on the big particles otherwise.
@@ -322,16 +317,30 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
     grid[static_cast<size_t>((cell_of(x, 0, nx) * ny + cell_of(x, 1, ny)) * nz +
                              cell_of(x, 2, nz))]
         .push_back(id);
-    const Index b = AddSphereBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(),
-                                  p.members.front().radius, o.density_kg_m3, 0);
-    sample.bodies.orientation[static_cast<size_t>(b)] = RandomOrientation(rng);
+    const Quat q = RandomOrientation(rng);
+    Index b = 0;
+    if (p.members.size() == 1 && p.members.front().center.isZero(0.0)) {
+      b = AddSphereBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(),
+                        p.members.front().radius, o.density_kg_m3, 0);
+      sample.bodies.orientation[static_cast<size_t>(b)] = q;
+    } else {
+      std::vector<Vec3> offsets;
+      std::vector<double> radii;
+      for (const Sphere& m : p.members) {
+        offsets.push_back(m.center);
+        radii.push_back(m.radius);
+      }
+      b = AddClumpBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(), q,
+                       p.volume_m3 * o.density_kg_m3, p.volume_m3,
+                       p.principal_moments_per_density * o.density_kg_m3, offsets, radii, 0);
+    }
     auto it = std::find(sample.shape_names.begin(), sample.shape_names.end(), p.name);
     if (it == sample.shape_names.end()) {
       sample.shape_names.push_back(p.name);
       it = sample.shape_names.end() - 1;
     }
     sample.body_shape.push_back(static_cast<Index>(it - sample.shape_names.begin()));
-    sample.body_volume_m3.push_back(sample.bodies.mass[static_cast<size_t>(b)] / o.density_kg_m3);
+    sample.body_volume_m3.push_back(p.volume_m3);
   }
   return sample;
 }
@@ -398,9 +407,10 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
                              Plane("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
                              Plane("y_min", Vec3::Zero(), Vec3::UnitY()),
                              Plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
-  // Paper §4: "the initial friction coefficient of the particles was set to zero".
+  // Paper §4: "the initial friction coefficient of the particles was set to zero" (default of
+  // consolidation.friction).
   Material frictionless = o.material;
-  frictionless.friction = 0.0;
+  frictionless.friction = o.consolidation.friction;
   frictionless.rolling_friction = 0.0;
   double r_min = std::numeric_limits<double>::max();
   for (double r : sample.members.radius) r_min = std::min(r_min, r);
@@ -424,7 +434,7 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   stage.Add(std::move(control));
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   Status s = stage.Run(world);
-  if (!s.ok() && !(s.code() == kStageDone && ctrl->done())) return s;
+  if (!s.ok()) return s;
   if (!ctrl->servo_on()) {
     return FailedPrecondition(
         "consolidation: the vertical stress did not reach target_stress_pa = " +

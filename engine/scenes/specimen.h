@@ -78,6 +78,9 @@ struct EquilibriumCriterion {
 struct ConsolidationOptions {
   double target_stress_pa = 50e3;  // σ_v, any value > 0 (paper: 25, 50, 75, 100 kPa)
   double wall_speed_m_s = 0.1;     // each of top and bottom, towards each other
+  // Particle and wall μ during consolidation. Paper §4: 0 (the densest packing); a positive
+  // value prepares looser specimens (docs/validation.md measures its effect on the peak).
+  double friction = 0.0;
   ServoOptions servo;              // target_stress_pa is taken from above
   EquilibriumCriterion equilibrium;
   double max_time_s = 2.0;         // simulated time limit for approach + servo

@@ -61,12 +61,25 @@ Stage& Stage::Add(std::unique_ptr<StepElement> element) {
 }
 
 Status Stage::Run(World& world) {
+  steps_run_ = 0;
+  stopped_by_.clear();
+  stop_reason_.clear();
   for (auto& e : elements_) {
+    e->stop_requested_ = false;
+    e->stop_reason_.clear();
     if (Status s = e->Setup(world); !s.ok()) return s;
   }
-  for (std::int64_t step = 1; step <= steps_; ++step) {
+  for (std::int64_t step = 1; step <= steps_ && stopped_by_.empty(); ++step) {
     for (auto& e : elements_) {
       if (Status s = e->Run(world, step); !s.ok()) return s;
+    }
+    steps_run_ = step;
+    for (auto& e : elements_) {
+      if (e->stop_requested_) {
+        stopped_by_ = e->name();
+        stop_reason_ = e->stop_reason_;
+        break;
+      }
     }
   }
   for (auto& e : elements_) {

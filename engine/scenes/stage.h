@@ -15,6 +15,10 @@
 
 namespace graindem {
 
+// An element ends its stage early (a control element whose goal is reached: equilibrium, the
+// final shear ratio) by calling StopStage() and returning Ok; errors are only for failures.
+// The step in which the stop is asked completes (every element runs for it), then Teardown runs
+// and Stage::Run returns Ok with stopped_early() set.
 class StepElement {
  public:
   virtual ~StepElement() = default;
@@ -23,21 +27,44 @@ class StepElement {
   // `step` counts from 1 within the stage.
   virtual Status Run(World& world, std::int64_t step) = 0;
   virtual Status Teardown(World& /*world*/) { return Status::Ok(); }
+
+  bool stop_requested() const { return stop_requested_; }
+  const std::string& stop_reason() const { return stop_reason_; }
+
+ protected:
+  void StopStage(std::string reason) {
+    stop_requested_ = true;
+    stop_reason_ = std::move(reason);
+  }
+
+ private:
+  friend class Stage;
+  bool stop_requested_ = false;
+  std::string stop_reason_;
 };
 
 class Stage {
  public:
   Stage(std::string name, std::int64_t steps) : name_(std::move(name)), steps_(steps) {}
   Stage& Add(std::unique_ptr<StepElement> element);
-  // Setup of every element, `steps` steps of the list, teardown. Stops at the first error.
+  // Setup of every element, up to `steps` steps of the list, teardown. Returns the first
+  // error; an element's StopStage() ends the stage after the current step with Ok.
   Status Run(World& world);
   const std::string& name() const { return name_; }
   std::int64_t steps() const { return steps_; }
   std::vector<std::string> element_names() const;
+  // After Run: steps run, whether an element stopped the stage, which one and why.
+  std::int64_t steps_run() const { return steps_run_; }
+  bool stopped_early() const { return !stopped_by_.empty(); }
+  const std::string& stopped_by() const { return stopped_by_; }
+  const std::string& stop_reason() const { return stop_reason_; }
 
  private:
   std::string name_;
   std::int64_t steps_;
+  std::int64_t steps_run_ = 0;
+  std::string stopped_by_;
+  std::string stop_reason_;
   std::vector<std::unique_ptr<StepElement>> elements_;
 };
 

@@ -5,4 +5,5 @@ graindem_test(scenes_tests
     test_analysis.cc
     test_specimen.cc
     test_direct_shear.cc
+    test_stage.cc
   LIBS graindem_engine)
