@@ -29,7 +29,9 @@ add_library(graindem_server
 target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_jobs graindem_shape
   gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)
 
+add_subdirectory(http)
+
 add_executable(graindemd main.cc)
-target_link_libraries(graindemd PRIVATE graindem_server gRPC::grpc++_reflection
+target_link_libraries(graindemd PRIVATE graindem_server graindem_ops_http gRPC::grpc++_reflection
   CLI11::CLI11 spdlog::spdlog graindem_warnings)
 set_target_properties(graindemd PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

@@ -18,6 +18,8 @@
 
 #include "server/auth.h"
 #include "server/blocking_pool.h"
+#include "server/http/metrics.h"
+#include "server/http/ops_server.h"
 #include "server/job_manager.h"
 #include "server/jobs_service.h"
 #include "server/store/atomic_file.h"
@@ -78,6 +80,15 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS")->check(CLI::ExistingFile);
   app.add_option("--tls-key", tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--port-file", port_file, "write the bound port here once listening");
+  std::string metrics_listen, metrics_port_file;
+  app.add_option("--metrics-listen", metrics_listen,
+                 "address:port of the HTTP endpoint for /metrics (Prometheus), /v1/jobs (JSON) "
+                 "and / (dashboard); off when empty; port 0 picks a free one");
+  app.add_option("--metrics-port-file", metrics_port_file,
+                 "write the bound metrics port here once listening");
+  app.set_config("--config", "",
+                 "TOML/INI file setting any of these options by long name (data-dir = \"...\"); "
+                 "flags on the command line win");
   CLI11_PARSE(app, argc, argv);
   if (tls_cert.empty() != tls_key.empty()) {
     spdlog::error("--tls-cert and --tls-key go together");
@@ -125,6 +136,12 @@ int main(int argc, char** argv) {
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
+  graindem::server::http::RejectedRequests rejected;
+  {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> f;
+    f.push_back(rejected.InterceptorFactory());
+    builder.experimental().SetInterceptorCreators(std::move(f));
+  }
   int port = 0;
   builder.AddListeningPort(listen, credentials, &port);
   builder.SetMaxReceiveMessageSize(max_message_bytes);
@@ -135,7 +152,30 @@ int main(int argc, char** argv) {
     spdlog::error("cannot listen on {}", listen);
     return 1;
   }
+  // Health: "" is SERVING while the process runs (liveness); graindem.v1.Jobs only while
+  // the job manager accepts jobs, after the templates were read (readiness).
+  server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", false);
   manager.Start();
+  server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", manager.stats().accepting);
+  server->GetHealthCheckService()->SetServingStatus("graindem.v1.Templates", true);
+  graindem::server::http::OpsServer ops(manager, catalog, rejected);
+  if (!metrics_listen.empty()) {
+    graindem::StatusOr<int> bound = ops.Start(metrics_listen);
+    if (!bound.ok()) {
+      spdlog::error("{}", bound.status().message());
+      return 2;
+    }
+    spdlog::info("metrics, job feed and dashboard on http://{} (port {})", metrics_listen,
+                 bound.value());
+    if (!metrics_port_file.empty()) {
+      if (auto s = graindem::store::WriteFileAtomically(metrics_port_file,
+                                                        std::to_string(bound.value()) + "\n");
+          !s.ok()) {
+        spdlog::error("{}", s.message());
+        return 1;
+      }
+    }
+  }
   spdlog::info("graindemd listening on {} (port {}), data in {}, {} workers x {} engine threads{}{}",
                listen, port, data_dir, jobs.workers, jobs.engine_threads,
                auth.enabled() ? ", token required" : "", tls_cert.empty() ? "" : ", TLS");
@@ -150,7 +190,9 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   spdlog::info("draining: running jobs checkpoint and resume after a restart");
+  server->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
   manager.Shutdown();
+  ops.Stop();
   server->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(2));
   spdlog::info("stopped");
   return 0;
