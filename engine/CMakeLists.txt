@@ -31,3 +31,4 @@ target_link_libraries(graindem_engine
   PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 add_subdirectory(shape)
+add_subdirectory(imaging)
