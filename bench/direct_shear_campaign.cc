@@ -17,6 +17,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -158,11 +159,11 @@ int main(int argc, char** argv) {
   // The same tests read with other conventions (no new simulation): raw peak (largest 0.2%
   // interval), force on the fixed half, per-test secant angles atan(τ/σn), the line through
   // the origin, and τ over the measured mean σn instead of the target.
-  std::vector<double> sn, peak, raw, fixed_peak, res, fixed_res, sn_meas;
+  std::vector<double> sn, peak, raw, fixed_peak, res, fixed_res, sn_meas, plane_peak, plane_res;
   double sec_peak = 0.0, sec_res = 0.0;
   std::printf("\nper test: sigma_n [kPa], raw peak [kPa], smoothed peak [kPa], noise rms [kPa], "
               "fixed-half peak [kPa], fixed-half residual [kPa], secant peak/resid [deg], "
-              "mean measured sigma_n [kPa]\n");
+              "mean measured sigma_n [kPa], upper-box vertical stress at peak / residual [kPa]\n");
   for (const CampaignTest& t : r->tests) {
     std::vector<ShearSample> fixed = t.shear.series;
     double fr = 0.0;
@@ -175,6 +176,23 @@ int main(int argc, char** argv) {
       }
     }
     const PeakPick fp = PickPeak(fixed, c.shear.peak_window_ratio, c.shear.sample_interval_ratio);
+    // Upper-box vertical stress: mean over the peak window and over the residual window.
+    double pp = 0.0, pr = 0.0;
+    int ppn = 0, prn = 0;
+    for (size_t k = 1; k < t.shear.series.size(); ++k) {
+      const ShearSample& p = t.shear.series[k];
+      if (std::abs(p.shear_ratio - t.shear.peak_shear_ratio) <=
+          0.5 * c.shear.peak_window_ratio + 1e-9) {
+        pp += p.upper_box_vertical_stress_pa;
+        ++ppn;
+      }
+      if (p.shear_ratio >= c.shear.residual_from_ratio - 1e-12) {
+        pr += p.upper_box_vertical_stress_pa;
+        ++prn;
+      }
+    }
+    plane_peak.push_back(ppn > 0 ? pp / ppn : 0.0);
+    plane_res.push_back(prn > 0 ? pr / prn : 0.0);
     sn.push_back(t.normal_stress_pa);
     peak.push_back(t.shear.peak_shear_stress_pa);
     raw.push_back(t.shear.peak_shear_stress_raw_pa);
@@ -184,11 +202,12 @@ int main(int argc, char** argv) {
     sn_meas.push_back(t.shear.normal_stress_mean_pa);
     sec_peak += t.shear.peak_friction_angle_deg / static_cast<double>(r->tests.size());
     sec_res += t.shear.residual_friction_angle_deg / static_cast<double>(r->tests.size());
-    std::printf("%8.1f %10.2f %10.2f %8.2f %10.2f %10.2f %8.1f %6.1f %10.2f\n",
+    std::printf("%8.1f %10.2f %10.2f %8.2f %10.2f %10.2f %8.1f %6.1f %10.2f %10.2f %10.2f\n",
                 t.normal_stress_pa / 1e3, t.shear.peak_shear_stress_raw_pa / 1e3,
                 t.shear.peak_shear_stress_pa / 1e3, t.shear.shear_stress_noise_pa / 1e3,
                 fp.peak_pa / 1e3, fixed_res.back() / 1e3, t.shear.peak_friction_angle_deg,
-                t.shear.residual_friction_angle_deg, t.shear.normal_stress_mean_pa / 1e3);
+                t.shear.residual_friction_angle_deg, t.shear.normal_stress_mean_pa / 1e3,
+                plane_peak.back() / 1e3, plane_res.back() / 1e3);
   }
   auto fit = [](const std::vector<double>& x, const std::vector<double>& y,
                 MohrCoulombIntercept i) {
@@ -199,13 +218,17 @@ int main(int argc, char** argv) {
   const MohrCoulombFit f_raw = fit(sn, raw, free_line), f_fix = fit(sn, fixed_peak, free_line),
                        f_fixr = fit(sn, fixed_res, free_line), f_po = fit(sn, peak, origin),
                        f_ro = fit(sn, res, origin), f_pm = fit(sn_meas, peak, free_line),
-                       f_rm = fit(sn_meas, res, free_line);
+                       f_rm = fit(sn_meas, res, free_line),
+                       f_pp = fit(plane_peak, peak, free_line), f_pr = fit(plane_res, res, free_line);
   std::printf("conventions [deg]: raw-peak fit %.1f (c %.2f kPa) | fixed-half fit peak %.1f "
               "resid %.1f | through origin peak %.1f resid %.1f | mean secant peak %.1f resid "
-              "%.1f | vs measured sigma_n peak %.1f resid %.1f\n",
+              "%.1f | vs measured sigma_n peak %.1f resid %.1f | vs upper-box vertical stress peak %.1f "
+              "(c %.2f kPa) resid %.1f (c %.2f kPa)\n",
               f_raw.friction_angle_deg, f_raw.cohesion_pa / 1e3, f_fix.friction_angle_deg,
               f_fixr.friction_angle_deg, f_po.friction_angle_deg, f_ro.friction_angle_deg,
-              sec_peak, sec_res, f_pm.friction_angle_deg, f_rm.friction_angle_deg);
+              sec_peak, sec_res, f_pm.friction_angle_deg, f_rm.friction_angle_deg,
+              f_pp.friction_angle_deg, f_pp.cohesion_pa / 1e3, f_pr.friction_angle_deg,
+              f_pr.cohesion_pa / 1e3);
   std::printf("SUMMARY peak %.1f deg (c %.2f kPa, R2 %.3f) residual %.1f deg (c %.2f kPa, R2 "
               "%.3f) e0 %.3f..%.3f wall %.0f s\n",
               r->peak_fit.friction_angle_deg, r->peak_fit.cohesion_pa / 1e3,

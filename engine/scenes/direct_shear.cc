@@ -107,7 +107,12 @@ class ShearRecorder final : public StepElement {
                 double mean_diameter, double solid_volume, WallServo* servo, ShearResult* out)
       : o_(o), g_(g), density_(density), mean_diameter_(mean_diameter),
         solid_volume_(solid_volume), servo_(servo), out_(out),
-        moving_(HalfWalls(o.moving_half, true)), fixed_(HalfWalls(o.moving_half, false)) {}
+        moving_(HalfWalls(o.moving_half, true)), fixed_(HalfWalls(o.moving_half, false)) {
+    // The upper half's walls: top, upper side plates, and the wing at the upper half's side.
+    upper_ = {kShearTop, kShearUpperFirst, kShearUpperFirst + 1, kShearUpperFirst + 2,
+              kShearUpperFirst + 3,
+              o.moving_half == ShearedHalf::kUpper ? kShearMovingWing : kShearFixedWing};
+  }
   const char* name() const override { return "shear_recorder"; }
 
   Status Setup(World& world) override {
@@ -166,6 +171,9 @@ class ShearRecorder final : public StepElement {
     moving_sum_ += -SumX(world, moving_);
     fixed_sum_ += SumX(world, fixed_);
     normal_sum_ += servo_->MeasuredStress(world) * servo_->area();
+    double plane = 0.0;
+    for (Index w : upper_) plane += world.wall_forces()[static_cast<size_t>(w)].z();
+    plane_sum_ += plane;
     ++n_;
   }
 
@@ -176,7 +184,8 @@ class ShearRecorder final : public StepElement {
   void Sample(World& world) {
     const double n = static_cast<double>(std::max<std::int64_t>(1, n_));
     const double f_moving = moving_sum_ / n, f_fixed = fixed_sum_ / n, f_normal = normal_sum_ / n;
-    moving_sum_ = fixed_sum_ = normal_sum_ = 0.0;
+    const double f_plane = plane_sum_ / n;
+    moving_sum_ = fixed_sum_ = normal_sum_ = plane_sum_ = 0.0;
     n_ = 0;
     ShearSample s;
     s.time_s = world.time();
@@ -193,6 +202,7 @@ class ShearRecorder final : public StepElement {
     s.shear_stress_pa = f / (o_.area == ShearArea::kNominal ? a_nom : a_cor);
     s.normal_stress_pa = f_normal / a_nom;
     s.normal_stress_corrected_pa = f_normal / a_cor;
+    s.upper_box_vertical_stress_pa = f_plane / a_nom;
     s.top_wall_z_m = world.walls()[kShearTop].point.z();
     s.volume_change_m3 = a_nom * (s.top_wall_z_m - top0_);
     const double height = s.top_wall_z_m - g_.z_bottom;
@@ -261,7 +271,8 @@ class ShearRecorder final : public StepElement {
   size_t next_snapshot_ = 0;
   std::int64_t sample_every_ = 1;
   double x0_ = 0.0, top0_ = 0.0;
-  double moving_sum_ = 0.0, fixed_sum_ = 0.0, normal_sum_ = 0.0;
+  std::vector<Index> upper_;
+  double moving_sum_ = 0.0, fixed_sum_ = 0.0, normal_sum_ = 0.0, plane_sum_ = 0.0;
   std::int64_t n_ = 0;
   double best_tau_ = -std::numeric_limits<double>::max();
   MicroSnapshot peak_;
@@ -388,10 +399,11 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   g.z_bottom = sp.walls[kSpecimenBottom].point.z();
   g.z_top = sp.walls[kSpecimenTop].point.z();
   g.z_mid = 0.5 * (g.z_bottom + g.z_top);
+  // r_max: the largest body's bounding radius (a clump reaches beyond its largest member).
   double r_min = std::numeric_limits<double>::max(), r_max = 0.0;
-  for (double r : sp.members.radius) {
-    r_min = std::min(r_min, r);
-    r_max = std::max(r_max, r);
+  for (size_t m = 0; m < sp.members.radius.size(); ++m) {
+    r_min = std::min(r_min, sp.members.radius[m]);
+    r_max = std::max(r_max, sp.members.offset[m].norm() + sp.members.radius[m]);
   }
   g.margin = 2.0 * r_max;
   g.wing_length = o.max_shear_ratio * g.lx + 2.0 * g.margin;

@@ -84,6 +84,11 @@ struct ShearSample {
   double shear_stress_fixed_nominal_pa = 0.0;
   double normal_stress_pa = 0.0;     // top wall, nominal area
   double normal_stress_corrected_pa = 0.0;
+  // Σ z-force the grains exert on the upper half's walls (top, upper side plates, its wing) over
+  // the nominal area: the top load, plus the side-wall friction that holds a dilating upper
+  // half down, plus what grains push up against the upper plates' lower edges and the wing.
+  // Over normal_stress_pa it shows how much the side walls add to the load on the shear zone.
+  double upper_box_vertical_stress_pa = 0.0;
   double top_wall_z_m = 0.0;
   double volume_change_m3 = 0.0;     // upper box, A (z_top − z_top,0)
   double dilation = 0.0;             // ΔV / V0

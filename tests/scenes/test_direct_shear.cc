@@ -57,6 +57,14 @@ TEST(DirectShear, FrictionlessSampleCarriesLittleShearStressAndKeepsItsParticles
   EXPECT_LT(r->peak_shear_stress_pa / r->normal_stress_target_pa, 0.45);
   // No contact can mobilise friction it does not have.
   EXPECT_EQ(r->snapshots.back().mobilisation.count, 0);
+  // Frictionless side walls take vertical force only at their edges and the wing (grains of
+  // the lower half pushed up against them): measured 10% of the top load.
+  double top = 0.0, plane = 0.0;
+  for (size_t k = 1; k < r->series.size(); ++k) {
+    top += r->series[k].normal_stress_pa;
+    plane += r->series[k].upper_box_vertical_stress_pa;
+  }
+  EXPECT_LT(plane / top, 1.2);
 }
 
 TEST(DirectShear, FrictionalSampleShowsAPeakAndDilation) {
@@ -76,6 +84,16 @@ TEST(DirectShear, FrictionalSampleShowsAPeakAndDilation) {
   EXPECT_GT(r->series.back().volume_change_m3, 0.0);
   // The servo holds σn (interval averages); its deviation is reported.
   EXPECT_LT(r->normal_stress_rms_deviation, 0.05);
+  // Side walls with μ = 0.4 hold the dilating upper half down: while it rises (shear ratio 2%
+  // to the peak) they carry a large share of the top load on top of it (measured 79%, against
+  // 10% from edges and wing alone in the frictionless test above).
+  double top = 0.0, plane = 0.0;
+  for (const ShearSample& p : r->series) {
+    if (p.shear_ratio < 0.02 || p.shear_ratio > r->peak_shear_ratio) continue;
+    top += p.normal_stress_pa;
+    plane += p.upper_box_vertical_stress_pa;
+  }
+  EXPECT_GT(plane / top, 1.4);
   // Quasi-static enough for a test of the machinery.
   EXPECT_LT(r->series.back().inertial_number, 3e-3);
   // Corrected area gives the larger stress once the halves are offset.

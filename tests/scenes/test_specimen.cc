@@ -45,6 +45,57 @@ TEST(Insertion, NoOverlapsAndEveryParticleInsideTheBox) {
   EXPECT_EQ(again->bodies.position, s->bodies.position);
 }
 
+// Two overlapping spheres of radius a at ±a/2 along the body x axis, with a given volume and
+// principal moments (standing in for a template's exact particle values).
+class DumbbellSource final : public ShapeSource {
+ public:
+  std::string name() const override { return "dumbbell"; }
+  ParticleShape Make(double d, std::mt19937_64&) const override {
+    ParticleShape p;
+    p.name = "dumbbell";
+    const double a = 0.4 * d;
+    p.members = {Sphere{Vec3(-0.5 * a, 0, 0), a}, Sphere{Vec3(0.5 * a, 0, 0), a}};
+    p.volume_m3 = std::numbers::pi / 6.0 * d * d * d;
+    p.principal_moments_per_density = Vec3(1.0, 2.0, 2.0) * 1e-3 * std::pow(d, 5);
+    p.bounding_radius_m = 1.5 * a;
+    return p;
+  }
+};
+
+TEST(Insertion, ClumpsCarryTheShapeVolumeAndInertiaAndUniformOrientations) {
+  SpecimenOptions o = SmallSpecimen(300, 15e-3, 40e-3, 50e3);
+  o.shape_source = std::make_shared<DumbbellSource>();
+  auto s = InsertLooseSample(o);
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  ASSERT_EQ(s->bodies.size(), 300);
+  ASSERT_EQ(s->members.size(), 600);
+  double mean_axis_z2 = 0.0;
+  Vec3 mean_axis = Vec3::Zero();
+  for (Index b = 0; b < s->bodies.size(); ++b) {
+    const auto i = static_cast<size_t>(b);
+    const auto m0 = static_cast<size_t>(s->bodies.first_member[i]);
+    const double a = s->members.radius[m0];
+    const double d = a / 0.4;
+    EXPECT_NEAR(s->body_volume_m3[i], std::numbers::pi / 6.0 * d * d * d, 1e-15 * d * d * d);
+    EXPECT_NEAR(s->bodies.mass[i], s->body_volume_m3[i] * o.density_kg_m3, 1e-12 * s->bodies.mass[i]);
+    EXPECT_NEAR(s->bodies.inertia[i].y(), 2e-3 * std::pow(d, 5) * o.density_kg_m3,
+                1e-9 * s->bodies.inertia[i].y());
+    EXPECT_EQ(s->members.offset[m0], Vec3(-0.5 * a, 0, 0));
+    const Vec3 axis = s->bodies.orientation[i] * Vec3::UnitX();
+    mean_axis += axis / 300.0;
+    mean_axis_z2 += axis.z() * axis.z() / 300.0;
+    for (Index c = 0; c < b; ++c) {  // bounding spheres do not overlap
+      const auto j = static_cast<size_t>(c);
+      const double rc = 1.5 * s->members.radius[static_cast<size_t>(s->bodies.first_member[j])];
+      EXPECT_GE((s->bodies.position[i] - s->bodies.position[j]).norm(), 1.5 * a + rc);
+    }
+  }
+  // Uniform orientations: the body axis averages to 0 and ⟨n_z²⟩ = 1/3 (standard errors for
+  // 300 draws: 0.033 and 0.017).
+  EXPECT_LT(mean_axis.norm(), 0.15);
+  EXPECT_NEAR(mean_axis_z2, 1.0 / 3.0, 0.06);
+}
+
 double MassFractionBelow(const LooseSample& s, double d) {
   double below = 0.0, total = 0.0;
   for (size_t i = 0; i < s.body_volume_m3.size(); ++i) {
