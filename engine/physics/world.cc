@@ -46,11 +46,22 @@ World::World(MaterialTable materials, Bodies bodies, MemberSpheres members,
     member_torque_.assign(nm, Vec3::Zero());
     member_mass_.resize(nm);
     for (size_t m = 0; m < nm; ++m) member_mass_[m] = bodies_.mass[members_.body[m]];
+    member_overlap_limit_.assign(nm, 0.0);
+    for (Index b = 0; b < bodies_.size(); ++b) {
+      double largest = 0.0;
+      for (Index m = bodies_.first_member[b]; m < bodies_.first_member[b + 1]; ++m) {
+        largest = std::max(largest, members_.radius[m]);
+      }
+      for (Index m = bodies_.first_member[b]; m < bodies_.first_member[b + 1]; ++m) {
+        member_overlap_limit_[m] = largest;
+      }
+    }
     UpdateMembers();
   }
+  double r_min = std::numeric_limits<double>::max();
+  for (double r : members_.radius) r_min = std::min(r_min, r);
+  max_step_travel_ = members_.size() > 0 ? 0.5 * r_min : std::numeric_limits<double>::max();
   if (settings_.neighbor_skin <= 0.0) {
-    double r_min = std::numeric_limits<double>::max();
-    for (double r : members_.radius) r_min = std::min(r_min, r);
     settings_.neighbor_skin = members_.size() > 0 ? 0.5 * r_min : 1e-3;
   }
   const size_t n = static_cast<size_t>(members_.size());
@@ -248,6 +259,7 @@ void World::ComputeSphereForces() {
   const Vec3* w = clumps_ ? member_omega_.data() : bodies_.angular_velocity.data();
   const double* m = clumps_ ? member_mass_.data() : bodies_.mass.data();
   const double* rad = members_.radius.data();
+  const double* limit = overlap_limits();
   const Index* mat = members_.material.data();
   const Index* row_start = neighbors_.row_start().data();
   const Index* partner = neighbors_.partner().data();
@@ -263,18 +275,20 @@ void World::ComputeSphereForces() {
   const Index nw = static_cast<Index>(walls_.size());
   const Index n_blocks = (n + kGatherBlock - 1) / kGatherBlock;
   block_wall_force_.assign(static_cast<size_t>(n_blocks * nw), Vec3::Zero());
+  int deep = 0;
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
   {
     // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
       const Index s_end = std::min(n, (blk + 1) * kGatherBlock);
       for (Index i = blk * kGatherBlock; i < s_end; ++i) {
         Vec3 f = zero, t = zero;
         const Vec3 xi = x[i];
         const double ri = rad[i];
+        const double limit_i = limit[i];
         for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
           const Index j = partner[k];
           const Vec3 delta = xi - x[j];
@@ -291,6 +305,7 @@ void World::ComputeSphereForces() {
           }
           const double r = std::sqrt(rsq);
           const double overlap = radsum - r;
+          if (overlap >= std::min(limit_i, limit[j])) deep = 1;
           ContactGeometry g;
           g.normal = delta / r;
           g.overlap = overlap;
@@ -324,6 +339,7 @@ void World::ComputeSphereForces() {
           ContactGeometry g;
           g.normal = touch->normal;
           g.overlap = ri - touch->distance;
+          if (g.overlap >= limit_i) deep = 1;
           g.r_eff = ri;
           g.m_eff = m[i];
           g.arm_i = ri - 0.5 * g.overlap;
@@ -362,6 +378,7 @@ void World::ComputeSphereForces() {
     for (Index blk = 0; blk < n_blocks; ++blk) sum += block_wall_force_[blk * nw + wi];
     wall_force_[wi] = sum;
   }
+  deep_overlap_ = deep != 0;
 }
 
 Status World::FinalIntegrate() {
@@ -373,8 +390,12 @@ Status World::FinalIntegrate() {
   const Vec3* t = bodies_.torque.data();
   const double* inv_m = bodies_.inv_mass.data();
   const Vec3* inv_i = bodies_.inv_inertia.data();
-  const double limit2 = settings_.max_speed > 0.0 ? settings_.max_speed * settings_.max_speed
-                                                  : std::numeric_limits<double>::max();
+  // One test for both guards: the runaway speed and the speed that moves a body more than
+  // max_step_travel_ in one step (ReportBlowUp tells them apart).
+  const double travel_speed = max_step_travel_ / settings_.time_step;
+  const double speed_limit =
+      settings_.max_speed > 0.0 ? std::min(settings_.max_speed, travel_speed) : travel_speed;
+  const double limit2 = speed_limit * speed_limit;
   int bad = 0;
   if (clumps_) {
     Vec3* l = angular_momentum_.data();
@@ -395,7 +416,18 @@ Status World::FinalIntegrate() {
       if (!(v[b].squaredNorm() <= limit2) || !std::isfinite(w[b].squaredNorm())) bad = 1;
     }
   }
+  if (deep_overlap_) return ReportDeepOverlap();
   if (bad) return ReportBlowUp();
+  for (size_t wi = 0; wi < walls_.size(); ++wi) {
+    if (!(walls_[wi].velocity.norm() <= travel_speed)) {
+      std::ostringstream os;
+      os << "wall '" << walls_[wi].name << "' moves " << walls_[wi].velocity.norm() * settings_.time_step
+         << " m per step at step " << step_ << ", more than half the smallest sphere radius ("
+         << max_step_travel_ << " m): spheres could pass through it between two force "
+            "computations; lower its speed or the time step";
+      return {StatusCode::kFailedPrecondition, os.str()};
+    }
+  }
   return Status::Ok();
 }
 
@@ -408,15 +440,21 @@ Status World::Step() {
 
 Status World::ReportBlowUp() const {
   const double limit = settings_.max_speed;
+  const double dt = settings_.time_step;
   for (Index b = 0; b < bodies_.size(); ++b) {
     const double speed = bodies_.velocity[b].norm();
     const bool finite = std::isfinite(speed) && bodies_.position[b].allFinite() &&
                         bodies_.angular_velocity[b].allFinite();
-    if (finite && (limit <= 0.0 || speed <= limit)) continue;
+    const bool too_far = finite && speed * dt > max_step_travel_;
+    if (finite && !too_far && (limit <= 0.0 || speed <= limit)) continue;
     std::ostringstream os;
     os << "numerical blow-up at step " << step_ << " (t = " << time_ << " s): body " << b;
     if (!finite) {
       os << " has a non-finite position or velocity";
+    } else if (too_far && (limit <= 0.0 || speed <= limit)) {
+      os << " moves " << speed * dt << " m per step at " << speed
+         << " m/s, more than half the smallest sphere radius (" << max_step_travel_
+         << " m): contacts would be missed between two force computations";
     } else {
       os << " reached speed " << speed << " m/s, above the limit " << limit << " m/s";
     }
@@ -425,6 +463,41 @@ Status World::ReportBlowUp() const {
     return {StatusCode::kFailedPrecondition, os.str()};
   }
   return Internal("blow-up flagged but no offending body found");
+}
+
+Status World::ReportDeepOverlap() const {
+  const Vec3* x = sphere_positions();
+  const double* rad = members_.radius.data();
+  const double* limit = overlap_limits();
+  std::ostringstream os;
+  os << "contact not resolved at step " << step_ << " (t = " << time_ << " s): ";
+  bool found = false;
+  for (Index k = 0; k < neighbors_.pair_count() && !found; ++k) {
+    const Index i = neighbors_.first()[k], j = neighbors_.partner()[k];
+    const double overlap = rad[i] + rad[j] - (x[i] - x[j]).norm();
+    const double lim = std::min(limit[i], limit[j]);
+    if (!(overlap < lim)) {
+      os << "spheres " << i << " and " << j << " (bodies " << members_.body[i] << " and "
+         << members_.body[j] << ") overlap by " << overlap << " m, at least the smaller radius "
+         << lim << " m";
+      found = true;
+    }
+  }
+  for (Index s = 0; s < members_.size() && !found; ++s) {
+    for (Index c = wall_candidate_start_[s]; c < wall_candidate_start_[s + 1] && !found; ++c) {
+      const Wall& wall = walls_[wall_candidates_[c]];
+      const auto touch = TouchWall(wall, x[s], rad[s]);
+      if (!touch || rad[s] - touch->distance < limit[s]) continue;
+      os << "sphere " << s << " (body " << members_.body[s] << ") overlaps wall '" << wall.name
+         << "' by " << rad[s] - touch->distance << " m, at least its radius " << limit[s] << " m";
+      found = true;
+    }
+  }
+  if (!found) os << "a contact overlapped by at least the smaller radius";
+  os << ". The Hertz contact law needs overlaps much smaller than the radii: the impact is too "
+        "fast for the material's stiffness (raise youngs_modulus_pa or lower the speeds) or the "
+        "initial positions overlap";
+  return {StatusCode::kFailedPrecondition, os.str()};
 }
 
 WorldState World::ExportState() const {

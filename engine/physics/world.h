@@ -72,7 +72,11 @@ class World {
   void InitialIntegrate();
   void UpdateNeighbors();
   void ComputeForces();
-  // Returns a non-OK status naming the step and the body on NaN/Inf or runaway speed.
+  // Returns a non-OK status naming the step and the body on NaN/Inf, runaway speed or a speed
+  // that would carry it more than half the smallest radius in one step, or the
+  // two spheres of a contact whose overlap reached the smaller radius (the Hertz law assumes
+  // overlaps much smaller than the radii; a centre on or past the other surface, or past a
+  // two-sided plate, is a run that no longer means anything).
   Status FinalIntegrate();
   // One whole step: the four pieces above.
   Status Step();
@@ -115,6 +119,12 @@ class World {
   template <bool kFriction, bool kRolling, bool kLimitForce, bool kGravity>
   void ComputeSphereForces();
   Status ReportBlowUp() const;
+  Status ReportDeepOverlap() const;
+  // Overlap at or above which a contact is refused, per member sphere: its radius, or for a clump
+  // member the largest member radius of its body (small members sit inside the clump's envelope).
+  const double* overlap_limits() const {
+    return clumps_ ? member_overlap_limit_.data() : members_.radius.data();
+  }
   // Clumps: member positions/velocities from the bodies (and the largest member displacement
   // since the last neighbour build); member forces and torques summed on the bodies.
   void UpdateMembers();
@@ -134,6 +144,13 @@ class World {
   std::vector<Vec3> member_position_, member_velocity_, member_omega_, member_force_,
       member_torque_;
   std::vector<double> member_mass_;  // mass of the member's body
+  std::vector<double> member_overlap_limit_;  // largest member radius of the member's body
+  // Set by the force computation when some contact overlaps by at least the smaller overlap
+  // limit of its two spheres (a wall: the sphere's): the Hertz contact is no longer resolved.
+  bool deep_overlap_ = false;
+  // Half the smallest member radius [m]: no body or wall may move farther in one step (a longer
+  // step could carry a sphere through a contact between two force evaluations).
+  double max_step_travel_ = 0.0;
 
   NeighborList neighbors_;
   double max_displacement2_ = 0.0;

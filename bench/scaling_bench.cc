@@ -1,0 +1,145 @@
+// Scaling (docs/performance.md, "Scaling"): cost per sphere-step and memory per sphere from 1e3
+// to 1e6 spheres, and strong scaling from 1 to 2 threads; the same for clumps.
+//
+// The scene is the same at every size: a jittered cubic lattice of 1 mm paper-material spheres
+// (or 3-member rod clumps) 1 % closer than touching in a closed box, with random velocities
+// (0.1 m/s rms), e = 0.3, μ = 0.4, no gravity, 0.1 t_R; so the contacts per sphere (~3 pairs)
+// and the neighbour rebuild rate do not depend on the size and the cost per sphere-step should
+// be flat. Memory: bytes allocated (glibc mallinfo2) by the world after its first steps,
+// divided by the member spheres. Each timing is the median of --repeats runs (default 3);
+// the thread counts alternate within each repeat, so 1 and 2 threads are measured side by side.
+//   bench_scaling [--max-spheres N] [--repeats R] [--steps-budget SPHERE_STEPS]
+#include <malloc.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "tests/stability/stability_scenes.h"
+
+namespace {
+
+using namespace graindem;             // NOLINT
+using namespace graindem::stability;  // NOLINT
+
+struct Scene {
+  Bodies bodies;
+  MemberSpheres members;
+  std::vector<Wall> walls;
+  WorldSettings settings;
+};
+
+// n bodies on a cubic lattice; clumps: rods of 3 members (pitch r) along a random axis.
+Scene Lattice(std::int64_t n, bool clumps) {
+  const double r = 1e-3;
+  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
+  // Spheres 1.98 r apart; rods (length 4 r) aligned with x, 3.96 r apart along x and 1.98 r
+  // across: every member overlaps its lattice neighbours by 1 % of r.
+  const Vec3 spacing = clumps ? Vec3(3.96 * r, 1.98 * r, 1.98 * r) : Vec3::Constant(1.98 * r);
+  const RodShape rod = Rod(3, r, r);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01(0.0, 0.1 / std::sqrt(3.0));
+  std::uniform_real_distribution<double> jitter(-0.005 * r, 0.005 * r);
+  Scene s;
+  std::int64_t made = 0;
+  for (int i = 0; i < side && made < n; ++i) {
+    for (int j = 0; j < side && made < n; ++j) {
+      for (int k = 0; k < side && made < n; ++k, ++made) {
+        const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.5)).cwiseProduct(spacing) +
+                       Vec3(jitter(rng), jitter(rng), jitter(rng));
+        const Vec3 v(n01(rng), n01(rng), n01(rng));
+        if (clumps) {
+          AddClumpBody(s.bodies, s.members, x, v, Vec3::Zero(), Quat::Identity(), rod.mass,
+                       rod.volume, rod.inertia, rod.offsets, rod.radii, 0);
+        } else {
+          AddSphereBody(s.bodies, s.members, x, v, Vec3::Zero(), r, kDensity, 0);
+        }
+      }
+    }
+  }
+  const Vec3 size = side * spacing;
+  s.walls = {Plane(Vec3::Zero(), Vec3::UnitX(), "x-"), Plane(Vec3(size.x(), 0, 0), -Vec3::UnitX(), "x+"),
+             Plane(Vec3::Zero(), Vec3::UnitY(), "y-"), Plane(Vec3(0, size.y(), 0), -Vec3::UnitY(), "y+"),
+             Plane(Vec3::Zero(), Vec3::UnitZ(), "z-"), Plane(Vec3(0, 0, size.z()), -Vec3::UnitZ(), "z+")};
+  s.settings.time_step = 0.1 * RayleighTime(r, kDensity, 5e7, 0.15);
+  s.settings.max_speed = 20.0;
+  return s;
+}
+
+struct Measure {
+  double ns_per_sphere_step = 0.0;
+  double bytes_per_sphere = 0.0;
+  double contacts_per_sphere = 0.0;
+};
+
+Measure Run(const Scene& scene, int threads, std::int64_t steps) {
+  omp_set_num_threads(threads);
+  const std::size_t before = mallinfo2().uordblks;
+  World world(MaterialTable({Paper(0.3, 0.4)}), scene.bodies, scene.members, scene.walls,
+              scene.settings);
+  for (int s = 0; s < 5; ++s) {
+    if (!world.Step().ok()) std::abort();
+  }
+  Measure m;
+  const double spheres = world.members().size();
+  m.bytes_per_sphere = static_cast<double>(mallinfo2().uordblks - before) / spheres;
+  const auto start = std::chrono::steady_clock::now();
+  for (std::int64_t s = 0; s < steps; ++s) {
+    if (Status st = world.Step(); !st.ok()) {
+      std::fprintf(stderr, "%s\n", st.message().c_str());
+      std::abort();
+    }
+  }
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  m.ns_per_sphere_step = 1e9 * seconds / (spheres * static_cast<double>(steps));
+  m.contacts_per_sphere = static_cast<double>(world.Contacts().size()) / spheres;
+  return m;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::int64_t max_spheres = 1000000;
+  int repeats = 3;
+  double budget = 3e7;  // sphere-steps per timing
+  for (int a = 1; a + 1 < argc; ++a) {
+    const std::string arg = argv[a];
+    if (arg == "--max-spheres") max_spheres = std::atoll(argv[++a]);
+    else if (arg == "--repeats") repeats = std::atoi(argv[++a]);
+    else if (arg == "--steps-budget") budget = std::atof(argv[++a]);
+  }
+  std::printf("| bodies | kind | member spheres | contacts / sphere | ns / sphere-step, 1 thread | "
+              "2 threads | speed-up 1→2 | bytes / sphere |\n|---|---|---|---|---|---|---|---|\n");
+  for (int clumps = 0; clumps < 2; ++clumps) {
+    for (std::int64_t n = 1000; n <= max_spheres; n *= 10) {
+      const std::int64_t bodies = clumps ? n / 3 : n;
+      const Scene scene = Lattice(bodies, clumps != 0);
+      const double spheres = static_cast<double>(scene.members.size());
+      const auto steps = std::max<std::int64_t>(20, static_cast<std::int64_t>(budget / spheres));
+      std::vector<double> one, two;
+      Measure last;
+      for (int r = 0; r < repeats; ++r) {
+        last = Run(scene, 1, steps);
+        one.push_back(last.ns_per_sphere_step);
+        two.push_back(Run(scene, 2, steps).ns_per_sphere_step);
+      }
+      const double t1 = Median(one), t2 = Median(two);
+      std::printf("| %lld | %s | %.0f | %.2f | %.1f | %.1f | %.2f | %.0f |\n",
+                  static_cast<long long>(scene.bodies.size()), clumps ? "3-sphere rods" : "spheres",
+                  spheres, last.contacts_per_sphere, t1, t2, t1 / t2, last.bytes_per_sphere);
+      std::fflush(stdout);
+    }
+  }
+  return 0;
+}
