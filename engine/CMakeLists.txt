@@ -21,6 +21,7 @@ add_library(graindem_engine
   analysis/mohr_coulomb.cc
   scenes/servo.cc
   scenes/specimen.cc
+  scenes/template_shape_source.cc
   scenes/direct_shear.cc
   io/specimen_file.cc
   scenes/campaign.cc

@@ -456,6 +456,26 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   stage.Add(MakeServoElement(&servo));
   stage.Add(std::move(recorder));
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
+  if (o.progress) {
+    stage.Add(MakePeriodic("progress", o.progress_interval_steps,
+                           [&o, &result](World& w, std::int64_t) {
+      LabProgress p;
+      p.stage = "shear";
+      p.step = w.step_count();
+      p.time_s = w.time();
+      p.target_stress_pa = result.normal_stress_target_pa;
+      if (!result.series.empty()) {
+        const ShearSample& last = result.series.back();
+        p.shear_ratio = last.shear_ratio;
+        p.shear_stress_pa = last.shear_stress_pa;
+        p.normal_stress_pa = last.normal_stress_pa;
+        p.void_ratio = last.void_ratio;
+      }
+      p.fraction = std::clamp(p.shear_ratio / o.max_shear_ratio, 0.0, 1.0);
+      o.progress(w, p);
+      return Status::Ok();
+    }));
+  }
   Status s = stage.Run(world);
   if (!s.ok()) return s;
   if (rec->has_peak()) result.snapshots.push_back(rec->take_peak());

@@ -433,6 +433,26 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   AddDynamicsElements(stage);
   stage.Add(std::move(control));
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
+  if (o.progress) {
+    double solid = 0.0;
+    for (double v : sample.body_volume_m3) solid += v;
+    stage.Add(MakePeriodic("progress", o.progress_interval_steps,
+                           [&o, &c, area, solid](World& w, std::int64_t) {
+      LabProgress p;
+      p.stage = "consolidation";
+      p.step = w.step_count();
+      p.time_s = w.time();
+      p.target_stress_pa = c.target_stress_pa;
+      p.normal_stress_pa = WallNormalStress(w, kSpecimenTop, area);
+      // The approach ends near the target stress; the servo phase after it is short.
+      p.fraction = std::clamp(0.9 * p.normal_stress_pa / c.target_stress_pa, 0.0, 0.9);
+      const double height =
+          w.walls()[kSpecimenTop].point.z() - w.walls()[kSpecimenBottom].point.z();
+      p.void_ratio = VoidRatio(area * height, solid);
+      o.progress(w, p);
+      return Status::Ok();
+    }));
+  }
   Status s = stage.Run(world);
   if (!s.ok()) return s;
   if (!ctrl->servo_on()) {

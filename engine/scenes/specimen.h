@@ -27,6 +27,7 @@
 #include "engine/core/status.h"
 #include "engine/geometry/sphere.h"
 #include "engine/physics/material.h"
+#include "engine/scenes/lab_progress.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/servo.h"
 
@@ -102,6 +103,8 @@ struct SpecimenOptions {
   double rayleigh_fraction = 0.1;  // Δt = fraction × smallest Rayleigh time (paper: 1/10)
   ConsolidationOptions consolidation;
   const std::atomic<bool>* cancel = nullptr;
+  LabProgressFn progress;  // consolidation progress (stage "consolidation")
+  std::int64_t progress_interval_steps = 500;
 };
 
 Status ValidateSpecimenOptions(const SpecimenOptions& options);

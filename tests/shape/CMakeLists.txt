@@ -10,6 +10,7 @@ graindem_test(shape_tests
     test_sphere_filling.cc
     test_shape_template.cc
     test_virtual_sand.cc
+    test_template_shape_source.cc
   LIBS graindem_shape)
 
 # The `graindem templates` command, compiled here from its client source so that it is tested
@@ -19,3 +20,6 @@ graindem_test(shape_cli_tests
     test_templates_command.cc
     ${PROJECT_SOURCE_DIR}/client/templates_command.cc
   LIBS graindem_shape CLI11::CLI11 spdlog::spdlog)
+# templates_command.cc registers `templates from-ct` (client/ct_command.cc, engine/imaging).
+target_sources(shape_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/client/ct_command.cc)
+target_link_libraries(shape_cli_tests PRIVATE graindem_imaging)
