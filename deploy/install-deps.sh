@@ -12,6 +12,7 @@ PACKAGES=(
   liggghts openmpi-bin
   libtiff-dev libcpp-httplib-dev
   gnuplot-nox chromium python3-h5py python3-numpy
+  python3-jsonschema python3-yaml
 )
 
 missing=()
