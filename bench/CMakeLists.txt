@@ -26,9 +26,9 @@ if(TARGET graindem_shape)
   target_link_libraries(bench_virtual_sand PRIVATE graindem_shape graindem_warnings)
 endif()
 
-# Run time against error (time step, mass-property sampling, neighbour skin) and scaling
+# Run time against error (time step, mass-property sampling, neighbour skin, shear knobs) and scaling
 # (docs/performance.md); the scenes are shared with tests/stability.
-foreach(b accuracy_time_step accuracy_neighbor_skin scaling)
+foreach(b accuracy_time_step accuracy_neighbor_skin accuracy_shear scaling)
   if(b STREQUAL "scaling")
     add_executable(bench_scaling scaling_bench.cc)
   else()
@@ -41,4 +41,11 @@ if(TARGET graindem_shape)
   add_executable(bench_accuracy_mass_properties accuracy_mass_properties.cc)
   target_link_libraries(bench_accuracy_mass_properties PRIVATE graindem_shape graindem_warnings)
   target_compile_definitions(bench_accuracy_mass_properties PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()
+
+# µCT image pipeline: time and peak RSS per stage on a 512³ synthetic scan (docs/imaging.md).
+if(TARGET graindem_imaging)
+  add_executable(bench_imaging imaging_bench.cc)
+  target_link_libraries(bench_imaging PRIVATE graindem_imaging graindem_warnings)
+  target_compile_definitions(bench_imaging PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

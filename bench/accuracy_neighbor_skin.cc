@@ -11,7 +11,7 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <chrono>
+#include <ctime>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -24,6 +24,13 @@ namespace {
 
 using namespace graindem;             // NOLINT
 using namespace graindem::stability;  // NOLINT
+
+// CPU time of this thread [s] (one thread; steadier than wall time on a shared machine).
+double CpuNow() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
 
 struct Result {
   double seconds = 0.0;
@@ -40,7 +47,7 @@ Result Run(const BoxOptions& o, double skin_over_rmin, int steps) {
   s.neighbor_skin = skin_over_rmin * r_min;
   World world(base.materials(), base.bodies(), base.members(), base.walls(), s);
   Result out;
-  const auto start = std::chrono::steady_clock::now();
+  const double start = CpuNow();
   double pairs = 0.0;
   for (int i = 0; i < steps; ++i) {
     if (Status st = world.Step(); !st.ok()) {
@@ -49,7 +56,7 @@ Result Run(const BoxOptions& o, double skin_over_rmin, int steps) {
     }
     if (i % 100 == 0) pairs += world.neighbors().pair_count();
   }
-  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  out.seconds = CpuNow() - start;
   out.rebuilds = world.neighbors().rebuild_count();
   out.pairs_per_sphere = pairs / (steps / 100) / world.members().size();
   out.state = world.bodies().position;
@@ -82,12 +89,13 @@ int main(int argc, char** argv) {
   BoxOptions bed = gas;
   bed.material = Paper(0.3, 0.4);
   bed.speed = 0.05;
+  bed.spacing = 2.02e-3;
   bed.gravity = Vec3(0, 0, -9.81);
-  const std::vector<Scene> scenes = {{"gas, 1 m/s", gas, 4000}, {"bed settling", bed, 4000}};
+  const std::vector<Scene> scenes = {{"gas, 1 m/s", gas, 4000}, {"bed settling", bed, 20000}};
   bool all_equal = true;
   for (const Scene& sc : scenes) {
     std::printf("\n## %s (1000 spheres, radii 0.67-1 mm, %d steps of 0.1 t_R, one thread; "
-                "median of %d)\n\n| skin / r_min | wall time [s] | time / time(0.5) | rebuilds | "
+                "median of %d)\n\n| skin / r_min | CPU time [s] | time / time(0.5) | rebuilds | "
                 "listed pairs / sphere | state equal to skin 0.5 |\n|---|---|---|---|---|---|\n",
                 sc.name, sc.steps, repeats);
     std::vector<Result> results(skins.size());

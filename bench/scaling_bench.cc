@@ -8,6 +8,8 @@
 // be flat. Memory: bytes allocated (glibc mallinfo2) by the world after its first steps,
 // divided by the member spheres. Each timing is the median of --repeats runs (default 3);
 // the thread counts alternate within each repeat, so 1 and 2 threads are measured side by side.
+// The one-thread cost is also given as the thread's CPU time, which a machine shared with
+// other work does not inflate; the load average at the start is printed.
 //   bench_scaling [--max-spheres N] [--repeats R] [--steps-budget SPHERE_STEPS]
 #include <malloc.h>
 #include <omp.h>
@@ -17,6 +19,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <random>
 #include <string>
 #include <vector>
@@ -72,8 +75,15 @@ Scene Lattice(std::int64_t n, bool clumps) {
   return s;
 }
 
+double CpuNow() {  // CPU time of the calling thread [s]
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 struct Measure {
-  double ns_per_sphere_step = 0.0;
+  double ns_per_sphere_step = 0.0;      // wall time
+  double cpu_ns_per_sphere_step = 0.0;  // CPU time of the master thread (all work with 1 thread)
   double bytes_per_sphere = 0.0;
   double contacts_per_sphere = 0.0;
 };
@@ -90,6 +100,7 @@ Measure Run(const Scene& scene, int threads, std::int64_t steps) {
   const double spheres = world.members().size();
   m.bytes_per_sphere = static_cast<double>(mallinfo2().uordblks - before) / spheres;
   const auto start = std::chrono::steady_clock::now();
+  const double cpu_start = CpuNow();
   for (std::int64_t s = 0; s < steps; ++s) {
     if (Status st = world.Step(); !st.ok()) {
       std::fprintf(stderr, "%s\n", st.message().c_str());
@@ -98,6 +109,7 @@ Measure Run(const Scene& scene, int threads, std::int64_t steps) {
   }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   m.ns_per_sphere_step = 1e9 * seconds / (spheres * static_cast<double>(steps));
+  m.cpu_ns_per_sphere_step = 1e9 * (CpuNow() - cpu_start) / (spheres * static_cast<double>(steps));
   m.contacts_per_sphere = static_cast<double>(world.Contacts().size()) / spheres;
   return m;
 }
@@ -119,25 +131,33 @@ int main(int argc, char** argv) {
     else if (arg == "--repeats") repeats = std::atoi(argv[++a]);
     else if (arg == "--steps-budget") budget = std::atof(argv[++a]);
   }
-  std::printf("| bodies | kind | member spheres | contacts / sphere | ns / sphere-step, 1 thread | "
-              "2 threads | speed-up 1→2 | bytes / sphere |\n|---|---|---|---|---|---|---|---|\n");
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    double load = 0.0;
+    if (std::fscanf(f, "%lf", &load) == 1) std::printf("load average at start: %.1f\n\n", load);
+    std::fclose(f);
+  }
+  std::printf("| bodies | kind | member spheres | contacts / sphere | ns / sphere-step, 1 thread, "
+              "CPU | 1 thread, wall | 2 threads, wall | speed-up 1→2 (wall) | bytes / sphere "
+              "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (int clumps = 0; clumps < 2; ++clumps) {
     for (std::int64_t n = 1000; n <= max_spheres; n *= 10) {
       const std::int64_t bodies = clumps ? n / 3 : n;
       const Scene scene = Lattice(bodies, clumps != 0);
       const double spheres = static_cast<double>(scene.members.size());
       const auto steps = std::max<std::int64_t>(20, static_cast<std::int64_t>(budget / spheres));
-      std::vector<double> one, two;
+      std::vector<double> one, two, cpu;
       Measure last;
       for (int r = 0; r < repeats; ++r) {
         last = Run(scene, 1, steps);
         one.push_back(last.ns_per_sphere_step);
+        cpu.push_back(last.cpu_ns_per_sphere_step);
         two.push_back(Run(scene, 2, steps).ns_per_sphere_step);
       }
       const double t1 = Median(one), t2 = Median(two);
-      std::printf("| %lld | %s | %.0f | %.2f | %.1f | %.1f | %.2f | %.0f |\n",
+      std::printf("| %lld | %s | %.0f | %.2f | %.1f | %.1f | %.1f | %.2f | %.0f |\n",
                   static_cast<long long>(scene.bodies.size()), clumps ? "3-sphere rods" : "spheres",
-                  spheres, last.contacts_per_sphere, t1, t2, t1 / t2, last.bytes_per_sphere);
+                  spheres, last.contacts_per_sphere, Median(cpu), t1, t2, t1 / t2,
+                  last.bytes_per_sphere);
       std::fflush(stdout);
     }
   }

@@ -89,6 +89,7 @@ int main(int argc, char** argv) {
   app.set_config("--config", "",
                  "TOML/INI file setting any of these options by long name (data-dir = \"...\"); "
                  "flags on the command line win");
+  app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error
   CLI11_PARSE(app, argc, argv);
   if (tls_cert.empty() != tls_key.empty()) {
     spdlog::error("--tls-cert and --tls-key go together");

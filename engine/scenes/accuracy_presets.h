@@ -6,7 +6,7 @@
 //   preset    t/t_R  restitution error   energy error, e = 1  mass properties (QMC)
 //                    RMS (max)           512 / 64 spheres
 //   fast      0.2    3.8 % (11 %)        4e-4 / 1.2e-3        2^16 points: volume 1e-3, moments 3e-3
-//   default   0.1    1.8 % (4.9 %)       1.1e-4 / 3.5e-4      2^17: 6e-4, 1.5e-3
+//   default   0.1    1.8 % (4.9 %)       1.1e-4 / 3.5e-4      2^17: 7e-4, 1.8e-3
 //   accurate  0.05   0.8 % (2.0 %)       4e-5 / < 1e-4        2^20: 2.4e-4, 5e-4
 //
 // Restitution: head-on impacts of 1 mm paper-material spheres at 0.1 / 1 / 10 m/s with e = 0.3

@@ -307,10 +307,13 @@ TEST_F(OpsE2E, ConfigFileSetsFlagsAndCommandLineWins) {
 
   // An unknown key is refused, by name, and nothing starts.
   std::ofstream(Path("bad.conf")) << "workers = 2\nwrokers = 3\n";
-  const CommandResult bad = RunCommand(std::string(GRAINDEM_BINARY_DIR) + "/graindemd --config " +
-                                       Path("bad.conf") + " --data-dir " + Path("data3"));
+  const CommandResult bad =
+      RunCommand("timeout 10 " + std::string(GRAINDEM_BINARY_DIR) + "/graindemd --config " +
+                 Path("bad.conf") + " --listen 127.0.0.1:0 --data-dir " + Path("data3"));
   EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.exit_code, 124) << "graindemd started with an unknown config key";
   EXPECT_NE(bad.output.find("wrokers"), std::string::npos) << bad.output;
+  EXPECT_FALSE(fs::exists(Path("data3"))) << "nothing is written for a bad configuration";
 }
 
 }  // namespace
