@@ -8,7 +8,8 @@
 //   --velocity_mm_s 20   shear velocity (paper 1 mm/s); the printed inertial number shows the
 //                        test stays quasi-static (I < 1e-3 averaged over the height)
 //   --fraction 0.2       time step / Rayleigh time (paper 0.1)
-// Variants (one at a time, docs/validation.md): --wall_friction (default 0.4, paper),
+// Variants (one at a time, docs/validation.md): --wall_friction (default 0, the walls keep the
+// consolidation's μ = 0),
 // --friction (particles in shear, 0.4), --consolidation_friction (0, paper), --peak_window
 // (moving-average width in shear ratio, 0.01), --moving_half lower|upper, --force
 // moving|fixed|mean, --area nominal|corrected, --servo_gain (0.3), --stresses_kpa 25,50,75,100.
@@ -32,7 +33,7 @@ using namespace graindem;
 
 int main(int argc, char** argv) {
   double box_mm = 15.0, height_mm = 0.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
-  double wall_friction = 0.4, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
+  double wall_friction = 0.0, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
   double servo_gain = 0.3;
   std::string moving_half = "lower", force = "moving", area = "nominal";
   std::vector<double> stresses_kpa = {25, 50, 75, 100};

@@ -3,10 +3,10 @@
 // The box: the specimen's side walls are split at mid-height into an upper and a lower box of
 // finite plates; two horizontal wing plates at the shear plane keep particles from escaping
 // through the gaps the relative motion opens (the moving half carries one on its trailing side,
-// the fixed half one on its leading side). Friction is reset (default μ = 0.4 for particles and
-// walls, paper Table 2), one half moves along +x at constant velocity to the final shear
-// displacement ratio (displacement / box width, default 20%), and the top wall is servo-
-// controlled (engine/scenes/servo.h) to hold the normal stress.
+// the fixed half one on its leading side). Friction is reset (default μ = 0.4 between particles,
+// paper Table 2; 0 on the walls, docs/validation.md), one half moves along +x at constant
+// velocity to the final shear displacement ratio (displacement / box width, default 20%), and
+// the top wall is servo-controlled (engine/scenes/servo.h) to hold the normal stress.
 //
 // Conventions (named options, docs/direct-shear.md):
 //   - shear force: the x-force the particles exert on the walls of the moving half (paper:
@@ -31,7 +31,6 @@
 #include "engine/analysis/friction_mobilisation.h"
 #include "engine/analysis/rose_histogram.h"
 #include "engine/core/status.h"
-#include "engine/scenes/lab_progress.h"
 #include "engine/scenes/servo.h"
 #include "engine/scenes/specimen.h"
 
@@ -43,7 +42,11 @@ enum class ShearArea { kNominal, kCorrected };
 
 struct DirectShearOptions {
   double friction = 0.4;       // particle–particle μ after the reset
-  double wall_friction = 0.4;  // particle–wall μ (paper: walls have the particles' parameters)
+  // Particle–wall μ. Paper §4 resets only "the inter-particle friction coefficient" to 0.4
+  // after the frictionless consolidation, so the walls keep μ = 0; frictional side walls hold
+  // the dilating upper half down and add ≈ 10° to the peak angle of a 15 mm box
+  // (docs/validation.md). A lab box's walls are smooth or lubricated for the same reason.
+  double wall_friction = 0.0;
   double shear_velocity_m_s = 1e-3;
   double max_shear_ratio = 0.2;
   ShearedHalf moving_half = ShearedHalf::kLower;
@@ -69,8 +72,6 @@ struct DirectShearOptions {
   double peak_window_ratio = 0.01;
   bool keep_force_chains = true;  // contact lists in the snapshots (for viewing)
   const std::atomic<bool>* cancel = nullptr;
-  LabProgressFn progress;  // stage "shear"
-  std::int64_t progress_interval_steps = 500;
 };
 
 Status ValidateDirectShearOptions(const DirectShearOptions& options);
