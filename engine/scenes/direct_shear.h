@@ -31,6 +31,7 @@
 #include "engine/analysis/friction_mobilisation.h"
 #include "engine/analysis/rose_histogram.h"
 #include "engine/core/status.h"
+#include "engine/scenes/lab_progress.h"
 #include "engine/scenes/servo.h"
 #include "engine/scenes/specimen.h"
 
@@ -72,6 +73,8 @@ struct DirectShearOptions {
   double peak_window_ratio = 0.01;
   bool keep_force_chains = true;  // contact lists in the snapshots (for viewing)
   const std::atomic<bool>* cancel = nullptr;
+  LabProgressFn progress;  // stage "shear"
+  std::int64_t progress_interval_steps = 500;
 };
 
 Status ValidateDirectShearOptions(const DirectShearOptions& options);
