@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "client/report_command.h"
 #include "client/service_commands.h"
 #include "client/templates_command.h"
 #include "engine/scenes/sphere_bed.h"
@@ -62,7 +63,11 @@ int main(int argc, char** argv) {
   demo->add_option("--duration", bed.duration, "simulated time [s]")->check(CLI::PositiveNumber);
   graindem::client::TemplatesCommand templates(app);
   graindem::client::ServiceCommands service(app);
+  graindem::client::ReportCommand report(app);
+  graindem::client::XdmfCommand xdmf(app);
   CLI11_PARSE(app, argc, argv);
+  if (report.Selected()) return report.Run();
+  if (xdmf.Selected()) return xdmf.Run();
   if (templates.Selected()) return templates.Run();
   if (service.Selected()) return service.Run();
 

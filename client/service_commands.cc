@@ -140,6 +140,8 @@ std::string RandomRequestId() {
   return id;
 }
 
+}  // namespace
+
 void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c) {
   cmd->add_option("--server", c.server, "graindemd address host:port (env GRAINDEM_SERVER)");
   cmd->add_option("--token", c.token, "bearer token (env GRAINDEM_TOKEN)");
@@ -149,13 +151,17 @@ void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c) {
   cmd->add_option("--timeout", c.timeout_s, "deadline of each call [s]")->check(CLI::PositiveNumber);
 }
 
-}  // namespace
+ConnectionOptions ConnectionFromEnvironment() {
+  ConnectionOptions c;
+  const char* server = std::getenv("GRAINDEM_SERVER");
+  c.server = server != nullptr ? server : "127.0.0.1:50051";
+  const char* token = std::getenv("GRAINDEM_TOKEN");
+  if (token != nullptr) c.token = token;
+  return c;
+}
 
 ServiceCommands::ServiceCommands(CLI::App& app) {
-  const char* server = std::getenv("GRAINDEM_SERVER");
-  connection_.server = server != nullptr ? server : "127.0.0.1:50051";
-  const char* token = std::getenv("GRAINDEM_TOKEN");
-  if (token != nullptr) connection_.token = token;
+  connection_ = ConnectionFromEnvironment();
 
   submit_ = app.add_subcommand("submit", "submit a scene job (JSON, graindem.v1.Scene) to graindemd");
   submit_->add_option("scene", scene_path_, "scene JSON file")->required()->check(CLI::ExistingFile);
@@ -366,12 +372,15 @@ int ServiceCommands::Cancel() const {
   return 0;
 }
 
-int ServiceCommands::Fetch() const {
-  const std::string part = output_ + ".part";
+int ServiceCommands::Fetch() const { return FetchResult(connection_, name_, output_, max_bytes_); }
+
+int FetchResult(const ConnectionOptions& connection, const std::string& job,
+                const std::string& output, std::int64_t max_bytes) {
+  const std::string part = output + ".part";
   std::error_code ec;
   std::int64_t have = fs::exists(part, ec) ? static_cast<std::int64_t>(fs::file_size(part, ec)) : 0;
   const std::int64_t resumed_at = have;
-  auto stub = Connect(connection_);
+  auto stub = Connect(connection);
   std::int64_t total = -1;
   std::string digest;
   std::int64_t fetched_now = 0;
@@ -383,11 +392,11 @@ int ServiceCommands::Fetch() const {
       return kExitOther;
     }
     grpc::ClientContext ctx;
-    Prepare(ctx, connection_, false);
+    Prepare(ctx, connection, false);
     v1::ReadResultRequest request;
-    request.set_name(JobName(name_));
+    request.set_name(JobName(job));
     request.set_read_offset(have);
-    if (max_bytes_ > 0) request.set_read_limit(std::max<std::int64_t>(1, max_bytes_ - fetched_now));
+    if (max_bytes > 0) request.set_read_limit(std::max<std::int64_t>(1, max_bytes - fetched_now));
     auto reader = stub->ReadResult(&ctx, request);
     v1::ReadResultResponse chunk;
     while (reader->Read(&chunk)) {
@@ -420,7 +429,7 @@ int ServiceCommands::Fetch() const {
   if (have < total) {
     std::printf("%lld of %lld bytes in %s; run fetch again to resume\n",
                 static_cast<long long>(have), static_cast<long long>(total), part.c_str());
-    return max_bytes_ > 0 ? 0 : kExitUnavailable;
+    return max_bytes > 0 ? 0 : kExitUnavailable;
   }
   StatusOr<std::string> local = server::Sha256OfFile(part);
   if (!local.ok() || local.value() != digest) {
@@ -429,17 +438,17 @@ int ServiceCommands::Fetch() const {
     fs::remove(part, ec);
     return kExitDigest;
   }
-  fs::rename(part, output_, ec);
+  fs::rename(part, output, ec);
   if (ec) {
-    std::fprintf(stderr, "error: cannot rename to '%s': %s\n", output_.c_str(), ec.message().c_str());
+    std::fprintf(stderr, "error: cannot rename to '%s': %s\n", output.c_str(), ec.message().c_str());
     return kExitOther;
   }
-  if (connection_.json) {
+  if (connection.json) {
     std::printf("{\"path\": \"%s\", \"size_bytes\": %lld, \"resumed_at_bytes\": %lld, \"sha256_hex\": \"%s\"}\n",
-                output_.c_str(), static_cast<long long>(total), static_cast<long long>(resumed_at),
+                output.c_str(), static_cast<long long>(total), static_cast<long long>(resumed_at),
                 digest.c_str());
   } else {
-    std::printf("%s: %lld bytes%s, sha256 %s verified\n", output_.c_str(),
+    std::printf("%s: %lld bytes%s, sha256 %s verified\n", output.c_str(),
                 static_cast<long long>(total),
                 resumed_at > 0 ? (" (resumed at " + std::to_string(resumed_at) + " bytes)").c_str() : "",
                 digest.c_str());

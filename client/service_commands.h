@@ -22,6 +22,16 @@ struct ConnectionOptions {
   double timeout_s = 30.0;  // per unary call [s]
 };
 
+// --server, --token, --tls-ca, --json, --timeout on `cmd`; defaults from the environment.
+void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c);
+ConnectionOptions ConnectionFromEnvironment();
+
+// Downloads the result file of `job` (jobs/{id} or {id}) to `output` (resumable through
+// `output`.part, SHA-256 verified; `max_bytes` > 0 stops early). Prints one line; returns the
+// exit code (0 ok). Used by `graindem fetch` and `graindem report jobs/ID`.
+int FetchResult(const ConnectionOptions& connection, const std::string& job,
+                const std::string& output, std::int64_t max_bytes);
+
 class ServiceCommands {
  public:
   explicit ServiceCommands(CLI::App& app);

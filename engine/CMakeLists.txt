@@ -26,6 +26,7 @@ add_library(graindem_engine
   io/specimen_file.cc
   scenes/campaign.cc
   io/shear_result.cc
+  io/xdmf.cc
 )
 target_compile_options(graindem_engine PRIVATE -fno-math-errno)
 target_link_libraries(graindem_engine

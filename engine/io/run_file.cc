@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <system_error>
 #include <vector>
 
+#include "engine/analysis/particle_contacts.h"
 #include "engine/io/h5.h"
+#include "engine/io/xdmf.h"
 
 namespace graindem {
 
@@ -19,9 +22,12 @@ struct RunFileWriter::Impl {
       ts_wall_position;
   // /trajectory
   h5::GrowingDataset tr_time, tr_step, tr_position, tr_velocity, tr_omega, tr_orientation;
+  // For viewers (docs/visualisation.md): rotation vectors, wall quads, member spheres of clumps.
+  h5::GrowingDataset tr_rotation_vector, tr_wall_corner, tr_member_position, tr_member_velocity;
+  bool member_frames = false;
   // /contacts
   h5::GrowingDataset c_offset, c_i, c_j, c_body_i, c_body_j, c_point, c_normal, c_overlap, c_fn,
-      c_ft;
+      c_ft, c_segment, c_segment_index, c_mobilisation;
   std::int64_t contacts_written = 0;
   bool offsets_started = false;
 };
@@ -115,6 +121,17 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         h5::WriteDataset(mg, "offset_m", H5::PredType::NATIVE_DOUBLE, {nm, 3}, members.offset.data(),
                          "m, principal body frame");
         h5::WriteDataset(bodies, "material", H5::PredType::NATIVE_INT64, {nbh}, material.data(), "");
+        // Point connectivity 0..n-1 and per-member template, for viewers (XDMF sidecar).
+        std::vector<std::int64_t> point_index(std::max(nm, nbh)), member_template(nm);
+        for (size_t k = 0; k < point_index.size(); ++k) point_index[k] = static_cast<std::int64_t>(k);
+        for (size_t k = 0; k < nm; ++k) member_template[k] = clump_type[static_cast<size_t>(members.body[k])];
+        h5::WriteDataset(mg, "point_index", H5::PredType::NATIVE_INT64, {nm}, point_index.data(),
+                         "0..M-1, point connectivity for viewers");
+        h5::WriteDataset(mg, "template", H5::PredType::NATIVE_INT64, {nm}, member_template.data(),
+                         "clump type of the member's body, -1 = plain sphere");
+        h5::WriteDataset(bodies, "point_index", H5::PredType::NATIVE_INT64, {nbh}, point_index.data(),
+                         "0..N-1, point connectivity for viewers");
+        m.member_frames = world.has_clumps();
         std::vector<double> inertia(nbh * 3);
         for (Index b = 0; b < nb; ++b) {
           for (int k = 0; k < 3; ++k) inertia[static_cast<size_t>(b * 3 + k)] = world.bodies().inertia[b][k];
@@ -136,6 +153,10 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         h5::WriteDataset(walls, "normal", H5::PredType::NATIVE_DOUBLE, {nw, 3}, normal.data(), "");
         h5::WriteDataset(walls, "kind", H5::PredType::NATIVE_INT64, {nw}, kind.data(),
                          "0 = plane, 1 = plate");
+        std::vector<std::int64_t> quad(4 * nw);
+        for (size_t k = 0; k < quad.size(); ++k) quad[k] = static_cast<std::int64_t>(k);
+        h5::WriteDataset(walls, "quad_index", H5::PredType::NATIVE_INT64, {nw, 4}, quad.data(),
+                         "corner connectivity of /trajectory/wall_corner_m, for viewers");
 
         const auto D = H5::PredType::NATIVE_DOUBLE;
         const auto I = H5::PredType::NATIVE_INT64;
@@ -155,6 +176,14 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         m.tr_velocity = h5::GrowingDataset(tr, "velocity_m_s", D, {nbh, 3}, "m/s");
         m.tr_omega = h5::GrowingDataset(tr, "angular_velocity_rad_s", D, {nbh, 3}, "rad/s");
         m.tr_orientation = h5::GrowingDataset(tr, "orientation_wxyz", D, {nbh, 4}, "");
+        m.tr_rotation_vector = h5::GrowingDataset(tr, "rotation_vector_rad", D, {nbh, 3},
+                                                  "rad, axis times angle of orientation_wxyz");
+        m.tr_wall_corner = h5::GrowingDataset(tr, "wall_corner_m", D, {nw, 4, 3},
+                                              "m, quad corners (planes: over the frame's bounding box of the spheres)");
+        if (m.member_frames) {
+          m.tr_member_position = h5::GrowingDataset(tr, "member_position_m", D, {nm, 3}, "m");
+          m.tr_member_velocity = h5::GrowingDataset(tr, "member_velocity_m_s", D, {nm, 3}, "m/s");
+        }
 
         H5::Group c = m.file.createGroup("/contacts");
         m.c_offset = h5::GrowingDataset(c, "frame_offset", I, {}, "");
@@ -167,6 +196,12 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         m.c_overlap = h5::GrowingDataset(c, "overlap_m", D, {}, "m");
         m.c_fn = h5::GrowingDataset(c, "normal_force_N", D, {}, "N");
         m.c_ft = h5::GrowingDataset(c, "tangential_force_N", D, {3}, "N");
+        m.c_segment = h5::GrowingDataset(c, "segment_m", D, {2, 3},
+                                         "m, centre of body_i, then centre of body_j or the wall contact point");
+        m.c_segment_index = h5::GrowingDataset(c, "segment_index", I, {2},
+                                               "2k, 2k+1 for the k-th contact of its frame");
+        m.c_mobilisation = h5::GrowingDataset(c, "mobilisation", D, {},
+                                              "1, I_m = |f_t| / (mu f_n), 0 where f_n <= 0");
       },
       "output '" + path + "'");
   if (!s.ok()) {
@@ -226,6 +261,47 @@ Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
           q[static_cast<size_t>(4 * i + 3)] = o.z();
         }
         m.tr_orientation.Append(q.data(), 1);
+        std::vector<double> rv;
+        rv.reserve(static_cast<size_t>(b.size()) * 3);
+        for (Index i = 0; i < b.size(); ++i) {
+          const Vec3 r = RotationVector(b.orientation[i]);
+          rv.insert(rv.end(), {r.x(), r.y(), r.z()});
+        }
+        m.tr_rotation_vector.Append(rv.data(), 1);
+        // Planes are drawn over the frame's bounding box of the member spheres (a function of
+        // the state only, so a resumed run writes the same corners).
+        Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+        const MemberSpheres& all = world.members();
+        for (Index k = 0; k < all.size(); ++k) {
+          const Index body = all.body[static_cast<size_t>(k)];
+          const Vec3 x = b.position[body] + b.orientation[body].toRotationMatrix() * all.offset[k];
+          lo = lo.cwiseMin(x - Vec3::Constant(all.radius[k]));
+          hi = hi.cwiseMax(x + Vec3::Constant(all.radius[k]));
+        }
+        if (all.size() == 0) lo = Vec3::Zero(), hi = Vec3::Ones();
+        std::vector<double> corners;
+        for (const Wall& w : world.walls()) {
+          for (const Vec3& x : WallQuadCorners(w, lo, hi)) {
+            corners.insert(corners.end(), {x.x(), x.y(), x.z()});
+          }
+        }
+        m.tr_wall_corner.Append(corners.data(), 1);
+        if (m.member_frames) {
+          const MemberSpheres& ms = world.members();
+          std::vector<double> mp, mv;
+          mp.reserve(static_cast<size_t>(ms.size()) * 3);
+          mv.reserve(static_cast<size_t>(ms.size()) * 3);
+          for (Index k = 0; k < ms.size(); ++k) {
+            const Index body = ms.body[static_cast<size_t>(k)];
+            const Vec3 r = b.orientation[body].toRotationMatrix() * ms.offset[k];
+            const Vec3 x = b.position[body] + r;
+            const Vec3 v = b.velocity[body] + b.angular_velocity[body].cross(r);
+            mp.insert(mp.end(), {x.x(), x.y(), x.z()});
+            mv.insert(mv.end(), {v.x(), v.y(), v.z()});
+          }
+          m.tr_member_position.Append(mp.data(), 1);
+          m.tr_member_velocity.Append(mv.data(), 1);
+        }
         if (!m.offsets_started) {
           const std::int64_t zero = 0;
           m.c_offset.Append(&zero, 1);
@@ -236,6 +312,9 @@ Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
           const hsize_t n = contacts.size();
           std::vector<std::int64_t> ci(n), cj(n), bi(n), bj(n);
           std::vector<double> point(3 * n), normal(3 * n), overlap(n), fn(n), ft(3 * n);
+          std::vector<double> segment(6 * n), mobilisation(n);
+          std::vector<std::int64_t> segment_index(2 * n);
+          const std::vector<double> mu = ContactFriction(world, contacts);
           for (size_t k = 0; k < n; ++k) {
             const ContactRecord& c = contacts[k];
             ci[k] = c.i;
@@ -248,7 +327,15 @@ Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
               point[3 * k + static_cast<size_t>(d)] = c.point[d];
               normal[3 * k + static_cast<size_t>(d)] = c.normal[d];
               ft[3 * k + static_cast<size_t>(d)] = c.tangential_force[d];
+              segment[6 * k + static_cast<size_t>(d)] = b.position[c.body_i][d];
+              segment[6 * k + 3 + static_cast<size_t>(d)] =
+                  c.body_j >= 0 ? b.position[c.body_j][d] : c.point[d];
             }
+            segment_index[2 * k] = static_cast<std::int64_t>(2 * k);
+            segment_index[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
+            mobilisation[k] = mu[k] > 0.0 && c.normal_force > 0.0
+                                  ? std::min(1.0, c.tangential_force.norm() / (mu[k] * c.normal_force))
+                                  : 0.0;
           }
           m.c_i.Append(ci.data(), n);
           m.c_j.Append(cj.data(), n);
@@ -259,6 +346,9 @@ Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
           m.c_overlap.Append(overlap.data(), n);
           m.c_fn.Append(fn.data(), n);
           m.c_ft.Append(ft.data(), n);
+          m.c_segment.Append(segment.data(), n);
+          m.c_segment_index.Append(segment_index.data(), n);
+          m.c_mobilisation.Append(mobilisation.data(), n);
           m.contacts_written += static_cast<std::int64_t>(n);
         }
         m.c_offset.Append(&m.contacts_written, 1);
@@ -291,7 +381,8 @@ Status RunFileWriter::Commit(const World& world, double wall_seconds) {
     return Internal("output: cannot rename to '" + impl_->path + "': " + ec.message());
   }
   impl_->tmp_path.clear();
-  return Status::Ok();
+  // The ParaView sidecar points into the finished file (docs/visualisation.md).
+  return WriteXdmfSidecar(impl_->path);
 }
 
 void RunFileWriter::Abandon() {

@@ -1,10 +1,12 @@
 #include "engine/io/shear_result.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <system_error>
 #include <vector>
 
 #include "engine/io/h5.h"
+#include "engine/io/xdmf.h"
 
 namespace graindem {
 namespace {
@@ -38,7 +40,7 @@ void WriteFabric(H5::Group& g, const std::string& prefix, const Fabric& f) {
   h5::WriteAttribute(g, prefix + "count", f.count);
 }
 
-void WriteSnapshot(H5::Group& parent, const MicroSnapshot& m) {
+void WriteSnapshot(H5::Group& parent, const MicroSnapshot& m, double friction) {
   H5::Group g = parent.createGroup(m.label);
   h5::WriteAttribute(g, "shear_ratio", m.shear_ratio);
   h5::WriteAttribute(g, "shear_stress_pa", m.shear_stress_pa);
@@ -83,6 +85,36 @@ void WriteSnapshot(H5::Group& parent, const MicroSnapshot& m) {
   std::vector<double> pos;
   for (const Vec3& x : m.body_positions) pos.insert(pos.end(), {x.x(), x.y(), x.z()});
   h5::WriteDataset(c, "body_position_m", D(), {m.body_positions.size(), 3}, pos.data(), "m");
+  // For viewers (XDMF sidecar, docs/visualisation.md): each contact as the segment between the
+  // two body centres, its point connectivity, and its friction mobilisation.
+  std::vector<double> segment(6 * n), mobilisation(n);
+  std::vector<std::int64_t> segment_index(2 * n);
+  const size_t nb = m.body_positions.size();
+  for (size_t k = 0; k < n; ++k) {
+    const ContactRecord& r = m.force_chains[k];
+    const auto bi_k = static_cast<size_t>(r.body_i);
+    const auto bj_k = static_cast<size_t>(r.body_j);
+    const Vec3 a = r.body_i >= 0 && bi_k < nb ? m.body_positions[bi_k] : r.point;
+    const Vec3 b = r.body_j >= 0 && bj_k < nb ? m.body_positions[bj_k] : r.point;
+    for (int d = 0; d < 3; ++d) {
+      segment[6 * k + static_cast<size_t>(d)] = a[d];
+      segment[6 * k + 3 + static_cast<size_t>(d)] = b[d];
+    }
+    segment_index[2 * k] = static_cast<std::int64_t>(2 * k);
+    segment_index[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
+    mobilisation[k] = friction > 0.0 && r.normal_force > 0.0
+                          ? std::min(1.0, r.tangential_force.norm() / (friction * r.normal_force))
+                          : 0.0;
+  }
+  h5::WriteDataset(c, "segment_m", D(), {n, 2, 3}, segment.data(), "m, centre of body_i, centre of body_j");
+  h5::WriteDataset(c, "segment_index", I(), {n, 2}, segment_index.data(),
+                   "2k, 2k+1: point connectivity of segment_m, for viewers");
+  h5::WriteDataset(c, "mobilisation", D(), {n}, mobilisation.data(),
+                   "1, I_m = |f_t| / (mu f_n) with mu = the particle friction");
+  std::vector<std::int64_t> body_index(nb);
+  for (size_t k = 0; k < nb; ++k) body_index[k] = static_cast<std::int64_t>(k);
+  h5::WriteDataset(c, "body_point_index", I(), {nb}, body_index.data(),
+                   "0..N-1, point connectivity of body_position_m, for viewers");
 }
 
 void WriteShear(H5::Group& root, const ShearResult& r) {
@@ -147,7 +179,7 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   Column(s, "inertial_number", v, [](const ShearSample& p) { return p.inertial_number; }, "1");
   Column(s, "kinetic_energy_j", v, [](const ShearSample& p) { return p.kinetic_energy_j; }, "J");
   H5::Group snaps = root.createGroup("snapshots");
-  for (const MicroSnapshot& m : r.snapshots) WriteSnapshot(snaps, m);
+  for (const MicroSnapshot& m : r.snapshots) WriteSnapshot(snaps, m, r.options.friction);
 }
 
 template <class F>
@@ -182,12 +214,13 @@ void WriteFit(H5::Group& g, const std::string& prefix, const MohrCoulombFit& f) 
 }  // namespace
 
 Status WriteShearResultFile(const std::string& path, const ShearResult& result) {
-  return WriteFile(path, kShearResultFormat,
-                   [&](H5::H5File&, H5::Group& root) { WriteShear(root, result); });
+  Status s = WriteFile(path, kShearResultFormat,
+                       [&](H5::H5File&, H5::Group& root) { WriteShear(root, result); });
+  return s.ok() ? WriteXdmfSidecar(path) : s;
 }
 
 Status WriteCampaignFile(const std::string& path, const CampaignResult& r) {
-  return WriteFile(path, kCampaignFormat, [&](H5::H5File& file, H5::Group& root) {
+  Status s = WriteFile(path, kCampaignFormat, [&](H5::H5File& file, H5::Group& root) {
     h5::WriteAttribute(root, "bodies", static_cast<std::int64_t>(r.bodies));
     h5::WriteAttribute(root, "wall_time_s", r.wall_seconds);
     WriteFit(root, "peak_", r.peak_fit);
@@ -212,6 +245,7 @@ Status WriteCampaignFile(const std::string& path, const CampaignResult& r) {
       WriteShear(g, r.tests[k].shear);
     }
   });
+  return s.ok() ? WriteXdmfSidecar(path) : s;
 }
 
 }  // namespace graindem

@@ -1,11 +1,15 @@
 #include "engine/io/specimen_file.h"
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <limits>
 #include <sstream>
 #include <system_error>
 #include <vector>
 
 #include "engine/io/h5.h"
+#include "engine/io/xdmf.h"
 
 namespace graindem {
 namespace {
@@ -114,6 +118,15 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     WriteVec3s(bodies, "principal_inertia_kg_m2", b.inertia, "kg m^2");
     WriteDoubles(bodies, "volume_m3", sp.body_volume_m3, "m^3");
     WriteIndices(bodies, "first_member", b.first_member, "members of body b: [first_member[b], first_member[b+1])");
+    // For viewers (XDMF sidecar, docs/visualisation.md).
+    std::vector<Vec3> rotation_vector;
+    for (const Quat& o : b.orientation) rotation_vector.push_back(RotationVector(o));
+    WriteVec3s(bodies, "rotation_vector_rad", rotation_vector, "rad, axis times angle of orientation_wxyz");
+    const size_t n_points = std::max(nb, sp.members.body.size());
+    std::vector<std::int64_t> point_index(n_points);
+    for (size_t k = 0; k < n_points; ++k) point_index[k] = static_cast<std::int64_t>(k);
+    h5::WriteDataset(bodies, "point_index", I(), {nb}, point_index.data(),
+                     "0..N-1, point connectivity for viewers");
 
     const MemberSpheres& m = sp.members;
     H5::Group members = file.createGroup("/members");
@@ -121,6 +134,20 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     WriteDoubles(members, "radius_m", m.radius, "m");
     WriteIndices(members, "material", m.material, "");
     WriteVec3s(members, "offset_m", m.offset, "m, body frame");
+    std::vector<Vec3> member_position, member_velocity;
+    std::vector<std::int64_t> member_shape;
+    for (size_t k = 0; k < m.body.size(); ++k) {
+      const auto body = static_cast<size_t>(m.body[k]);
+      const Vec3 r = b.orientation[body].toRotationMatrix() * m.offset[k];
+      member_position.push_back(b.position[body] + r);
+      member_velocity.push_back(b.velocity[body] + b.angular_velocity[body].cross(r));
+      member_shape.push_back(body < sp.body_shape.size() ? sp.body_shape[body] : -1);
+    }
+    WriteVec3s(members, "position_m", member_position, "m, world frame");
+    WriteVec3s(members, "velocity_m_s", member_velocity, "m/s, world frame (v + omega x r)");
+    WriteIndices(members, "shape", member_shape, "shape of the member's body (bodies/shape)");
+    h5::WriteDataset(members, "point_index", I(), {m.body.size()}, point_index.data(),
+                     "0..M-1, point connectivity for viewers");
 
     H5::Group walls = file.createGroup("/walls");
     std::vector<std::string> names;
@@ -141,6 +168,39 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     WriteVec3s(walls, "normal", normal, "unit, into the domain for planes");
     WriteVec3s(walls, "axis_u", axis_u, "unit, plates only");
     h5::WriteDataset(walls, "half_size_m", D(), {sp.walls.size(), 2}, half.data(), "m, plates only");
+    {
+      // Quads for viewers: plates as they are, planes as squares over the specimen box.
+      // The box the axis-aligned planes enclose (members' bounding box along open axes).
+      Vec3 box_lo = Vec3::Constant(-std::numeric_limits<double>::infinity()), box_hi = -box_lo;
+      for (const Wall& w : sp.walls) {
+        for (int k = 0; k < 3; ++k) {
+          if (w.kind != WallKind::kPlane) continue;
+          if (w.normal[k] > 1.0 - 1e-12) box_lo[k] = std::max(box_lo[k], w.point[k]);
+          if (w.normal[k] < -1.0 + 1e-12) box_hi[k] = std::min(box_hi[k], w.point[k]);
+        }
+      }
+      Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max()), hi = -lo;
+      for (size_t k = 0; k < member_position.size(); ++k) {
+        lo = lo.cwiseMin(member_position[k] - Vec3::Constant(m.radius[k]));
+        hi = hi.cwiseMax(member_position[k] + Vec3::Constant(m.radius[k]));
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (!std::isfinite(box_lo[k])) box_lo[k] = member_position.empty() ? 0.0 : lo[k];
+        if (!std::isfinite(box_hi[k])) box_hi[k] = member_position.empty() ? 1.0 : hi[k];
+      }
+      std::vector<double> corners;
+      std::vector<std::int64_t> quad;
+      for (const Wall& w : sp.walls) {
+        for (const Vec3& x : WallQuadCorners(w, box_lo, box_hi)) {
+          corners.insert(corners.end(), {x.x(), x.y(), x.z()});
+          quad.push_back(static_cast<std::int64_t>(quad.size()));
+        }
+      }
+      h5::WriteDataset(walls, "corner_m", D(), {sp.walls.size(), 4, 3}, corners.data(),
+                       "m, quad corners (planes: the face of the specimen box)");
+      h5::WriteDataset(walls, "quad_index", I(), {sp.walls.size(), 4}, quad.data(),
+                       "corner connectivity of corner_m, for viewers");
+    }
 
     const SpecimenState& s = sp.state;
     H5::Group state = file.createGroup("/state");
@@ -169,7 +229,7 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
   if (ec) return Internal("specimen file: cannot rename to '" + path + "': " + ec.message());
-  return Status::Ok();
+  return WriteXdmfSidecar(path);
 }
 
 StatusOr<Specimen> ReadSpecimenFile(const std::string& path) {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/io/h5.h"
+#include "engine/io/xdmf.h"
 #include "server/store/atomic_file.h"
 
 namespace graindem::jobs {
@@ -131,7 +132,8 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
     std::filesystem::remove(tmp, ec);
     return Internal("result: merging segments: HDF5 error: " + e.getDetailMsg());
   }
-  return store::RenameDurably(tmp, output);
+  if (Status s = store::RenameDurably(tmp, output); !s.ok()) return s;
+  return WriteXdmfSidecar(output);  // the ParaView sidecar of the merged file
 }
 
 }  // namespace graindem::jobs
