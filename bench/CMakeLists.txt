@@ -49,3 +49,10 @@ if(TARGET graindem_imaging)
   target_link_libraries(bench_imaging PRIVATE graindem_imaging graindem_warnings)
   target_compile_definitions(bench_imaging PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# µCT image pipeline: time and peak RSS per stage on a 512³ synthetic scan (docs/imaging.md).
+if(TARGET graindem_imaging)
+  add_executable(bench_imaging imaging_bench.cc)
+  target_link_libraries(bench_imaging PRIVATE graindem_imaging graindem_warnings)
+  target_compile_definitions(bench_imaging PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

@@ -217,12 +217,14 @@ TemplatesCommand::TemplatesCommand(CLI::App& app) {
   build_->add_flag("!--no-progress", o.progress, "no progress bar");
   show_ = templates_->add_subcommand("show", "print the table of a template library");
   show_->add_option("library", show_path_, "template library (HDF5)")->required();
+  from_ct_ = std::make_unique<CtCommand>(*templates_);
 }
 
 bool TemplatesCommand::Selected() const { return templates_->parsed(); }
 
 int TemplatesCommand::Run() const {
   if (show_->parsed()) return ShowTemplateLibrary(show_path_, stdout);
+  if (from_ct_->Selected()) return from_ct_->Run();
   TemplatesBuildOptions options = build_options_;
   auto order = ParseFillingOrder(order_);
   if (!order.ok()) {

@@ -7,9 +7,11 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "client/ct_command.h"
 #include "engine/shape/shape_template.h"
 
 namespace graindem::client {
@@ -50,6 +52,7 @@ class TemplatesCommand {
   TemplatesBuildOptions build_options_;
   std::string order_ = "random";
   std::string show_path_;
+  std::unique_ptr<CtCommand> from_ct_;  // templates from-ct
 };
 
 }  // namespace graindem::client

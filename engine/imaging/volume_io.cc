@@ -577,7 +577,10 @@ Status WriteHdf5Volume(const std::string& path, const std::string& dataset, cons
                                static_cast<hsize_t>(volume.grid.nx)};
       H5::DataSpace space(3, dims);
       const H5::PredType& type = bits_per_sample == 8 ? H5::PredType::STD_U8LE : H5::PredType::STD_U16LE;
-      H5::DataSet ds = file.createDataSet(dataset, type, space);
+      H5::LinkCreatPropList links;
+      links.setCreateIntermediateGroup(true);  // "ct/grey" creates the group ct
+      H5::DataSet ds = file.createDataSet(dataset, type, space, H5::DSetCreatPropList::DEFAULT,
+                                          H5::DSetAccPropList::DEFAULT, links);
       ds.write(volume.data.data(), H5::PredType::NATIVE_UINT16);
       h5::WriteAttribute(ds, "voxel_size_m", volume.grid.voxel_size_m);
     }

@@ -7,3 +7,9 @@ graindem_test(imaging_tests
     test_filters.cc
     test_ct_pipeline.cc
   LIBS graindem_imaging TIFF::TIFF)
+
+# `graindem templates from-ct` through the real executable.
+if(NOT GRAINDEM_ENGINE_ONLY)
+  graindem_test(imaging_cli_tests SOURCES test_ct_command.cc LIBS graindem_imaging)
+  add_dependencies(imaging_cli_tests graindem)
+endif()

@@ -20,3 +20,6 @@ graindem_test(shape_cli_tests
     test_templates_command.cc
     ${PROJECT_SOURCE_DIR}/client/templates_command.cc
   LIBS graindem_shape CLI11::CLI11 spdlog::spdlog)
+# templates_command.cc registers `templates from-ct` (client/ct_command.cc, engine/imaging).
+target_sources(shape_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/client/ct_command.cc)
+target_link_libraries(shape_cli_tests PRIVATE graindem_imaging)
