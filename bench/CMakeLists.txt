@@ -12,9 +12,10 @@ add_executable(bench_shape_sampling shape_sampling_bench.cc)
 target_link_libraries(bench_shape_sampling PRIVATE graindem_shape graindem_warnings)
 target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# The paper's sphere direct shear campaign at a documented reduced cost (docs/validation.md).
+# The paper's direct shear campaign (spheres, or clumps from a template library: graindem_shape)
+# at a documented reduced cost (docs/validation.md).
 add_executable(bench_direct_shear_campaign direct_shear_campaign.cc)
-target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_engine graindem_warnings)
+target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_shape graindem_warnings)
 
 if(TARGET graindem_shape)
   add_executable(bench_clump_bed clump_bed_bench.cc)
@@ -41,13 +42,6 @@ if(TARGET graindem_shape)
   add_executable(bench_accuracy_mass_properties accuracy_mass_properties.cc)
   target_link_libraries(bench_accuracy_mass_properties PRIVATE graindem_shape graindem_warnings)
   target_compile_definitions(bench_accuracy_mass_properties PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-endif()
-
-# µCT image pipeline: time and peak RSS per stage on a 512³ synthetic scan (docs/imaging.md).
-if(TARGET graindem_imaging)
-  add_executable(bench_imaging imaging_bench.cc)
-  target_link_libraries(bench_imaging PRIVATE graindem_imaging graindem_warnings)
-  target_compile_definitions(bench_imaging PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # µCT image pipeline: time and peak RSS per stage on a 512³ synthetic scan (docs/imaging.md).

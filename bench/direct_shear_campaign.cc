@@ -13,6 +13,9 @@
 // --friction (particles in shear, 0.4), --consolidation_friction (0, paper), --peak_window
 // (moving-average width in shear ratio, 0.01), --moving_half lower|upper, --force
 // moving|fixed|mean, --area nominal|corrected, --servo_gain (0.3), --stresses_kpa 25,50,75,100.
+// Clumps: --templates LIB.h5 (a template library, `graindem templates build … -o LIB.h5`): every
+// particle is a template drawn at random, scaled to the drawn equivalent diameter, randomly
+// oriented (engine/scenes/template_shape_source.h).
 // Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --seed,
 // --output (campaign HDF5 file).
 #include <omp.h>
@@ -22,12 +25,15 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/analysis/mohr_coulomb.h"
 #include "engine/io/shear_result.h"
+#include "engine/io/template_library.h"
 #include "engine/scenes/campaign.h"
+#include "engine/scenes/template_shape_source.h"
 
 using namespace graindem;
 
@@ -39,7 +45,8 @@ int main(int argc, char** argv) {
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
   int count = 770, threads = 0;
   unsigned long seed = 1;
-  std::string output;
+  std::string output, templates;
+  double clump_volume_share = 1.0;  // mean clump volume / particle volume over the templates
   for (int k = 1; k + 1 < argc; k += 2) {
     const char* f = argv[k];
     const char* v = argv[k + 1];
@@ -69,6 +76,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--output")) output = v;
+    else if (!std::strcmp(f, "--templates")) templates = v;
     else {
       std::fprintf(stderr, "unknown flag %s\n", f);
       return 2;
@@ -87,6 +95,32 @@ int main(int argc, char** argv) {
   s.consolidation.max_time_s = 2.0;
   c.shear.shear_velocity_m_s = velocity_mm_s * 1e-3;
   c.shear.rayleigh_fraction = fraction;
+  if (!templates.empty()) {
+    auto lib = ReadTemplateLibrary(templates);
+    if (!lib.ok()) {
+      std::fprintf(stderr, "error: %s\n", lib.status().message().c_str());
+      return 1;
+    }
+    std::vector<TemplateShape> shapes;
+    size_t members = 0;
+    for (const ShapeTemplate& t : lib.value()) {
+      shapes.push_back(ToTemplateShape(t));
+      members += t.spheres.size();
+      clump_volume_share += (1.0 + t.accuracy.volume_deviation) /
+                            static_cast<double>(lib.value().size());
+    }
+    auto source = TemplateShapeSource::Create(shapes, templates);
+    if (!source.ok()) {
+      std::fprintf(stderr, "error: %s\n", source.status().message().c_str());
+      return 1;
+    }
+    s.shape_source = std::make_shared<TemplateShapeSource>(std::move(source.value()));
+    std::printf("clumps: %zu templates from %s, %.1f member spheres per clump on average, clump "
+                "volume %.3f of the particle's on average\n",
+                shapes.size(), templates.c_str(),
+                static_cast<double>(members) / static_cast<double>(shapes.size()),
+                clump_volume_share);
+  }
   c.shear.wall_friction = wall_friction;
   c.shear.friction = friction;
   c.shear.peak_window_ratio = peak_window;
@@ -115,12 +149,12 @@ int main(int argc, char** argv) {
     std::printf("  %s\n", line.c_str());
     std::fflush(stdout);
   };
-  std::printf("direct shear campaign (spheres): box %.1f mm x %.1f mm, %s, v = %.1f mm/s, "
+  std::printf("direct shear campaign (%s): box %.1f mm x %.1f mm, %s, v = %.1f mm/s, "
               "dt = %.2f t_R, friction %.2f, wall friction %.2f, consolidation friction %.2f, "
               "peak window %.2f%%, moving half %s, force on %s half, %s area, servo gain %.2f, "
               "%d threads\n",
-              box_mm, box_mm,
-              count > 0 ? (std::to_string(count) + " spheres").c_str()
+              templates.empty() ? "spheres" : "clumps", box_mm, box_mm,
+              count > 0 ? (std::to_string(count) + " particles").c_str()
                         : (std::to_string(mass_g) + " g").c_str(),
               velocity_mm_s, fraction, friction, wall_friction, consolidation_friction,
               100.0 * peak_window, moving_half.c_str(), force.c_str(), area.c_str(), servo_gain,
@@ -132,7 +166,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n%d spheres\n", r->bodies);
+  std::printf("\n%d %s\n", r->bodies, templates.empty() ? "spheres" : "clumps");
   std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "sigma_n", "e0", "peak tau",
               "peak at ratio", "resid tau", "max dilat.", "sn rms", "I (mean)", "wall");
   std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "[kPa]", "[-]", "[kPa]", "[%]",
@@ -147,6 +181,17 @@ int main(int argc, char** argv) {
                 t.shear.residual_shear_stress_pa / 1e3, 100.0 * t.shear.max_dilation,
                 100.0 * t.shear.normal_stress_rms_deviation, inertial,
                 t.specimen_run.wall_seconds + t.shear.wall_seconds);
+  }
+  if (!templates.empty()) {
+    // e0 above uses the particles' (templates') volumes, as the paper's Fig. 8; clumps that
+    // fill only part of their particle pack to a smaller box volume, so it can even be < 0.
+    std::printf("e0 with the clumps' own volume (templates drawn uniformly: V_clumps = share x "
+                "V_particles):");
+    for (const CampaignTest& t : r->tests) {
+      std::printf(" %.0f kPa %.4f", t.normal_stress_pa / 1e3,
+                  (1.0 + t.specimen.void_ratio) / clump_volume_share - 1.0);
+    }
+    std::printf("\n");
   }
   std::printf("\nMohr-Coulomb          this run                       paper (spheres | clumps)\n");
   std::printf("peak:     phi = %5.1f deg, c = %6.2f kPa, R^2 = %.4f     40 deg | 52 deg\n",
