@@ -5,9 +5,11 @@
 // `--specimens` specimens (different seeds); the table gives the mean difference from the
 // reference setting on the same specimens and its standard error, so that a systematic error
 // can be told from the specimen-to-specimen scatter of a box this small.
-//   bench_accuracy_shear [--specimens N] [--quick]
+//   bench_accuracy_shear [--specimens N] [--quick] [--settings F:V,F:V,...]
+//     (--settings replaces the sweep: time-step fractions F and shear velocities V [m/s])
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -80,10 +82,25 @@ Outcome Shear(const Specimen& sp, const Setting& s) {
 int main(int argc, char** argv) {
   int specimens = 3;
   bool quick = false;
+  std::vector<Setting> custom;
   for (int a = 1; a < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--specimens" && a + 1 < argc) specimens = std::atoi(argv[++a]);
     if (arg == "--quick") quick = true;
+    if (arg == "--settings" && a + 1 < argc) {
+      std::string list = argv[++a];
+      size_t pos = 0;
+      while (pos < list.size()) {
+        const size_t end = std::min(list.find(',', pos), list.size());
+        const std::string item = list.substr(pos, end - pos);
+        const size_t colon = item.find(':');
+        if (colon != std::string::npos) {
+          custom.push_back({std::atof(item.substr(0, colon).c_str()),
+                            std::atof(item.substr(colon + 1).c_str())});
+        }
+        pos = end + 1;
+      }
+    }
   }
   omp_set_num_threads(1);
   // Reference first: the smallest step and the slowest shear of the sweep.
@@ -91,6 +108,7 @@ int main(int argc, char** argv) {
   std::vector<Setting> settings = {{0.1, 0.01}, {0.2, 0.01}, {0.3, 0.01},
                                    {0.1, 0.04}, {0.1, 0.16}, {0.2, 0.16}};
   if (quick) settings = {{0.1, 0.02}, {0.2, 0.02}, {0.1, 0.08}};
+  if (!custom.empty()) settings = custom;
   std::vector<Specimen> samples;
   for (int k = 0; k < specimens; ++k) {
     auto sp = MakeSpecimen(SmallSpecimen(static_cast<std::uint64_t>(k + 1)));

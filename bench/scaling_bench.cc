@@ -5,9 +5,10 @@
 // (or 3-member rod clumps) 1 % closer than touching in a closed box, with random velocities
 // (0.1 m/s rms), e = 0.3, μ = 0.4, no gravity, 0.1 t_R; so the contacts per sphere (~3 pairs)
 // and the neighbour rebuild rate do not depend on the size and the cost per sphere-step should
-// be flat. Memory: bytes allocated (glibc mallinfo2) by the world after its first steps,
-// divided by the member spheres. Each timing is the median of --repeats runs (default 3);
-// the thread counts alternate within each repeat, so 1 and 2 threads are measured side by side.
+// be flat. Memory: bytes allocated (glibc mallinfo2, including mmap'd blocks) by the world
+// after its first steps, divided by the member spheres. Each timing is the median of
+// --repeats runs (default 3); the thread counts alternate within each repeat, so 1 and 2
+// threads are measured side by side.
 // The one-thread cost is also given as the thread's CPU time, which a machine shared with
 // other work does not inflate; the load average at the start is printed.
 //   bench_scaling [--max-spheres N] [--repeats R] [--steps-budget SPHERE_STEPS]
@@ -90,7 +91,12 @@ struct Measure {
 
 Measure Run(const Scene& scene, int threads, std::int64_t steps) {
   omp_set_num_threads(threads);
-  const std::size_t before = mallinfo2().uordblks;
+  // In-use heap: small chunks (uordblks) plus large mmap'd blocks (hblkhd).
+  auto in_use = [] {
+    const struct mallinfo2 mi = mallinfo2();
+    return mi.uordblks + mi.hblkhd;
+  };
+  const std::size_t before = in_use();
   World world(MaterialTable({Paper(0.3, 0.4)}), scene.bodies, scene.members, scene.walls,
               scene.settings);
   for (int s = 0; s < 5; ++s) {
@@ -98,7 +104,7 @@ Measure Run(const Scene& scene, int threads, std::int64_t steps) {
   }
   Measure m;
   const double spheres = world.members().size();
-  m.bytes_per_sphere = static_cast<double>(mallinfo2().uordblks - before) / spheres;
+  m.bytes_per_sphere = static_cast<double>(in_use() - before) / spheres;
   const auto start = std::chrono::steady_clock::now();
   const double cpu_start = CpuNow();
   for (std::int64_t s = 0; s < steps; ++s) {

@@ -1,6 +1,6 @@
 // Accuracy presets: the knobs that trade run time against error, chosen from the measurements of
-// bench/accuracy_time_step.cc and bench/accuracy_mass_properties.cc (docs/performance.md,
-// "Run time against error"). Each preset states the error it buys, measured against a converged
+// bench/accuracy_time_step.cc, bench/accuracy_mass_properties.cc and bench/accuracy_shear.cc
+// (docs/performance.md, "Run time against error"). Each preset states the error it buys, measured against a converged
 // reference in the same benchmark run (2026-12-14, one thread):
 //
 //   preset    t/t_R  restitution error   energy error, e = 1  mass properties (QMC)
@@ -15,13 +15,16 @@
 // |E(t) − E0| / E0 of a closed box of 512 (64) elastic spheres over the same simulated time. Mass
 // properties: relative RMS errors of the volume and principal moments of an ellipsoid against
 // exact. The cost of stepping is ∝ 1/fraction (fast 0.5×, accurate 2× the default) where
-// neighbour rebuilds are rare (beds, shear tests); in a fast gas the rebuilds cost the same per
-// simulated time at any step. The shear velocity is set by an inertial-number ceiling
-// I = (v/H) d / √(σn/ρ); the paper's quasi-static range is I < 1e-3 (docs/validation.md). Its
-// effect on the peak and residual shear stress is not measured yet: the ceilings are the
-// conventional quasi-static bounds, not measured error bounds.
+// neighbour rebuilds are rare (beds, shear tests).
+// Direct shear (bench/accuracy_shear.cc, 400 spheres, 3 specimens, against 0.05 t_R and
+// I = 2.8e-4): peak / residual τ/σn change by −0.000 / +0.003 at 0.1 t_R, −0.006 / +0.017 at
+// 0.2 t_R (fast), but −0.39 / −0.20 at 0.3 t_R: frictional shear needs ≤ 0.2 t_R. Shear velocity
+// as an inertial-number ceiling I = (v/H) d / √(σn/ρ): at I = 1.1e-3 the peak moved −0.001 and
+// the residual −0.009 (± 0.009); at I = 4.4e-3 the peak rose by +0.08 (8 %). The accurate
+// ceiling (1e-4) was not measured separately: it is a margin below the converged reference.
 // The default preset reproduces the engine's defaults (kDefaultRayleighFraction; the shape
-// template's clump sampling, 2^13 points × 16 replicas).
+// template's clump sampling, 2^13 points × 16 replicas; DirectShearOptions' 1 mm/s is below its
+// ceiling for the paper's boxes).
 #pragma once
 
 #include <array>
@@ -34,7 +37,7 @@ namespace graindem {
 struct AccuracyPreset {
   std::string_view name;
   double rayleigh_fraction = 0.1;     // time step / smallest Rayleigh time
-  double max_inertial_number = 1e-3;  // shear velocity ceiling, I = (v/H) d / √(σn/ρ)
+  double max_inertial_number = 3e-4;  // shear velocity ceiling, I = (v/H) d / √(σn/ρ)
   std::int64_t mass_sample_points_per_replica = 1 << 13;  // quasi-Monte Carlo, per replica
   int mass_sample_replicas = 16;
   double restitution_error = 0.02;  // stated bound on the RMS restitution error, relative
@@ -42,10 +45,10 @@ struct AccuracyPreset {
   double volume_error = 1e-3;       // stated bound on the RMS sampled-volume error, relative
 };
 
-inline constexpr AccuracyPreset kFastAccuracy{"fast", 0.2, 3e-3, 1 << 12, 16, 0.04, 2e-3, 1.5e-3};
-inline constexpr AccuracyPreset kDefaultAccuracy{"default", 0.1, 1e-3, 1 << 13, 16,
+inline constexpr AccuracyPreset kFastAccuracy{"fast", 0.2, 1e-3, 1 << 12, 16, 0.04, 2e-3, 1.5e-3};
+inline constexpr AccuracyPreset kDefaultAccuracy{"default", 0.1, 3e-4, 1 << 13, 16,
                                                  0.02, 5e-4, 1e-3};
-inline constexpr AccuracyPreset kAccurateAccuracy{"accurate", 0.05, 3e-4, 1 << 16, 16,
+inline constexpr AccuracyPreset kAccurateAccuracy{"accurate", 0.05, 1e-4, 1 << 16, 16,
                                                   0.01, 2e-4, 4e-4};
 
 inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets{kFastAccuracy, kDefaultAccuracy,
