@@ -134,6 +134,9 @@ int main(int argc, char** argv) {
     credentials = grpc::SslServerCredentials(ssl);
   }
 
+  // Before the port opens: a SIGTERM from then on drains instead of killing the process.
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
   grpc::ServerBuilder builder;
@@ -187,8 +190,6 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  std::signal(SIGINT, OnSignal);
-  std::signal(SIGTERM, OnSignal);
   while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
   spdlog::info("draining: running jobs checkpoint and resume after a restart");
   server->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
