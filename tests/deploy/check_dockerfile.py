@@ -15,6 +15,7 @@ Checks:
     ENTRYPOINT runs graindemd with the installed config.
 Prints one line per problem and exits 1 if there is any.
 """
+import os
 import re
 import subprocess
 import sys
@@ -91,29 +92,40 @@ def closure(roots, deps):
     return seen
 
 
+def owners(paths):
+    """path → Debian package, with one dpkg -S call (dpkg -S is slow per call)."""
+    if not paths:
+        return {}
+    r = subprocess.run(["dpkg", "-S", *sorted(paths)], capture_output=True, text=True)
+    out = {}
+    for line in r.stdout.splitlines():
+        pkg, _, path = line.partition(": ")
+        out[path.strip()] = pkg.split(":")[0].split(",")[0]
+    return out
+
+
 def needed_packages(binaries, problems):
-    pkgs = {}
+    wanted = {}  # soname → (binary, real path)
     for b in binaries:
         dyn = subprocess.run(["objdump", "-p", b], capture_output=True, text=True, check=True).stdout
-        needed = re.findall(r"NEEDED\s+(\S+)", dyn)
         ldd = subprocess.run(["ldd", b], capture_output=True, text=True, check=True).stdout
         where = dict(re.findall(r"^\s*(\S+) => (\S+)", ldd, re.M))
-        for so in needed:
-            path = where.get(so)
-            if not path:
+        for so in re.findall(r"NEEDED\s+(\S+)", dyn):
+            if so not in where:
                 problems.append(f"{b}: cannot resolve {so}")
                 continue
-            real = subprocess.run(["readlink", "-f", path], capture_output=True, text=True).stdout.strip()
-            owner = None
-            for candidate in (real, re.sub(r"^/usr/lib/", "/lib/", real), path):
-                r = subprocess.run(["dpkg", "-S", candidate], capture_output=True, text=True)
-                if r.returncode == 0:
-                    owner = r.stdout.split(":")[0]
-                    break
-            if owner is None:
-                problems.append(f"{b}: {so} ({real}) belongs to no Debian package")
-            else:
-                pkgs.setdefault(owner, set()).add(so)
+            wanted[so] = (b, os.path.realpath(where[so]))
+    # Debian 12 is merged-/usr: the package lists may name /lib/... for /usr/lib/... files.
+    first = owners({real for _, real in wanted.values()})
+    second = owners({re.sub(r"^/usr/lib/", "/lib/", real) for _, real in wanted.values()
+                     if real not in first})
+    pkgs = {}
+    for so, (b, real) in wanted.items():
+        owner = first.get(real) or second.get(re.sub(r"^/usr/lib/", "/lib/", real))
+        if owner is None:
+            problems.append(f"{b}: {so} ({real}) belongs to no Debian package")
+        else:
+            pkgs.setdefault(owner, set()).add(so)
     return pkgs
 
 
