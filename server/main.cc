@@ -91,6 +91,14 @@ int main(int argc, char** argv) {
                  "flags on the command line win");
   app.allow_config_extras(CLI::config_extras_mode::error);  // a misspelt key is an error
   CLI11_PARSE(app, argc, argv);
+  std::string metrics_host;
+  int metrics_port = 0;
+  if (!metrics_listen.empty() &&
+      !graindem::server::http::SplitHostPort(metrics_listen, &metrics_host, &metrics_port)) {
+    spdlog::error("--metrics-listen: '{}' is not host:port with a port in [0, 65535]",
+                  metrics_listen);
+    return 2;
+  }
   if (tls_cert.empty() != tls_key.empty()) {
     spdlog::error("--tls-cert and --tls-key go together");
     return 2;

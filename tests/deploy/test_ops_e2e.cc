@@ -314,6 +314,16 @@ TEST_F(OpsE2E, ConfigFileSetsFlagsAndCommandLineWins) {
   EXPECT_NE(bad.exit_code, 124) << "graindemd started with an unknown config key";
   EXPECT_NE(bad.output.find("wrokers"), std::string::npos) << bad.output;
   EXPECT_FALSE(fs::exists(Path("data3"))) << "nothing is written for a bad configuration";
+
+  // A malformed --metrics-listen is refused before anything starts, naming the option.
+  const CommandResult bad_listen =
+      RunCommand("timeout 10 " + std::string(GRAINDEM_BINARY_DIR) +
+                 "/graindemd --listen 127.0.0.1:0 --metrics-listen 127.0.0.1:70000 --data-dir " +
+                 Path("data4"));
+  EXPECT_EQ(bad_listen.exit_code, 2) << bad_listen.output;
+  EXPECT_NE(bad_listen.output.find("--metrics-listen: '127.0.0.1:70000'"), std::string::npos)
+      << bad_listen.output;
+  EXPECT_FALSE(fs::exists(Path("data4")));
 }
 
 }  // namespace
