@@ -4,6 +4,7 @@
 #            non-root user (uid 10001), /var/lib/graindemd as a volume, a gRPC health check
 # Build from the repository root:  docker build -f deploy/Dockerfile -t graindem:0.1.0 .
 # (deploy/build-image.sh does this and documents the steps; docs/operations.md "Container").
+# The build context leaves out local build folders: deploy/Dockerfile.dockerignore (BuildKit).
 # tests/deploy/check_dockerfile.py checks these package lists against deploy/install-deps.sh and
 # against the libraries the built binaries really need.
 
