@@ -34,7 +34,10 @@ stop=$(key TimeoutStopSec)
 user=$(key User)
 [ -n "$user" ] && [ "$user" != root ] || fail "User must be set and not root"
 [ "$(key StateDirectory)" = graindemd ] || fail "StateDirectory is '$(key StateDirectory)'"
-[ "$(key RestartPreventExitStatus)" = 2 ] || fail "RestartPreventExitStatus must be 2 (bad configuration)"
+for code in 2 105 109 110; do  # bad configuration: graindemd's own code, CLI11's
+  [[ " $(key RestartPreventExitStatus) " == *" $code "* ]] ||
+    fail "RestartPreventExitStatus lacks $code (a configuration error)"
+done
 grep -q '^WantedBy=multi-user.target$' "$unit" || fail "no WantedBy=multi-user.target"
 # The config file's data-dir is the unit's state directory.
 grep -q '^data-dir = "/var/lib/graindemd"$' "$conf" || fail "config data-dir is not /var/lib/graindemd"
