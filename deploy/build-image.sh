@@ -5,8 +5,8 @@
 # The steps, for a machine with Docker or Podman (no engine runs on the development machines,
 # where tests/deploy/check_dockerfile.py lints the Dockerfile instead):
 #   1. docker build -f deploy/Dockerfile -t graindem:0.1.0 .        (from the repository root;
-#      the build stage compiles graindemd, graindem and graindem-health without tests, ~10 min
-#      on 2 cores)
+#      the build stage compiles graindemd, graindem and graindem-health without tests; never
+#      run here, so its duration is not measured)
 #   2. docker run --rm graindem:0.1.0 --help                         (smoke test: the flags)
 #   3. docker volume create graindemd-data
 #      docker run -d --name graindemd -p 127.0.0.1:50051:50051 -p 127.0.0.1:9464:9464 \
