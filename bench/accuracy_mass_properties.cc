@@ -173,7 +173,7 @@ int main(int argc, char** argv) {
     std::fprintf(g,
                  "set terminal svg size 900,380 dynamic font 'sans,11'\n"
                  "set output 'accuracy_mass_properties.svg'\n"
-                 "set multiplot layout 1,2\nset logscale xy\nset grid\nset key bottom left\n"
+                 "set multiplot layout 1,2\nset logscale xy\nset grid\nset key bottom left\nset format y '%%.0e'\n"
                  "set xlabel 'sample points'\nset ylabel 'relative error (RMS over 8 seeds)'\n"
                  "set title 'Volume error'\n"
                  "plot 'accuracy_mass_properties.dat' i 0 u 1:3 w lp pt 7 t 'Monte Carlo', \\\n"

@@ -4,6 +4,7 @@ set multiplot layout 1,2
 set logscale xy
 set grid
 set key bottom left
+set format y '%.0e'
 set xlabel 'sample points'
 set ylabel 'relative error (RMS over 8 seeds)'
 set title 'Volume error'
