@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
     }
     std::vector<TemplateShape> shapes;
     size_t members = 0;
+    clump_volume_share = 0.0;
     for (const ShapeTemplate& t : lib.value()) {
       shapes.push_back(ToTemplateShape(t));
       members += t.spheres.size();
