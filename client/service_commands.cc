@@ -113,7 +113,9 @@ void PrintJob(const v1::Job& j) {
               StateText(j.state()), p.stage().c_str(), static_cast<long long>(p.step()),
               static_cast<long long>(p.total_steps()), p.simulated_time_s(), p.duration_s(),
               100.0 * p.fraction());
-  if (j.state() == v1::RUNNING) {
+  if (j.state() == v1::RUNNING && j.kind() != v1::JOB_KIND_SCENE) {
+    std::printf("  %s  ETA %.1f s", LabProgressText(j).c_str(), p.eta_s());
+  } else if (j.state() == v1::RUNNING) {
     std::printf("  kinetic energy %.4e J  ETA %.1f s", p.kinetic_energy_j(), p.eta_s());
   }
   std::printf("\n");
@@ -130,6 +132,7 @@ void PrintJob(const v1::Job& j) {
                 r.file_name().c_str(), static_cast<long long>(r.size_bytes()),
                 r.sha256_hex().c_str(), r.bodies(), static_cast<long long>(r.steps()),
                 r.simulated_time_s(), r.kinetic_energy_final_j(), r.compute_time_s());
+    if (j.kind() != v1::JOB_KIND_SCENE) std::printf("  figures: %s\n", LabResultText(j).c_str());
   }
 }
 
@@ -163,8 +166,12 @@ ConnectionOptions ConnectionFromEnvironment() {
 ServiceCommands::ServiceCommands(CLI::App& app) {
   connection_ = ConnectionFromEnvironment();
 
-  submit_ = app.add_subcommand("submit", "submit a scene job (JSON, graindem.v1.Scene) to graindemd");
-  submit_->add_option("scene", scene_path_, "scene JSON file")->required()->check(CLI::ExistingFile);
+  submit_ = app.add_subcommand("submit",
+                               "submit a job to graindemd: a scene (graindem.v1.Scene JSON), a job "
+                               "spec (graindem.v1.JobSpec JSON), or --shear-test / --specimen / "
+                               "--campaign with flags");
+  submit_->add_option("file", scene_path_, "scene or job spec JSON file")->check(CLI::ExistingFile);
+  AddLabFlags(submit_, lab_);
   submit_->add_option("--request-id", request_id_,
                       "idempotency key: resubmitting with it returns the same job (default: random)");
   submit_->add_option("--job-id", job_id_, "job id to use (jobs/{id}, [a-z0-9-])");
@@ -214,13 +221,35 @@ int ServiceCommands::Run() const {
 }
 
 int ServiceCommands::Submit() const {
-  std::ifstream in(scene_path_, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
   v1::SubmitJobRequest request;
-  request.mutable_spec()->set_scene_json(text.str());
-  request.mutable_spec()->set_display_name(display_name_.empty() ? fs::path(scene_path_).filename().string()
-                                                                 : display_name_);
+  std::string display = display_name_;
+  if (lab_.any()) {
+    std::string error;
+    if (!scene_path_.empty()) error = "give a file or --shear-test / --specimen / --campaign, not both";
+    if (error.empty() && !LabSpecFromFlags(lab_, request.mutable_spec(), &error)) {}
+    if (!error.empty()) {
+      std::fprintf(stderr, "error: submit: %s\n", error.c_str());
+      return kExitInvalid;
+    }
+    if (display.empty()) display = lab_.campaign ? "campaign" : lab_.specimen ? "specimen" : "shear test";
+  } else {
+    if (scene_path_.empty()) {
+      std::fprintf(stderr, "error: submit: give a scene or job spec JSON file, or --shear-test / "
+                           "--specimen / --campaign (see --help)\n");
+      return kExitInvalid;
+    }
+    std::ifstream in(scene_path_, std::ios::binary);
+    std::stringstream text;
+    text << in.rdbuf();
+    if (!ParseLabJobSpec(text.str(), request.mutable_spec())) {
+      request.mutable_spec()->Clear();
+      request.mutable_spec()->set_scene_json(text.str());
+    }
+    if (display.empty()) display = fs::path(scene_path_).filename().string();
+  }
+  if (!display_name_.empty() || request.spec().display_name().empty()) {
+    request.mutable_spec()->set_display_name(display);
+  }
   request.set_request_id(request_id_.empty() ? RandomRequestId() : request_id_);
   if (!job_id_.empty()) request.set_job_id(JobName(job_id_));
   auto stub = Connect(connection_);
@@ -322,6 +351,14 @@ int ServiceCommands::Watch(const std::string& name) const {
     const v1::Progress& p = last.progress();
     if (connection_.json) {
       std::printf("%s\n", ToJson(update).c_str());
+    } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
+      const int width = 30;
+      const int filled = static_cast<int>(p.fraction() * width);
+      std::printf("\r[%s%s] %5.1f %%  %s  ETA %.0f s  %s   ",
+                  std::string(static_cast<size_t>(filled), '#').c_str(),
+                  std::string(static_cast<size_t>(width - filled), ' ').c_str(),
+                  100.0 * p.fraction(), LabProgressText(last).c_str(), p.eta_s(),
+                  StateText(last.state()));
     } else if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(p.fraction() * width);
@@ -332,11 +369,16 @@ int ServiceCommands::Watch(const std::string& name) const {
                   StateText(last.state()));
     } else {
       char line[256];
+      if (last.kind() != v1::JOB_KIND_SCENE) {
+        std::snprintf(line, sizeof(line), "%s %s fraction %.2f %s", last.name().c_str(),
+                      StateText(last.state()), p.fraction(), LabProgressText(last).c_str());
+      } else {
       std::snprintf(line, sizeof(line),
                     "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
                     last.name().c_str(), StateText(last.state()),
                     static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
                     p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
+      }
       if (line != last_line) std::printf("%s\n", line);
       last_line = line;
     }

@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include "client/lab_submit.h"
+
 namespace graindem::client {
 
 struct ConnectionOptions {
@@ -58,6 +60,7 @@ class ServiceCommands {
   CLI::App* fetch_ = nullptr;
   std::string scene_path_, request_id_, job_id_, display_name_;
   bool submit_watch_ = false;
+  LabFlags lab_;
   std::string name_;
   std::vector<std::string> states_, kinds_;
   int page_size_ = 50;

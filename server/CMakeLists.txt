@@ -6,6 +6,8 @@ add_library(graindem_jobs
   jobs/checkpoint_file.cc
   jobs/result_segments.cc
   jobs/scene_job_runner.cc
+  jobs/lab_job_from_proto.cc
+  jobs/lab_job_runner.cc
   store/atomic_file.cc)
 target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)

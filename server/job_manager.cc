@@ -173,11 +173,29 @@ JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* statu
 
 grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* out) {
   ValidatedJob validated;
-  if (grpc::Status s = ValidateSubmit(request, options_.limits, &validated); !s.ok()) return s;
+  if (grpc::Status s = ValidateSubmit(request, options_.limits, options_.templates, &validated);
+      !s.ok()) {
+    return s;
+  }
   Entry* entry = nullptr;
   {
     std::lock_guard lock(mu_);
     if (!accepting_) return UnavailableError("the server is shutting down; retry later");
+    if (!validated.specimen_job_id.empty()) {
+      auto it = jobs_.find(validated.specimen_job_id);
+      const std::string& ref = request.spec().shear_test().specimen_job();
+      if (it == jobs_.end()) {
+        return NotFoundError("spec.shear_test.specimen_job: no job '" + ref + "'");
+      }
+      const v1::Job& sj = it->second->job;
+      if (sj.kind() != v1::JOB_KIND_SPECIMEN || sj.state() != v1::SUCCEEDED) {
+        return FailedPreconditionError(
+            "spec.shear_test.specimen_job: " + ref + " is a " +
+            (sj.kind() == v1::JOB_KIND_SPECIMEN ? std::string("specimen") : std::string("non-specimen")) +
+            " job in state " + StateName(sj.state()) +
+            "; a shear test needs a SUCCEEDED specimen job");
+      }
+    }
     if (!request.request_id().empty()) {
       auto known = by_request_id_.find(request.request_id());
       if (known != by_request_id_.end()) {
@@ -365,23 +383,13 @@ void JobManager::PublishTerminal(Entry& entry) {
   for (const auto& w : watchers) w->Publish(update);
 }
 
-void JobManager::OnProgress(Entry& entry, const World& world, const jobs::SceneJobProgress& p) {
+void JobManager::OnProgress(Entry& entry, const World& world,
+                            const std::function<void(v1::Progress*)>& fill) {
   std::vector<std::shared_ptr<WatchSink>> watchers;
   v1::JobUpdate update;
   {
     std::lock_guard lock(mu_);
-    v1::Progress* pr = entry.job.mutable_progress();
-    pr->set_stage("scene");
-    pr->set_step(p.step);
-    pr->set_total_steps(p.total_steps);
-    pr->set_simulated_time_s(p.time);
-    pr->set_duration_s(p.duration);
-    pr->set_fraction(p.total_steps > 0
-                         ? static_cast<double>(p.step) / static_cast<double>(p.total_steps)
-                         : 1.0);
-    pr->set_eta_s(p.eta_seconds);
-    pr->set_kinetic_energy_j(p.kinetic_energy);
-    pr->set_steps_per_second(p.steps_per_second);
+    fill(entry.job.mutable_progress());
     if (entry.watchers.empty()) return;
     watchers = entry.watchers;
     *update.mutable_job() = WithoutSpec(entry.job);
@@ -433,31 +441,14 @@ void JobManager::RunJob(Entry& entry) {
   const std::string id = entry.job.name().substr(5);
   if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
   ValidatedJob spec;
-  grpc::Status status = SceneOfSpec(entry.job.spec(), &spec);
-  StatusOr<jobs::SceneJobResult> result = Status(StatusCode::kInternal, "not run");
+  grpc::Status status = JobOfSpec(entry.job.spec(), options_.templates, &spec);
+  v1::ResultInfo info;
   if (status.ok()) {
-    jobs::SceneJobOptions o;
-    o.output_path = store_.ResultPath(id);
-    o.scene_json = spec.scene_json;
-    o.threads = options_.engine_threads;
-    o.cancel = &entry.cancel;
-    o.interrupt = &interrupt_;
-    o.work_dir = store_.WorkDir(id);
-    o.checkpoint_interval_s = options_.checkpoint_interval_s;
-    o.progress_interval_s = options_.progress_interval_s;
-    o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
-      OnProgress(entry, w, p);
-    };
-    o.checkpointed = [this, &entry](std::int64_t step) {
-      {
-        std::lock_guard lock(mu_);
-        entry.job.set_checkpoint_step(step);
-      }
-      if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
-    };
     spdlog::info("{}: running (attempt {})", entry.job.name(), entry.job.attempts());
-    result = jobs::RunSceneJob(spec.scene, o);
-    status = ToGrpcStatus(result.status());
+    StatusOr<v1::ResultInfo> r =
+        spec.kind == v1::JOB_KIND_SCENE ? RunScene(entry, spec) : RunLab(entry, spec);
+    status = ToGrpcStatus(r.status());
+    if (r.ok()) info = std::move(r.value());
   }
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE && interrupt_) {
     // Drained: stays RUNNING on disk with its checkpoint, and resumes after the restart.
@@ -469,27 +460,6 @@ void JobManager::RunJob(Entry& entry) {
     spdlog::info("{}: interrupted by shutdown at checkpoint step {}", entry.job.name(),
                  entry.job.checkpoint_step());
     return;
-  }
-  v1::ResultInfo info;
-  if (status.ok()) {
-    const std::string path = store_.ResultPath(id);
-    StatusOr<std::string> digest = Sha256OfFile(path);
-    std::error_code ec;
-    const auto size = std::filesystem::file_size(path, ec);
-    if (!digest.ok() || ec) {
-      status = InternalError("result: cannot read back '" + path + "'");
-    } else {
-      const RunSummary& s = result->summary;
-      info.set_file_name("result.h5");
-      info.set_size_bytes(static_cast<std::int64_t>(size));
-      info.set_sha256_hex(digest.value());
-      info.set_steps(s.steps);
-      info.set_simulated_time_s(s.simulated_time);
-      info.set_kinetic_energy_final_j(s.kinetic_energy_final);
-      info.set_compute_time_s(s.wall_seconds);
-      info.set_bodies(s.bodies);
-      info.set_walls(s.walls);
-    }
   }
   {
     std::lock_guard lock(mu_);
@@ -515,6 +485,111 @@ void JobManager::RunJob(Entry& entry) {
   spdlog::info("{}: {}{}", entry.job.name(), StateName(entry.job.state()),
                status.ok() ? "" : " (" + status.error_message() + ")");
   PublishTerminal(entry);
+}
+
+namespace {
+
+// Size and digest of a finished result file.
+Status DescribeResultFile(const std::string& path, const std::string& file_name,
+                          v1::ResultInfo* info) {
+  StatusOr<std::string> digest = Sha256OfFile(path);
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (!digest.ok() || ec) return Internal("result: cannot read back '" + path + "'");
+  info->set_file_name(file_name);
+  info->set_size_bytes(static_cast<std::int64_t>(size));
+  info->set_sha256_hex(digest.value());
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& spec) {
+  const std::string id = entry.job.name().substr(5);
+  jobs::SceneJobOptions o;
+  o.output_path = store_.ResultPath(id);
+  o.scene_json = spec.scene_json;
+  o.threads = options_.engine_threads;
+  o.cancel = &entry.cancel;
+  o.interrupt = &interrupt_;
+  o.work_dir = store_.WorkDir(id);
+  o.checkpoint_interval_s = options_.checkpoint_interval_s;
+  o.progress_interval_s = options_.progress_interval_s;
+  o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
+    OnProgress(entry, w, [&p](v1::Progress* pr) {
+      pr->set_stage("scene");
+      pr->set_step(p.step);
+      pr->set_total_steps(p.total_steps);
+      pr->set_simulated_time_s(p.time);
+      pr->set_duration_s(p.duration);
+      pr->set_fraction(p.total_steps > 0
+                           ? static_cast<double>(p.step) / static_cast<double>(p.total_steps)
+                           : 1.0);
+      pr->set_eta_s(p.eta_seconds);
+      pr->set_kinetic_energy_j(p.kinetic_energy);
+      pr->set_steps_per_second(p.steps_per_second);
+    });
+  };
+  o.checkpointed = [this, &entry](std::int64_t step) {
+    {
+      std::lock_guard lock(mu_);
+      entry.job.set_checkpoint_step(step);
+    }
+    if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
+  };
+  StatusOr<jobs::SceneJobResult> result = jobs::RunSceneJob(spec.scene, o);
+  if (!result.ok()) return result.status();
+  v1::ResultInfo info;
+  if (Status s = DescribeResultFile(o.output_path, "result.h5", &info); !s.ok()) return s;
+  const RunSummary& s = result->summary;
+  info.set_steps(s.steps);
+  info.set_simulated_time_s(s.simulated_time);
+  info.set_kinetic_energy_final_j(s.kinetic_energy_final);
+  info.set_compute_time_s(s.wall_seconds);
+  info.set_bodies(s.bodies);
+  info.set_walls(s.walls);
+  return info;
+}
+
+StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& spec) {
+  const std::string id = entry.job.name().substr(5);
+  jobs::LabJob job = spec.lab;
+  if (!spec.specimen_job_id.empty()) job.specimen_file = store_.ResultPath(spec.specimen_job_id);
+  jobs::LabJobOptions o;
+  o.output_path = store_.ResultPath(id);
+  o.threads = options_.engine_threads;
+  o.cancel = &entry.cancel;
+  o.interrupt = &interrupt_;
+  o.progress_interval_s = options_.progress_interval_s;
+  o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
+    OnProgress(entry, w, [&p](v1::Progress* pr) {
+      pr->set_stage(p.stage);
+      pr->set_step(p.figures.step);
+      pr->set_simulated_time_s(p.figures.time_s);
+      pr->set_fraction(p.fraction);
+      pr->set_eta_s(p.eta_s);
+      pr->set_steps_per_second(p.member_steps_per_second);
+      pr->set_test_index(p.test_index);
+      pr->set_test_count(p.test_count);
+      pr->set_shear_ratio(p.figures.shear_ratio);
+      pr->set_shear_stress_pa(p.figures.shear_stress_pa);
+      pr->set_normal_stress_pa(p.figures.normal_stress_pa);
+      pr->set_void_ratio(p.figures.void_ratio);
+    });
+  };
+  StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
+  if (!r.ok()) return r.status();
+  v1::ResultInfo info;
+  if (Status s = DescribeResultFile(o.output_path, r->file_name, &info); !s.ok()) return s;
+  info.set_steps(r->steps);
+  info.set_simulated_time_s(r->simulated_time_s);
+  info.set_compute_time_s(r->wall_seconds);
+  info.set_bodies(r->bodies);
+  info.set_walls(r->walls);
+  info.set_void_ratio(r->void_ratio);
+  info.set_peak_friction_angle_deg(r->peak_friction_angle_deg);
+  info.set_residual_friction_angle_deg(r->residual_friction_angle_deg);
+  return info;
 }
 
 }  // namespace graindem::server

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -35,6 +36,7 @@ struct JobManagerOptions {
   double progress_interval_s = 0.05;    // wall clock between live updates [s]
   int max_strong_contacts = 5000;       // per force-chain snapshot
   ProblemLimits limits;
+  jobs::TemplateLookup templates;       // for specimen templates; null → plain spheres only
 };
 
 class JobManager {
@@ -81,7 +83,11 @@ class JobManager {
 
   void WorkerLoop();
   void RunJob(Entry& entry);
-  void OnProgress(Entry& entry, const World& world, const jobs::SceneJobProgress& p);
+  // Updates the job's progress with `fill` and publishes it (and a force-chain snapshot where a
+  // watcher is due for one).
+  void OnProgress(Entry& entry, const World& world, const std::function<void(v1::Progress*)>& fill);
+  StatusOr<v1::ResultInfo> RunScene(Entry& entry, const ValidatedJob& spec);
+  StatusOr<v1::ResultInfo> RunLab(Entry& entry, const ValidatedJob& spec);
   // Writes the newest state of the job (copied under the lock) to the store.
   Status SaveEntry(Entry& entry);
   void PublishTerminal(Entry& entry);

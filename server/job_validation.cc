@@ -13,10 +13,16 @@ namespace {
 
 constexpr size_t kMaxDisplayName = 200;
 
-grpc::Status NotYetAvailable(const char* field, const char* what) {
-  return FailedPreconditionError(std::string(field) + ": " + what +
-                                 " jobs are not available on this server yet; submit a generic "
-                                 "scene (spec.scene or spec.scene_json) instead");
+grpc::Status CheckParticles(const SpecimenOptions& o, const std::string& field,
+                            const ProblemLimits& limits) {
+  const double n = jobs::EstimatedParticleCount(o);
+  if (n > static_cast<double>(limits.max_bodies)) {
+    return InvalidArgumentError(field + ": about " + std::to_string(static_cast<long long>(n)) +
+                                " particles exceed this server's limit of " +
+                                std::to_string(limits.max_bodies) +
+                                " bodies (particle_count / total_mass_kg)");
+  }
+  return grpc::Status::OK;
 }
 
 }  // namespace
@@ -51,7 +57,8 @@ grpc::Status ParseJobName(const std::string& name, const char* field, std::strin
   return grpc::Status::OK;
 }
 
-grpc::Status SceneOfSpec(const v1::JobSpec& spec, ValidatedJob* out) {
+grpc::Status JobOfSpec(const v1::JobSpec& spec, const jobs::TemplateLookup& templates,
+                       ValidatedJob* out) {
   switch (spec.kind_case()) {
     case v1::JobSpec::kScene: {
       StatusOr<SceneDescription> scene = jobs::SceneFromProto(spec.scene());
@@ -76,9 +83,42 @@ grpc::Status SceneOfSpec(const v1::JobSpec& spec, ValidatedJob* out) {
       out->kind = v1::JOB_KIND_SCENE;
       return grpc::Status::OK;
     }
-    case v1::JobSpec::kSpecimen: return NotYetAvailable("spec.specimen", "specimen generation");
-    case v1::JobSpec::kShearTest: return NotYetAvailable("spec.shear_test", "direct shear test");
-    case v1::JobSpec::kCampaign: return NotYetAvailable("spec.campaign", "campaign");
+    case v1::JobSpec::kSpecimen: {
+      StatusOr<SpecimenOptions> o =
+          jobs::SpecimenOptionsFromProto(spec.specimen(), "spec.specimen", templates);
+      if (!o.ok()) return ToGrpcStatus(o.status());
+      out->kind = out->lab.kind = v1::JOB_KIND_SPECIMEN;
+      out->lab.specimen = std::move(o.value());
+      return grpc::Status::OK;
+    }
+    case v1::JobSpec::kShearTest: {
+      const v1::ShearTestSpec& st = spec.shear_test();
+      StatusOr<DirectShearOptions> shear =
+          jobs::ShearOptionsFromProto(st.shear(), "spec.shear_test.shear");
+      if (!shear.ok()) return ToGrpcStatus(shear.status());
+      out->kind = out->lab.kind = v1::JOB_KIND_SHEAR_TEST;
+      out->lab.shear = std::move(shear.value());
+      if (st.has_specimen()) {
+        StatusOr<SpecimenOptions> o =
+            jobs::SpecimenOptionsFromProto(st.specimen(), "spec.shear_test.specimen", templates);
+        if (!o.ok()) return ToGrpcStatus(o.status());
+        out->lab.specimen = std::move(o.value());
+        return grpc::Status::OK;
+      }
+      if (st.specimen_job().empty()) {
+        return InvalidArgumentError(
+            "spec.shear_test: set specimen_job (a SUCCEEDED specimen job) or specimen");
+      }
+      return ParseJobName(st.specimen_job(), "spec.shear_test.specimen_job", &out->specimen_job_id);
+    }
+    case v1::JobSpec::kCampaign: {
+      StatusOr<CampaignOptions> o =
+          jobs::CampaignOptionsFromProto(spec.campaign(), "spec.campaign", templates);
+      if (!o.ok()) return ToGrpcStatus(o.status());
+      out->kind = out->lab.kind = v1::JOB_KIND_CAMPAIGN;
+      out->lab.campaign = std::move(o.value());
+      return grpc::Status::OK;
+    }
     case v1::JobSpec::KIND_NOT_SET: break;
   }
   return InvalidArgumentError(
@@ -86,7 +126,7 @@ grpc::Status SceneOfSpec(const v1::JobSpec& spec, ValidatedJob* out) {
 }
 
 grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLimits& limits,
-                            ValidatedJob* out) {
+                            const jobs::TemplateLookup& templates, ValidatedJob* out) {
   if (!request.request_id().empty() && !IsValidRequestId(request.request_id())) {
     return InvalidArgumentError("request_id: 1-64 characters [A-Za-z0-9._-]");
   }
@@ -98,7 +138,17 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
   if (request.spec().display_name().size() > kMaxDisplayName) {
     return InvalidArgumentError("spec.display_name: at most 200 characters");
   }
-  if (grpc::Status s = SceneOfSpec(request.spec(), out); !s.ok()) return s;
+  if (grpc::Status s = JobOfSpec(request.spec(), templates, out); !s.ok()) return s;
+  switch (out->kind) {
+    case v1::JOB_KIND_SPECIMEN: return CheckParticles(out->lab.specimen, "spec.specimen", limits);
+    case v1::JOB_KIND_SHEAR_TEST:
+      return request.spec().shear_test().has_specimen()
+                 ? CheckParticles(out->lab.specimen, "spec.shear_test.specimen", limits)
+                 : grpc::Status::OK;
+    case v1::JOB_KIND_CAMPAIGN:
+      return CheckParticles(out->lab.campaign.specimen, "spec.campaign.specimen", limits);
+    default: break;
+  }
   const char* field =
       request.spec().kind_case() == v1::JobSpec::kScene ? "spec.scene" : "spec.scene_json";
   const auto bodies = static_cast<std::int64_t>(out->scene.spheres.size());

@@ -1,6 +1,5 @@
 // Checks a SubmitJob request field by field before anything is stored: every error is
-// INVALID_ARGUMENT naming the field (or FAILED_PRECONDITION for a job kind this server cannot
-// run yet), so a client learns what to fix without a job ever being created.
+// INVALID_ARGUMENT naming the field (NOT_FOUND for an unknown template), so a client learns what to fix without a job ever being created.
 #pragma once
 
 #include <grpcpp/support/status.h>
@@ -10,6 +9,8 @@
 
 #include "engine/scenes/scene.h"
 #include "graindem/v1/jobs.pb.h"
+#include "server/jobs/lab_job_from_proto.h"
+#include "server/jobs/lab_job_runner.h"
 
 namespace graindem::server {
 
@@ -20,15 +21,18 @@ struct ProblemLimits {
 
 struct ValidatedJob {
   v1::JobKind kind = v1::JOB_KIND_UNSPECIFIED;
-  SceneDescription scene;
+  SceneDescription scene;  // JOB_KIND_SCENE
   std::string scene_json;  // stored in the result file
-  std::int64_t steps = 0;
+  std::int64_t steps = 0;  // JOB_KIND_SCENE; 0 (unknown in advance) for laboratory jobs
+  jobs::LabJob lab;        // SPECIMEN, SHEAR_TEST, CAMPAIGN
+  std::string specimen_job_id;  // SHEAR_TEST of a stored specimen: the specimen job's id
 };
 
 grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLimits& limits,
-                            ValidatedJob* out);
-// The engine-side scene of a stored (already validated) spec.
-grpc::Status SceneOfSpec(const v1::JobSpec& spec, ValidatedJob* out);
+                            const jobs::TemplateLookup& templates, ValidatedJob* out);
+// The engine-side job of a stored (already validated) spec.
+grpc::Status JobOfSpec(const v1::JobSpec& spec, const jobs::TemplateLookup& templates,
+                       ValidatedJob* out);
 
 // "jobs/{job_id}" with job_id 1–63 characters [a-z0-9-] starting with a letter: nothing that
 // could name another folder.

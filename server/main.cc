@@ -123,6 +123,7 @@ int main(int argc, char** argv) {
 
   std::vector<std::string> log;
   graindem::server::TemplateCatalog catalog(libraries, &log);
+  jobs.templates = [&catalog](const std::string& name) { return catalog.Find(name); };
   graindem::server::JobManager manager(std::move(store.value()), jobs, &log);
   for (const std::string& line : log) spdlog::info("{}", line);
   graindem::server::BlockingPool pool(2);

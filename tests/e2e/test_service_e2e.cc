@@ -9,6 +9,7 @@
 #include <fstream>
 #include <thread>
 
+#include "engine/io/h5.h"
 #include "tests/e2e/server_process.h"
 #include "tests/server/hdf5_compare.h"
 #include "tests/server/sphere_drop_scene.h"
@@ -18,6 +19,10 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+bool IsDone(const v1::Job& j) {
+  return j.state() == v1::SUCCEEDED || j.state() == v1::FAILED || j.state() == v1::CANCELLED;
+}
 
 class ServiceE2E : public ::testing::Test {
  protected:
@@ -229,10 +234,37 @@ TEST_F(ServiceE2E, BadInputsGetTheRightStatusCodes) {
   EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_NE(s.error_message().find("limit of 100"), std::string::npos) << s.error_message();
 
-  req.mutable_spec()->mutable_specimen()->set_particle_count(100);
+  // Laboratory jobs: the problem-size limit, unknown templates and jobs, field ranges.
+  req.mutable_spec()->mutable_specimen()->set_particle_count(101);
   s = submit(req);
-  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_NE(s.error_message().find("spec.specimen"), std::string::npos);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("spec.specimen"), std::string::npos) << s.error_message();
+  EXPECT_NE(s.error_message().find("limit of 100"), std::string::npos) << s.error_message();
+  req.mutable_spec()->mutable_specimen()->set_particle_count(10);
+  req.mutable_spec()->mutable_specimen()->add_template_names("templates/no-such-grain");
+  s = submit(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_NE(s.error_message().find("spec.specimen.template_names[0]"), std::string::npos)
+      << s.error_message();
+  req.mutable_spec()->mutable_specimen()->clear_template_names();
+  req.mutable_spec()->mutable_specimen()->set_diameter_min_m(-1e-3);
+  s = submit(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("spec.specimen.diameter_min_m"), std::string::npos)
+      << s.error_message();
+  req.mutable_spec()->mutable_specimen()->set_diameter_min_m(3e-3);  // above d_max = 2 mm
+  s = submit(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("spec.specimen."), std::string::npos) << s.error_message();
+  req.mutable_spec()->mutable_shear_test()->set_specimen_job("jobs/no-such-job");
+  s = submit(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::NOT_FOUND);
+  EXPECT_NE(s.error_message().find("spec.shear_test.specimen_job"), std::string::npos);
+  req.mutable_spec()->mutable_shear_test()->mutable_shear()->set_max_shear_ratio(1.5);
+  s = submit(req);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_NE(s.error_message().find("spec.shear_test.shear.max_shear_ratio"), std::string::npos)
+      << s.error_message();
 
   o.spheres = 8;
   req.mutable_spec()->set_scene_json(SphereDropSceneJson(o));
@@ -369,6 +401,155 @@ TEST_F(ServiceE2E, SeveralClientsAtOnceWhileAJobRuns) {
   v1::ListJobsResponse done;
   ASSERT_TRUE(stub->ListJobs(&ctx, req, &done).ok());
   EXPECT_EQ(done.total_size(), 4);
+}
+
+// A small specimen (60 spheres of 1–2 mm in a 6 mm box, fast consolidation) and a short, fast
+// shear test of it: seconds, yet every stage of the real jobs.
+v1::SpecimenSpec SmallSpecimen() {
+  v1::SpecimenSpec s;
+  s.set_particle_count(60);
+  s.mutable_box_size_m()->set_x(6e-3);
+  s.mutable_box_size_m()->set_y(6e-3);
+  s.mutable_box_size_m()->set_z(18e-3);
+  s.set_target_stress_pa(20e3);
+  s.set_rayleigh_fraction(0.2);
+  s.set_wall_speed_m_s(0.2);
+  s.set_max_time_s(0.5);
+  s.set_seed(5);
+  return s;
+}
+
+v1::ShearOptions FastShear() {
+  v1::ShearOptions o;
+  o.set_shear_velocity_m_s(0.05);
+  o.set_max_shear_ratio(0.08);
+  o.add_snapshot_ratios(0.0);
+  o.add_snapshot_ratios(0.04);
+  return o;
+}
+
+TEST_F(ServiceE2E, ShearTestJobMakesItsSpecimenShearsItAndReportsFrictionAngles) {
+  StartServer({"--progress-interval", "0.001"});
+  v1::SubmitJobRequest req;
+  *req.mutable_spec()->mutable_shear_test()->mutable_specimen() = SmallSpecimen();
+  *req.mutable_spec()->mutable_shear_test()->mutable_shear() = FastShear();
+  // Slow enough (~10^4 steps) for the 10 ms polls to see the shear stage.
+  req.mutable_spec()->mutable_shear_test()->mutable_shear()->set_shear_velocity_m_s(0.01);
+  grpc::ClientContext ctx;
+  v1::Job job;
+  const grpc::Status submitted = server_->Jobs()->SubmitJob(&ctx, req, &job);
+  ASSERT_TRUE(submitted.ok()) << submitted.error_message();
+  EXPECT_EQ(job.kind(), v1::JOB_KIND_SHEAR_TEST);
+  // Progress passes through both stages, with the shear figures while shearing.
+  bool saw_consolidation = false, saw_shear = false;
+  job = WaitFor(job.name(), [&](const v1::Job& j) {
+    saw_consolidation |= j.progress().stage() == "consolidation";
+    if (j.progress().stage() == "shear" && j.progress().shear_ratio() > 0.0) {
+      saw_shear = true;
+      EXPECT_GT(j.progress().normal_stress_pa(), 0.0);
+      EXPECT_GT(j.progress().fraction(), 0.2);
+      EXPECT_LE(j.progress().fraction(), 1.0);
+    }
+    return IsDone(j);
+  }, 120.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << job.error().message() << server_->log();
+  EXPECT_TRUE(saw_consolidation);
+  EXPECT_TRUE(saw_shear);
+  const v1::ResultInfo& r = job.result();
+  EXPECT_EQ(r.file_name(), "shear_test.h5");
+  EXPECT_EQ(r.bodies(), 60);
+  EXPECT_GT(r.void_ratio(), 0.3);
+  EXPECT_GT(r.peak_friction_angle_deg(), 5.0);
+  EXPECT_LT(r.peak_friction_angle_deg(), 80.0);
+  EXPECT_GE(r.peak_friction_angle_deg(), r.residual_friction_angle_deg() - 1e-9);
+  // The downloaded file is the direct-shear result the figures came from.
+  const CliResult fetched = RunClient("fetch " + job.name() + " -o " + Path("shear.h5") + Server());
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.output;
+  H5::H5File file(Path("shear.h5"), H5F_ACC_RDONLY);
+  EXPECT_EQ(h5::ReadStringAttribute(file, "format"), "graindem.direct_shear");
+  EXPECT_DOUBLE_EQ(h5::ReadDoubleAttribute(file, "peak_friction_angle_deg"),
+                   r.peak_friction_angle_deg());
+  EXPECT_EQ(h5::ReadInt64Attribute(file, "escaped_bodies"), 0);
+}
+
+TEST_F(ServiceE2E, ShearTestOfAStoredSpecimenJobAndOfAJobThatIsNotOne) {
+  StartServer();
+  v1::SubmitJobRequest req;
+  *req.mutable_spec()->mutable_specimen() = SmallSpecimen();
+  v1::Job specimen;
+  {
+    grpc::ClientContext ctx;
+    const grpc::Status submitted = server_->Jobs()->SubmitJob(&ctx, req, &specimen);
+    ASSERT_TRUE(submitted.ok()) << submitted.error_message();
+  }
+  specimen = WaitFor(specimen.name(), IsDone, 120.0);
+  ASSERT_EQ(specimen.state(), v1::SUCCEEDED) << specimen.error().message();
+  EXPECT_EQ(specimen.result().file_name(), "specimen.h5");
+  EXPECT_GT(specimen.result().void_ratio(), 0.3);
+
+  v1::SubmitJobRequest shear;
+  shear.mutable_spec()->mutable_shear_test()->set_specimen_job(specimen.name());
+  *shear.mutable_spec()->mutable_shear_test()->mutable_shear() = FastShear();
+  v1::Job job;
+  {
+    grpc::ClientContext ctx;
+    const grpc::Status submitted = server_->Jobs()->SubmitJob(&ctx, shear, &job);
+    ASSERT_TRUE(submitted.ok()) << submitted.error_message();
+  }
+  job = WaitFor(job.name(), IsDone, 120.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << job.error().message();
+  EXPECT_EQ(job.result().bodies(), 60);
+  // Sheared at the specimen's own consolidation stress (normal_stress_pa = 0).
+  const CliResult fetched = RunClient("fetch " + job.name() + " -o " + Path("shear.h5") + Server());
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.output;
+  H5::H5File file(Path("shear.h5"), H5F_ACC_RDONLY);
+  EXPECT_DOUBLE_EQ(h5::ReadDoubleAttribute(file, "normal_stress_target_pa"), 20e3);
+  EXPECT_DOUBLE_EQ(h5::ReadDoubleAttribute(file, "initial_void_ratio"),
+                   specimen.result().void_ratio());
+
+  // A scene job is not a specimen: FAILED_PRECONDITION naming the field.
+  const std::string scene = Submit(WriteScene("scene.json", 8, 0.002));
+  WaitFor(scene, IsDone);
+  shear.mutable_spec()->mutable_shear_test()->set_specimen_job(scene);
+  grpc::ClientContext ctx;
+  const grpc::Status s = server_->Jobs()->SubmitJob(&ctx, shear, &job);
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_NE(s.error_message().find("spec.shear_test.specimen_job"), std::string::npos)
+      << s.error_message();
+}
+
+TEST_F(ServiceE2E, CampaignJobFitsMohrCoulombOverItsTests) {
+  StartServer({"--progress-interval", "0.001"});
+  v1::SubmitJobRequest req;
+  v1::CampaignSpec* c = req.mutable_spec()->mutable_campaign();
+  *c->mutable_specimen() = SmallSpecimen();
+  c->mutable_specimen()->set_particle_count(40);
+  c->add_normal_stresses_pa(10e3);
+  c->add_normal_stresses_pa(20e3);
+  *c->mutable_shear() = FastShear();
+  c->mutable_shear()->set_max_shear_ratio(0.05);
+  v1::Job job;
+  {
+    grpc::ClientContext ctx;
+    const grpc::Status submitted = server_->Jobs()->SubmitJob(&ctx, req, &job);
+    ASSERT_TRUE(submitted.ok()) << submitted.error_message();
+  }
+  int max_test = 0;
+  job = WaitFor(job.name(), [&](const v1::Job& j) {
+    max_test = std::max(max_test, j.progress().test_index());
+    if (j.state() == v1::RUNNING && j.progress().test_index() > 0) {
+      EXPECT_EQ(j.progress().test_count(), 2);
+    }
+    return IsDone(j);
+  }, 180.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << job.error().message();
+  EXPECT_EQ(max_test, 2) << "progress names the test being run";
+  EXPECT_EQ(job.result().file_name(), "campaign.h5");
+  const CliResult fetched =
+      RunClient("fetch " + job.name() + " -o " + Path("campaign.h5") + Server());
+  ASSERT_EQ(fetched.exit_code, 0) << fetched.output;
+  H5::H5File file(Path("campaign.h5"), H5F_ACC_RDONLY);
+  EXPECT_EQ(h5::ReadStringAttribute(file, "format"), "graindem.direct_shear_campaign");
 }
 
 TEST_F(ServiceE2E, TemplatesListIncludesThePlainSphere) {

@@ -1,0 +1,129 @@
+#include "client/lab_submit.h"
+
+#include <google/protobuf/util/json_util.h>
+
+#include <cstdio>
+
+namespace graindem::client {
+
+void AddLabFlags(CLI::App* s, LabFlags& f) {
+  s->add_flag("--shear-test", f.shear_test,
+              "submit a direct shear test (of a new specimen, or of --specimen-job)");
+  s->add_flag("--specimen", f.specimen, "submit a specimen generation job");
+  s->add_flag("--campaign", f.campaign,
+              "submit a campaign: one sample sheared at each --normal-stresses");
+  s->add_option("--specimen-job", f.specimen_job, "--shear-test of this SUCCEEDED specimen job");
+  s->add_option("--particles", f.particles, "particle count (default: the paper's 18.29 g)")
+      ->check(CLI::Range(1, 100000000));
+  s->add_option("--template", f.templates,
+                "particle shape templates/{id} (repeatable; default plain spheres)");
+  s->add_option("--box-m", f.box_m, "box x,y and initial height z [m] (default 0.025,0.025,0.06)")
+      ->expected(3)->delimiter(',');
+  s->add_option("--target-stress", f.target_stress_pa,
+                "consolidation stress [Pa] (default 50e3; a campaign uses each normal stress)");
+  s->add_option("--normal-stress", f.normal_stress_pa,
+                "shear test normal stress [Pa] (default: the consolidation stress)");
+  s->add_option("--normal-stresses", f.normal_stresses_pa,
+                "campaign normal stresses [Pa] (default 25e3,50e3,75e3,100e3)")
+      ->delimiter(',');
+  s->add_option("--shear-velocity", f.shear_velocity_m_s, "shear velocity [m/s] (default 1e-3)");
+  s->add_option("--max-shear-ratio", f.max_shear_ratio,
+                "final shear displacement / box length (default 0.2)");
+  s->add_option("--rayleigh-fraction", f.rayleigh_fraction,
+                "time step / Rayleigh time (default 0.1)");
+  s->add_option("--seed", f.seed, "random seed of the insertion (default 1)");
+}
+
+bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) {
+  if (static_cast<int>(f.shear_test) + static_cast<int>(f.specimen) +
+          static_cast<int>(f.campaign) != 1) {
+    *error = "choose one of --shear-test, --specimen, --campaign";
+    return false;
+  }
+  v1::SpecimenSpec sp;
+  if (f.particles > 0) sp.set_particle_count(f.particles);
+  for (const std::string& t : f.templates) {
+    sp.add_template_names(t.rfind("templates/", 0) == 0 ? t : "templates/" + t);
+  }
+  if (f.box_m.size() == 3) {
+    sp.mutable_box_size_m()->set_x(f.box_m[0]);
+    sp.mutable_box_size_m()->set_y(f.box_m[1]);
+    sp.mutable_box_size_m()->set_z(f.box_m[2]);
+  }
+  sp.set_target_stress_pa(f.target_stress_pa);
+  sp.set_rayleigh_fraction(f.rayleigh_fraction);
+  sp.set_seed(f.seed);
+  v1::ShearOptions sh;
+  sh.set_normal_stress_pa(f.normal_stress_pa);
+  sh.set_shear_velocity_m_s(f.shear_velocity_m_s);
+  sh.set_max_shear_ratio(f.max_shear_ratio);
+  sh.set_rayleigh_fraction(f.rayleigh_fraction);
+  if (f.specimen) {
+    *spec->mutable_specimen() = sp;
+  } else if (f.shear_test) {
+    v1::ShearTestSpec* st = spec->mutable_shear_test();
+    if (!f.specimen_job.empty()) {
+      st->set_specimen_job(f.specimen_job.rfind("jobs/", 0) == 0 ? f.specimen_job
+                                                                 : "jobs/" + f.specimen_job);
+    } else {
+      *st->mutable_specimen() = sp;
+    }
+    *st->mutable_shear() = sh;
+  } else {
+    v1::CampaignSpec* c = spec->mutable_campaign();
+    *c->mutable_specimen() = sp;
+    for (double s : f.normal_stresses_pa) c->add_normal_stresses_pa(s);
+    sh.clear_normal_stress_pa();
+    if (f.normal_stress_pa != 0.0) {
+      *error = "--normal-stress: a campaign takes --normal-stresses";
+      return false;
+    }
+    *c->mutable_shear() = sh;
+  }
+  return true;
+}
+
+bool ParseLabJobSpec(const std::string& text, v1::JobSpec* spec) {
+  google::protobuf::util::JsonParseOptions o;
+  o.ignore_unknown_fields = false;
+  if (!google::protobuf::util::JsonStringToMessage(text, spec, o).ok()) return false;
+  return spec->has_specimen() || spec->has_shear_test() || spec->has_campaign();
+}
+
+std::string LabProgressText(const v1::Job& j) {
+  const v1::Progress& p = j.progress();
+  char b[200] = "";
+  const std::string test = p.test_count() > 0 ? "test " + std::to_string(p.test_index()) + "/" +
+                                                    std::to_string(p.test_count()) + " "
+                                              : "";
+  if (p.stage() == "shear") {
+    std::snprintf(b, sizeof b, "%sshear %.2f %%  tau %.3f kPa  sigma_n %.3f kPa  e %.4f",
+                  test.c_str(), 100.0 * p.shear_ratio(), p.shear_stress_pa() / 1e3,
+                  p.normal_stress_pa() / 1e3, p.void_ratio());
+  } else if (p.stage() == "consolidation") {
+    std::snprintf(b, sizeof b, "%sconsolidation  sigma_v %.3f kPa  e %.4f", test.c_str(),
+                  p.normal_stress_pa() / 1e3, p.void_ratio());
+  } else {
+    std::snprintf(b, sizeof b, "%s%s", test.c_str(), p.stage().c_str());
+  }
+  return b;
+}
+
+std::string LabResultText(const v1::Job& j) {
+  const v1::ResultInfo& r = j.result();
+  char b[240];
+  if (j.kind() == v1::JOB_KIND_SPECIMEN) {
+    std::snprintf(b, sizeof b, "void ratio %.4f (%d bodies)", r.void_ratio(), r.bodies());
+  } else {
+    std::snprintf(b, sizeof b,
+                  "peak friction angle %.2f deg, residual %.2f deg%s; void ratio %.4f "
+                  "(%d bodies)",
+                  r.peak_friction_angle_deg(), r.residual_friction_angle_deg(),
+                  j.kind() == v1::JOB_KIND_CAMPAIGN ? " (Mohr-Coulomb fits)"
+                                                    : " (atan tau/sigma_n)",
+                  r.void_ratio(), r.bodies());
+  }
+  return b;
+}
+
+}  // namespace graindem::client

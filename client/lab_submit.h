@@ -1,0 +1,49 @@
+// `graindem submit` for the laboratory jobs without writing JSON: --shear-test, --specimen or
+// --campaign with flags for the common fields (everything else takes the paper's defaults,
+// proto/graindem/v1/jobs.proto); or a job spec file (graindem.v1.JobSpec JSON, e.g.
+// {"shear_test": {"specimen": {...}, "shear": {...}}}). Also the lines the CLI prints for
+// laboratory jobs (progress figures, friction angles).
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "graindem/v1/jobs.pb.h"
+
+namespace graindem::client {
+
+struct LabFlags {
+  bool shear_test = false, specimen = false, campaign = false;
+  std::string specimen_job;              // --specimen-job: shear a stored specimen
+  int particles = 0;                     // 0 → default mass
+  std::vector<std::string> templates;    // --template (repeatable)
+  std::vector<double> box_m;             // --box-m x,y,z
+  double target_stress_pa = 0.0;
+  double normal_stress_pa = 0.0;
+  std::vector<double> normal_stresses_pa;
+  double shear_velocity_m_s = 0.0;
+  double max_shear_ratio = 0.0;
+  double rayleigh_fraction = 0.0;
+  std::uint64_t seed = 0;
+
+  bool any() const { return shear_test || specimen || campaign; }
+};
+
+void AddLabFlags(CLI::App* submit, LabFlags& flags);
+
+// The job spec the flags describe. Returns false (with `error` naming the flag) when they do
+// not make one.
+bool LabSpecFromFlags(const LabFlags& flags, v1::JobSpec* spec, std::string* error);
+
+// Reads `text` as a graindem.v1.JobSpec with a laboratory kind; false when it is not one (then
+// the file is a scene).
+bool ParseLabJobSpec(const std::string& text, v1::JobSpec* spec);
+
+// "consolidation 34.2 kPa e 0.712" / "test 2/4 shear 7.3 % tau 31.2 kPa sigma_n 50.1 kPa".
+std::string LabProgressText(const v1::Job& job);
+// "peak friction angle 41.2 deg, residual 36.9 deg, void ratio 0.652" (SUCCEEDED lab jobs).
+std::string LabResultText(const v1::Job& job);
+
+}  // namespace graindem::client

@@ -1,0 +1,226 @@
+#include "server/jobs/lab_job_from_proto.h"
+
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <numbers>
+
+#include "engine/scenes/template_shape_source.h"
+
+namespace graindem::jobs {
+
+namespace {
+
+// The engine names fields from its own roots ("specimen.", "consolidation.", "direct_shear.");
+// the user sees the proto path of the field they sent.
+Status Reprefix(const Status& s, const std::string& engine_root, const std::string& proto_root) {
+  if (s.ok()) return s;
+  std::string m = s.message();
+  if (m.rfind(engine_root, 0) == 0) m = proto_root + m.substr(engine_root.size());
+  return Status(s.code(), m);
+}
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+Status NonNegative(double v, const std::string& field, const char* unit) {
+  if (!(v >= 0.0) || !std::isfinite(v)) {
+    return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range [0, inf) " +
+                           unit + " (0 → default)");
+  }
+  return Status::Ok();
+}
+
+template <class T>
+void Set(double v, T& target) {
+  if (v != 0.0) target = v;
+}
+
+Vec3 Moments(const v1::ShapeTemplate& t) {
+  return Vec3(t.principal_moment_1_m5(), t.principal_moment_2_m5(), t.principal_moment_3_m5());
+}
+
+}  // namespace
+
+StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
+                                                   const std::string& field,
+                                                   const TemplateLookup& templates) {
+  SpecimenOptions o;
+  const std::string f = field + ".";
+  struct {
+    double v;
+    const char* name;
+    const char* unit;
+  } const fields[] = {
+      {spec.box_size_m().x(), "box_size_m.x", "m"},
+      {spec.box_size_m().y(), "box_size_m.y", "m"},
+      {spec.box_size_m().z(), "box_size_m.z", "m"},
+      {spec.density_kg_m3(), "density_kg_m3", "kg/m3"},
+      {spec.total_mass_kg(), "total_mass_kg", "kg"},
+      {spec.diameter_min_m(), "diameter_min_m", "m"},
+      {spec.diameter_max_m(), "diameter_max_m", "m"},
+      {spec.target_stress_pa(), "target_stress_pa", "Pa"},
+      {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
+      {spec.wall_speed_m_s(), "wall_speed_m_s", "m/s"},
+      {spec.max_time_s(), "max_time_s", "s"},
+  };
+  for (const auto& x : fields) {
+    if (Status s = NonNegative(x.v, f + x.name, x.unit); !s.ok()) return s;
+  }
+  if (spec.particle_count() < 0) {
+    return InvalidArgument(f + "particle_count = " + std::to_string(spec.particle_count()) +
+                           " is outside the allowed range [0, inf) (0 → total_mass_kg)");
+  }
+  Set(spec.box_size_m().x(), o.box_x_m);
+  Set(spec.box_size_m().y(), o.box_y_m);
+  Set(spec.box_size_m().z(), o.height_m);
+  Set(spec.density_kg_m3(), o.density_kg_m3);
+  o.count = spec.particle_count();
+  Set(spec.total_mass_kg(), o.total_mass_kg);
+  Set(spec.diameter_min_m(), o.sizes.diameter_min_m);
+  Set(spec.diameter_max_m(), o.sizes.diameter_max_m);
+  o.sizes.basis = spec.size_basis() == v1::SIZE_BASIS_BY_MASS ? SizeBasis::kByMass
+                                                              : SizeBasis::kByNumber;
+  Set(spec.target_stress_pa(), o.consolidation.target_stress_pa);
+  Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
+  Set(spec.wall_speed_m_s(), o.consolidation.wall_speed_m_s);
+  Set(spec.max_time_s(), o.consolidation.max_time_s);
+  if (spec.seed() != 0) o.seed = spec.seed();
+  if (spec.has_material()) {
+    const v1::Material& m = spec.material();
+    if (!m.name().empty()) o.material.name = m.name();
+    if (m.has_youngs_modulus_pa()) o.material.youngs_modulus_pa = m.youngs_modulus_pa();
+    if (m.has_poisson_ratio()) o.material.poisson_ratio = m.poisson_ratio();
+    if (m.has_restitution()) o.material.restitution = m.restitution();
+    if (m.has_friction()) o.material.friction = m.friction();
+    o.material.rolling_friction = m.rolling_friction();
+    if (Status s = ValidateMaterial(o.material, f + "material"); !s.ok()) return s;
+  }
+  if (spec.template_names_size() > 0) {
+    std::vector<TemplateShape> shapes;
+    std::string names;
+    for (int k = 0; k < spec.template_names_size(); ++k) {
+      const std::string& name = spec.template_names(k);
+      const v1::ShapeTemplate* t = templates ? templates(name) : nullptr;
+      const std::string at = f + "template_names[" + std::to_string(k) + "]";
+      if (t == nullptr) return NotFound(at + ": no template '" + name + "' on this server");
+      if (t->spheres_size() == 0) {
+        return FailedPrecondition(at + ": template '" + name + "' has no member spheres");
+      }
+      TemplateShape shape;
+      shape.name = name.substr(name.find('/') + 1);
+      for (const v1::MemberSphere& m : t->spheres()) {
+        shape.members.push_back(Sphere{Vec3(m.x_m(), m.y_m(), m.z_m()), m.radius_m()});
+      }
+      shape.volume_m3 = t->volume_m3();
+      shape.principal_moments_m5 = Moments(*t);
+      shapes.push_back(std::move(shape));
+      names += (k > 0 ? "," : "") + shapes.back().name;
+    }
+    StatusOr<TemplateShapeSource> source = TemplateShapeSource::Create(shapes, names);
+    if (!source.ok()) return Reprefix(source.status(), "specimen.", f);
+    o.shape_source = std::make_shared<TemplateShapeSource>(std::move(source.value()));
+  }
+  Status s = ValidateSpecimenOptions(o);
+  s = Reprefix(s, "specimen.", f);
+  s = Reprefix(s, "consolidation.", f);
+  if (!s.ok()) return s;
+  return o;
+}
+
+StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
+                                                   const std::string& field) {
+  DirectShearOptions o;
+  const std::string f = field + ".";
+  struct {
+    double v;
+    const char* name;
+    const char* unit;
+  } const fields[] = {
+      {spec.normal_stress_pa(), "normal_stress_pa", "Pa"},
+      {spec.shear_velocity_m_s(), "shear_velocity_m_s", "m/s"},
+      {spec.max_shear_ratio(), "max_shear_ratio", ""},
+      {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
+      {spec.residual_from_ratio(), "residual_from_ratio", ""},
+  };
+  for (const auto& x : fields) {
+    if (Status s = NonNegative(x.v, f + x.name, x.unit); !s.ok()) return s;
+  }
+  Set(spec.normal_stress_pa(), o.normal_stress_pa);
+  Set(spec.shear_velocity_m_s(), o.shear_velocity_m_s);
+  Set(spec.max_shear_ratio(), o.max_shear_ratio);
+  Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
+  if (spec.has_friction()) o.friction = spec.friction();
+  if (spec.has_wall_friction()) o.wall_friction = spec.wall_friction();
+  o.moving_half = spec.moving_half() == v1::SHEARED_HALF_UPPER ? ShearedHalf::kUpper
+                                                               : ShearedHalf::kLower;
+  switch (spec.force_measure()) {
+    case v1::SHEAR_FORCE_MEASURE_FIXED_HALF: o.force_measure = ShearForceMeasure::kFixedHalf; break;
+    case v1::SHEAR_FORCE_MEASURE_MEAN_OF_HALVES:
+      o.force_measure = ShearForceMeasure::kMeanOfHalves;
+      break;
+    default: o.force_measure = ShearForceMeasure::kMovingHalf; break;
+  }
+  o.area = spec.area() == v1::SHEAR_AREA_CORRECTED ? ShearArea::kCorrected : ShearArea::kNominal;
+  // Residual from 3/4 of the travel (the engine default, 0.15 of 0.20), and the default
+  // snapshots that fall within the travel, when the travel is not the default one.
+  o.residual_from_ratio = spec.residual_from_ratio() != 0.0 ? spec.residual_from_ratio()
+                                                            : 0.75 * o.max_shear_ratio;
+  if (spec.snapshot_ratios_size() > 0) {
+    o.snapshot_ratios.assign(spec.snapshot_ratios().begin(), spec.snapshot_ratios().end());
+  } else {
+    std::erase_if(o.snapshot_ratios, [&](double r) { return r > o.max_shear_ratio + 1e-12; });
+  }
+  if (Status s = ValidateDirectShearOptions(o); !s.ok()) return Reprefix(s, "direct_shear.", f);
+  return o;
+}
+
+StatusOr<CampaignOptions> CampaignOptionsFromProto(const v1::CampaignSpec& spec,
+                                                   const std::string& field,
+                                                   const TemplateLookup& templates) {
+  CampaignOptions o;
+  StatusOr<SpecimenOptions> specimen =
+      SpecimenOptionsFromProto(spec.specimen(), field + ".specimen", templates);
+  if (!specimen.ok()) return specimen.status();
+  o.specimen = std::move(specimen.value());
+  StatusOr<DirectShearOptions> shear = ShearOptionsFromProto(spec.shear(), field + ".shear");
+  if (!shear.ok()) return shear.status();
+  o.shear = std::move(shear.value());
+  if (spec.shear().normal_stress_pa() != 0.0) {
+    return InvalidArgument(field +
+                           ".shear.normal_stress_pa: must be 0 in a campaign (each test is "
+                           "sheared at its own normal_stresses_pa)");
+  }
+  if (spec.normal_stresses_pa_size() > 0) {
+    o.normal_stresses_pa.assign(spec.normal_stresses_pa().begin(), spec.normal_stresses_pa().end());
+  }
+  if (o.normal_stresses_pa.size() < 2 || o.normal_stresses_pa.size() > 16) {
+    return InvalidArgument(field + ".normal_stresses_pa: 2 to 16 stresses (got " +
+                           std::to_string(o.normal_stresses_pa.size()) + ")");
+  }
+  for (size_t k = 0; k < o.normal_stresses_pa.size(); ++k) {
+    const double sn = o.normal_stresses_pa[k];
+    if (!(sn > 0.0) || !std::isfinite(sn)) {
+      return InvalidArgument(field + ".normal_stresses_pa[" + std::to_string(k) + "] = " +
+                             Num(sn) + " is outside the allowed range (0, inf) Pa");
+    }
+  }
+  return o;
+}
+
+double EstimatedParticleCount(const SpecimenOptions& o) {
+  if (o.count > 0) return o.count;
+  const double d0 = o.sizes.diameter_min_m, d1 = o.sizes.diameter_max_m;
+  // Mean of d³ for d uniform in [d0, d1] (by number); by mass the number is larger, bounded by
+  // the count of the smallest particles.
+  const double mean_d3 = o.sizes.basis == SizeBasis::kByNumber
+                             ? (std::pow(d1, 4) - std::pow(d0, 4)) / (4.0 * (d1 - d0 + 1e-300))
+                             : d0 * d0 * d0;
+  const double mean_mass = std::numbers::pi / 6.0 * std::max(mean_d3, 1e-300) * o.density_kg_m3;
+  return o.total_mass_kg / mean_mass;
+}
+
+}  // namespace graindem::jobs

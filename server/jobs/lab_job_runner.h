@@ -1,0 +1,66 @@
+// Runs the laboratory jobs — specimen generation, a direct shear test (of a stored specimen or
+// of one made in the same job) and a campaign — with what a service needs on top of the engine
+// stages (engine/scenes/specimen.h, direct_shear.h, campaign.h): one progress stream across
+// the stages with an overall fraction and ETA, cancellation, graceful interruption, and the
+// result file written under a temporary name and renamed.
+//
+// Durability: these jobs do not checkpoint mid-stage. A job interrupted by a shutdown or a
+// crash runs again from its start after the restart; the engine is deterministic (same seed,
+// any thread count), so the result is the same as an uninterrupted run's.
+#pragma once
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include "engine/core/status.h"
+#include "engine/scenes/campaign.h"
+#include "engine/scenes/direct_shear.h"
+#include "engine/scenes/specimen.h"
+#include "graindem/v1/jobs.pb.h"
+
+namespace graindem::jobs {
+
+struct LabJob {
+  v1::JobKind kind = v1::JOB_KIND_UNSPECIFIED;  // SPECIMEN, SHEAR_TEST or CAMPAIGN
+  SpecimenOptions specimen;        // SPECIMEN, and SHEAR_TEST without specimen_file
+  std::string specimen_file;       // SHEAR_TEST of a stored specimen (a specimen job's result)
+  DirectShearOptions shear;        // SHEAR_TEST
+  CampaignOptions campaign;        // CAMPAIGN
+};
+
+struct LabJobProgress {
+  std::string stage;         // "insertion", "consolidation", "shear"
+  int test_index = 0;        // campaign: 1-based; 0 otherwise
+  int test_count = 0;
+  double fraction = 0.0;     // of the whole job, [0, 1] (consolidation is estimated)
+  double eta_s = 0.0;        // wall clock left, estimated from the fraction [s]; 0 unknown
+  double member_steps_per_second = 0.0;  // engine throughput of the current stage
+  LabProgress figures;       // of the current stage
+};
+
+struct LabJobOptions {
+  std::string output_path;  // HDF5 result (temporary name, renamed on success)
+  int threads = 0;          // engine (OpenMP) threads; 0 → the OpenMP default
+  const std::atomic<bool>* cancel = nullptr;     // set → CANCELLED
+  const std::atomic<bool>* interrupt = nullptr;  // set → UNAVAILABLE (the job runs again later)
+  double progress_interval_s = 0.05;             // wall clock between progress calls [s]
+  std::function<void(const World&, const LabJobProgress&)> progress;
+};
+
+struct LabJobSummary {
+  std::string file_name;        // "specimen.h5", "shear_test.h5", "campaign.h5"
+  std::int64_t steps = 0;       // over every stage
+  double simulated_time_s = 0.0;
+  double wall_seconds = 0.0;
+  int bodies = 0;
+  int walls = 0;
+  // Key figures, also printed by the CLI.
+  double void_ratio = 0.0;                  // specimen (or first test)
+  double peak_friction_angle_deg = 0.0;     // shear test: atan(τ_peak/σn); campaign: fit
+  double residual_friction_angle_deg = 0.0;
+};
+
+StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);
+
+}  // namespace graindem::jobs
