@@ -109,10 +109,15 @@ int ExitForJob(const v1::Job& job) {
 
 void PrintJob(const v1::Job& j) {
   const v1::Progress& p = j.progress();
-  std::printf("%s  %s  %s  step %lld/%lld  t = %.6g s of %.6g s  (%.1f %%)", j.name().c_str(),
-              StateText(j.state()), p.stage().c_str(), static_cast<long long>(p.step()),
-              static_cast<long long>(p.total_steps()), p.simulated_time_s(), p.duration_s(),
-              100.0 * p.fraction());
+  if (j.kind() == v1::JOB_KIND_SCENE) {
+    std::printf("%s  %s  %s  step %lld/%lld  t = %.6g s of %.6g s  (%.1f %%)", j.name().c_str(),
+                StateText(j.state()), p.stage().c_str(), static_cast<long long>(p.step()),
+                static_cast<long long>(p.total_steps()), p.simulated_time_s(), p.duration_s(),
+                100.0 * p.fraction());
+  } else {  // laboratory jobs: several stages, each with its own step count
+    std::printf("%s  %s  %s  (%.1f %%)", j.name().c_str(), StateText(j.state()),
+                p.stage().c_str(), 100.0 * p.fraction());
+  }
   if (j.state() == v1::RUNNING && j.kind() != v1::JOB_KIND_SCENE) {
     std::printf("  %s  ETA %.1f s", LabProgressText(j).c_str(), p.eta_s());
   } else if (j.state() == v1::RUNNING) {

@@ -153,6 +153,13 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
   Set(spec.shear_velocity_m_s(), o.shear_velocity_m_s);
   Set(spec.max_shear_ratio(), o.max_shear_ratio);
   Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
+  // The engine accepts up to 0.3 t_R, but a shear test loses its peak there without any sign
+  // of trouble (peak τ −6 % at 0.25, −38 % at 0.3; docs/stability.md).
+  if (o.rayleigh_fraction > 0.2) {
+    return InvalidArgument(f + "rayleigh_fraction = " + Num(o.rayleigh_fraction) +
+                           " is outside the allowed range (0, 0.2] for a shear test (the peak "
+                           "shear stress is 6 % low at 0.25 and 38 % low at 0.3)");
+  }
   if (spec.has_friction()) o.friction = spec.friction();
   if (spec.has_wall_friction()) o.wall_friction = spec.wall_friction();
   o.moving_half = spec.moving_half() == v1::SHEARED_HALF_UPPER ? ShearedHalf::kUpper
