@@ -50,3 +50,11 @@ if(TARGET graindem_imaging)
   target_link_libraries(bench_imaging PRIVATE graindem_imaging graindem_warnings)
   target_compile_definitions(bench_imaging PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# Dashboard pollers against a running job on a real graindemd (docs/service.md).
+if(TARGET graindem_proto)
+  add_executable(service_pollers_bench service_pollers.cc ../tests/e2e/server_process.cc ../tests/server/sphere_drop_scene.cc)
+  target_link_libraries(service_pollers_bench PRIVATE graindem_proto gRPC::grpc++ CLI11::CLI11 graindem_warnings)
+  target_compile_definitions(service_pollers_bench PRIVATE GRAINDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
+  add_dependencies(service_pollers_bench graindemd)
+endif()
