@@ -300,8 +300,9 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
              (t.label.empty() ? std::string() : " — " + Html(t.label)) +
              "; a<sub>xz</sub> is the anisotropy intensity in that plane (paper Fig. 11).",
          "set polar\nset angles degrees\nunset border\nunset xtics\nunset ytics\n"
-         "set size square\nset grid polar 30\nset rtics\nset key outside right top\n"
-         "set title 'share of strong contacts per 10° bin [–], θ = atan2(n_z, n_x)'\n" +
+         "set size square\nset grid polar 30\nset rrange [0:*]\nset rtics format '%.2f'\n"
+         "set ttics 0, 30 format '%.0f°'\nset key below vertical\n"
+         "set title 'share of strong contacts per bin [–] against θ = atan2(n_z, n_x)'\n" +
              Plot(parts),
          true});
 
@@ -536,7 +537,7 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
 // ---- output ---------------------------------------------------------------------------------------
 
 std::string TerminalBlock(const Figure& fig, const std::string& terminal, const std::string& ext) {
-  const std::string size = fig.square ? "720,640" : "900,560";
+  const std::string size = fig.square ? "720,820" : "900,560";
   return "reset\nset terminal " + terminal + " size " + size + " enhanced font 'DejaVu Sans,12'\n"
          "set output " + Quote(fig.name + "." + ext) + "\nset encoding utf8\nset grid\n" + fig.body +
          "unset output\n";

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <thread>
 
+#include "engine/io/xdmf.h"
 #include "graindem/v1/jobs.grpc.pb.h"
 #include "server/sha256.h"
 
@@ -489,6 +490,10 @@ int FetchResult(const ConnectionOptions& connection, const std::string& job,
   if (ec) {
     std::fprintf(stderr, "error: cannot rename to '%s': %s\n", output.c_str(), ec.message().c_str());
     return kExitOther;
+  }
+  // The ParaView sidecar next to the downloaded file (docs/visualisation.md).
+  if (Status x = WriteXdmfSidecar(output); !x.ok()) {
+    std::fprintf(stderr, "note: no XDMF sidecar: %s\n", x.message().c_str());
   }
   if (connection.json) {
     std::printf("{\"path\": \"%s\", \"size_bytes\": %lld, \"resumed_at_bytes\": %lld, \"sha256_hex\": \"%s\"}\n",

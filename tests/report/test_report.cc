@@ -11,6 +11,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -41,6 +43,15 @@ fs::path FreshDir(const std::string& name) {
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
+}
+
+// GRAINDEM_REPORT_KEEP=1 keeps the files (to look at the reports) and prints where they are.
+void Cleanup(const fs::path& dir) {
+  if (std::getenv("GRAINDEM_REPORT_KEEP") != nullptr) {
+    std::printf("kept %s\n", dir.c_str());
+    return;
+  }
+  fs::remove_all(dir);
 }
 
 bool OnPath(const std::string& tool) {
@@ -180,7 +191,7 @@ TEST(Xdmf, SceneRunSidecarValidatesWithAnotherReaderAndReportRenders) {
   const size_t figures = ExpectFiguresPresent(rep);
   EXPECT_EQ(figures, 3u);  // kinetic energy, contacts, wall forces
   ExpectRendersInChromium(rep, figures);
-  fs::remove_all(dir);
+  Cleanup(dir);
 }
 
 TEST(Xdmf, ClumpMembersAreAtTheirBodyFramePositions) {
@@ -219,7 +230,7 @@ TEST(Xdmf, ClumpMembersAreAtTheirBodyFramePositions) {
       EXPECT_NEAR(r0.normalized().dot(axis.normalized()), 1.0, 1e-9);
     }
   }
-  fs::remove_all(dir);
+  Cleanup(dir);
 }
 
 DirectShearOptions TinyShear() {
@@ -303,7 +314,7 @@ TEST(Xdmf, SpecimenAndShearResultSidecarsValidateAndShearReportRenders) {
   const size_t figures = ExpectFiguresPresent(rep);
   EXPECT_EQ(figures, 5u);  // τ, dilation, mean I_m, rose, I_m at peak
   ExpectRendersInChromium(rep, figures);
-  fs::remove_all(dir);
+  Cleanup(dir);
 }
 
 TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
@@ -355,7 +366,7 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
   const size_t figures = ExpectFiguresPresent(rep);
   EXPECT_EQ(figures, 6u + 3u);  // MC, e, τ, dilation, mean I_m, I_m at peak + a rose per test
   ExpectRendersInChromium(rep, figures);
-  fs::remove_all(dir);
+  Cleanup(dir);
 }
 
 TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
@@ -390,7 +401,43 @@ TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
   const size_t figures = ExpectFiguresPresent(rep);
   EXPECT_EQ(figures, 2u);
   ExpectRendersInChromium(rep, figures);
-  fs::remove_all(dir);
+  Cleanup(dir);
+}
+
+TEST(Report, AJobOnTheServerIsFetchedThenReported) {
+  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install gnuplot-nox chromium)";
+  const fs::path dir = FreshDir("server");
+  const std::string daemon = std::string(GRAINDEM_BINARY_DIR) + "/graindemd";
+  const fs::path port_file = dir / "port";
+  const auto start = RunCommand(daemon + " --listen 127.0.0.1:0 --data-dir " + (dir / "data").string() +
+                                " --port-file " + port_file.string() + " > " + (dir / "daemon.log").string() +
+                                " 2>&1 & echo $!");
+  const std::string pid = start.output.substr(0, start.output.find('\n'));
+  for (int k = 0; k < 100 && !fs::exists(port_file); ++k) RunCommand("sleep 0.1");
+  std::ifstream pf(port_file);
+  std::string port;
+  pf >> port;
+  ASSERT_FALSE(port.empty()) << "graindemd did not start";
+  const std::string server = " --server 127.0.0.1:" + port;
+  auto r = RunCommand(kCli + " submit " + std::string(GRAINDEM_SOURCE_DIR) +
+                      "/docs/examples/oblique_impact.json --job-id report-test --watch" + server);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  const fs::path rep = dir / "report";
+  r = RunCommand(kCli + " report jobs/report-test -o " + rep.string() + server);
+  RunCommand("kill " + pid);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  // Downloaded (SHA-256 verified) next to the report, with its sidecar; the report is of it.
+  EXPECT_NE(r.output.find("verified"), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(rep / "report-test.h5"));
+  EXPECT_TRUE(fs::exists(rep / "report-test.xdmf"));
+  EXPECT_NE(r.output.find("report: " + fs::absolute(rep / "index.html").string()), std::string::npos) << r.output;
+  H5::H5File file((rep / "report-test.h5").string(), H5F_ACC_RDONLY);
+  const auto cols = ReadColumns(rep / "timeseries.dat");
+  const std::vector<double> t = h5::ReadDoubles(file, "/timeseries/time_s");
+  ASSERT_EQ(cols.size(), t.size());
+  EXPECT_EQ(cols.back()[0], t.back());
+  ExpectRendersInChromium(rep, ExpectFiguresPresent(rep));
+  Cleanup(dir);
 }
 
 TEST(Report, BadInputIsRefusedAndWritesNothing) {
@@ -414,7 +461,7 @@ TEST(Report, BadInputIsRefusedAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir / "other.xdmf"));
   r = RunCommand(kCli + " xdmf " + (dir / "missing.h5").string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
-  fs::remove_all(dir);
+  Cleanup(dir);
 }
 
 }  // namespace
