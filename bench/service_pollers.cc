@@ -8,6 +8,8 @@
 #include <grpcpp/grpcpp.h>
 #include <unistd.h>
 
+#include <google/protobuf/util/json_util.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <atomic>
@@ -31,8 +33,8 @@ using Clock = std::chrono::steady_clock;
 struct Options {
   int pollers = 50;
   double rate_hz = 10.0;
-  int spheres = 1000;
-  double duration_s = 0.3;
+  int spheres = 250;
+  double duration_s = 1.5;
   int repeat = 2;
   int history_jobs = 20;
   int engine_threads = 1;
@@ -82,7 +84,15 @@ bool Submit(v1::Jobs::Stub& stub, const std::string& scene_json, const std::stri
   ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(30));
   v1::SubmitJobRequest req;
   req.mutable_spec()->set_display_name(display);
-  req.mutable_spec()->set_scene_json(scene_json);
+  // As a Scene message: a scene_json of more than 64 KiB fails when the result file's scene_json
+  // attribute is written (H5Acreate2), so large beds go as the message.
+  google::protobuf::util::JsonParseOptions parse;
+  if (!google::protobuf::util::JsonStringToMessage(scene_json, req.mutable_spec()->mutable_scene(),
+                                                   parse)
+           .ok()) {
+    std::fprintf(stderr, "scene JSON does not parse\n");
+    return false;
+  }
   const grpc::Status s = stub.SubmitJob(&ctx, req, job);
   if (!s.ok()) std::fprintf(stderr, "SubmitJob: %s\n", s.error_message().c_str());
   return s.ok();
@@ -247,11 +257,11 @@ int main(int argc, char** argv) {
   std::printf("# %d spheres, %.3g s simulated, %d finished jobs in the store, engine threads %d; "
               "pollers: %d at %.3g Hz each (GetJob and ListJobs alternately)\n",
               o.spheres, o.duration_s, o.history_jobs, o.engine_threads, o.pollers, o.rate_hz);
-  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s\n", "rep",
+  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "rep",
               "pollers", "compute_s", "steps", "steps/s", "prog_st/s", "get_n", "get_p50",
-              "get_p99", "get_max", "list_n", "list_p50", "list_p99", "list_max", "fail");
-  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s\n", "", "", "[s]",
-              "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]", "[ms]", "");
+              "get_p99", "get_max", "list_n", "list_p50", "list_p99", "list_max", "fail", "wall_s");
+  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "", "", "[s]",
+              "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]", "[ms]", "", "[s]");
   std::vector<double> drops, drops_progress;
   Latencies all;
   bool ok = true;
@@ -266,12 +276,12 @@ int main(int argc, char** argv) {
       }
       const Latencies& l = r.lat;
       std::printf("%-4d %-8d %10.3f %10lld %12.1f %12.1f %7zu %8.2f %8.2f %8.2f %7zu %8.2f %8.2f "
-                  "%8.2f %5d\n",
+                  "%8.2f %5d %7.2f\n",
                   rep, with ? o.pollers : 0, r.compute_time_s, r.steps, StepsPerSecond(r),
                   r.progress_steps_per_second, l.get_ms.size(), Percentile(l.get_ms, 0.5),
                   Percentile(l.get_ms, 0.99), Max(l.get_ms), l.list_ms.size(),
                   Percentile(l.list_ms, 0.5), Percentile(l.list_ms, 0.99), Max(l.list_ms),
-                  l.failures);
+                  l.failures, r.wall_s);
       std::fflush(stdout);
       (with ? loaded : base) = std::move(r);
     }
