@@ -5,9 +5,9 @@
 
 #include <algorithm>
 #include <cctype>
-#include <cstdlib>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -42,11 +42,20 @@ std::string Html(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -99,7 +108,7 @@ struct Report {
   std::string title, subtitle;
   std::vector<Figure> figures;
   std::vector<Table> tables;
-  std::vector<std::string> notes;        // HTML paragraphs
+  std::vector<std::string> notes;  // HTML paragraphs
   std::vector<std::string> data_files;
 };
 
@@ -216,7 +225,8 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
     const std::vector<double> e = h5::ReadDoubles(f, s + "void_ratio");
     DataFile d(dir, (t.tag.empty() ? std::string("series") : t.tag + "_series") + ".dat",
                "shear_ratio[1] shear_stress_pa[Pa] dilation[1] mean_mobilisation[1] "
-               "normal_stress_pa[Pa] void_ratio[1]  (from " + s + ")");
+               "normal_stress_pa[Pa] void_ratio[1]  (from " +
+                   s + ")");
     for (size_t i = 0; i < ratio.size(); ++i) {
       d.Row({ratio[i], stress[i], dilation[i], im[i], sn[i], e[i]});
     }
@@ -237,11 +247,11 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
                          "Volumetric dilation ΔV/V<sub>0</sub> (positive = expansion) against the "
                          "shear displacement ratio (paper Fig. 8b).",
                          xr + "set ylabel 'volumetric dilation ΔV/V_0 [%]'\n" + Plot(dil)});
-  rep.figures.push_back({"mean_mobilisation",
-                         "Mean friction mobilisation I<sub>m</sub> = |f<sub>t</sub>|/(μ f<sub>n</sub>) "
-                         "of the particle contacts against the shear displacement ratio.",
-                         xr + "set ylabel 'mean friction mobilisation I_m [–]'\nset yrange [0:1]\n" +
-                             Plot(mob)});
+  rep.figures.push_back(
+      {"mean_mobilisation",
+       "Mean friction mobilisation I<sub>m</sub> = |f<sub>t</sub>|/(μ f<sub>n</sub>) "
+       "of the particle contacts against the shear displacement ratio.",
+       xr + "set ylabel 'mean friction mobilisation I_m [–]'\nset yrange [0:1]\n" + Plot(mob)});
 
   // Rose diagrams and I_m distributions.
   std::vector<std::string> im_peak;
@@ -255,8 +265,8 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
     std::vector<std::string> parts;
     Table at{"Strong-contact fabric of " + (t.label.empty() ? std::string("the test") : t.label),
              {"snapshot", "shear ratio [%]", "τ [kPa]", "strong contacts", "threshold f_n [N]",
-              "anisotropy a [–]", "a in the shear plane [–]", "principal angle [deg]", "mean I_m [–]",
-              "sliding fraction [–]"},
+              "anisotropy a [–]", "a in the shear plane [–]", "principal angle [deg]",
+              "mean I_m [–]", "sliding fraction [–]"},
              {}};
     int block = 0;
     for (const SnapshotRef& s : snaps) {
@@ -276,17 +286,19 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
       parts.push_back(Quote(rose.name()) + " index " + std::to_string(block) +
                       " using 1:2 with lines lw 2 lc rgb '" + Colour(static_cast<size_t>(block)) +
                       "' title " +
-                      Quote(Pretty(s.name) + " (Δ/L_x = " + Short(100 * s.ratio, 3) + "%, a_{xz} = " +
-                            Short(a2, 3) + ")"));
+                      Quote(Pretty(s.name) + " (Δ/L_x = " + Short(100 * s.ratio, 3) +
+                            "%, a_{xz} = " + Short(a2, 3) + ")"));
       ++block;
       H5::Group sg = f.openGroup(g);
-      at.rows.push_back({s.name, Short(100 * s.ratio, 4), Short(h5::ReadDoubleAttribute(sg, "shear_stress_pa") / 1000, 5),
-                         std::to_string(h5::ReadInt64Attribute(sg, "strong_contacts")),
-                         Short(h5::ReadDoubleAttribute(sg, "strong_threshold_n"), 4),
-                         Short(h5::ReadDoubleAttribute(sg, "strong_fabric_anisotropy"), 4), Short(a2, 4),
-                         Short(h5::ReadDoubleAttribute(sg, "strong_fabric_principal_angle_shear_plane_deg"), 4),
-                         Short(h5::ReadDoubleAttribute(sg, "mobilisation_mean"), 4),
-                         Short(h5::ReadDoubleAttribute(sg, "sliding_fraction"), 4)});
+      at.rows.push_back(
+          {s.name, Short(100 * s.ratio, 4),
+           Short(h5::ReadDoubleAttribute(sg, "shear_stress_pa") / 1000, 5),
+           std::to_string(h5::ReadInt64Attribute(sg, "strong_contacts")),
+           Short(h5::ReadDoubleAttribute(sg, "strong_threshold_n"), 4),
+           Short(h5::ReadDoubleAttribute(sg, "strong_fabric_anisotropy"), 4), Short(a2, 4),
+           Short(h5::ReadDoubleAttribute(sg, "strong_fabric_principal_angle_shear_plane_deg"), 4),
+           Short(h5::ReadDoubleAttribute(sg, "mobilisation_mean"), 4),
+           Short(h5::ReadDoubleAttribute(sg, "sliding_fraction"), 4)});
     }
     rose.Close();
     rep.data_files.push_back(rose.name());
@@ -312,25 +324,30 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
       const std::string g = t.group + "/snapshots/peak";
       const std::vector<double> p = h5::ReadDoubles(f, g + "/mobilisation_probability");
       const std::vector<double> dens = h5::ReadDoubles(f, g + "/mobilisation_density");
-      DataFile d(dir, (t.tag.empty() ? std::string("mobilisation_peak") : t.tag + "_mobilisation_peak") + ".dat",
+      DataFile d(dir,
+                 (t.tag.empty() ? std::string("mobilisation_peak") : t.tag + "_mobilisation_peak") +
+                     ".dat",
                  "I_m_low[1] I_m_high[1] probability[1] density[1]  (from " + g + ")");
       const double w = p.empty() ? 1.0 : 1.0 / static_cast<double>(p.size());
       for (size_t b = 0; b < p.size(); ++b) {
-        d.Row({static_cast<double>(b) * w, static_cast<double>(b + 1) * w, p[b], b < dens.size() ? dens[b] : 0.0});
+        d.Row({static_cast<double>(b) * w, static_cast<double>(b + 1) * w, p[b],
+               b < dens.size() ? dens[b] : 0.0});
       }
       d.Close();
       rep.data_files.push_back(d.name());
-      im_peak.push_back(Quote(d.name()) + " using (($1+$2)/2):3 with histeps lw 2 lc rgb '" + Colour(k) +
-                        "' title " + Quote(t.label.empty() ? std::string("peak") : t.label));
+      im_peak.push_back(Quote(d.name()) + " using (($1+$2)/2):3 with histeps lw 2 lc rgb '" +
+                        Colour(k) + "' title " +
+                        Quote(t.label.empty() ? std::string("peak") : t.label));
     }
   }
   if (!im_peak.empty()) {
-    rep.figures.push_back({"mobilisation_peak",
-                           "Distribution of the friction mobilisation I<sub>m</sub> of the particle "
-                           "contacts at peak shear stress (share per bin; I<sub>m</sub> = 1: sliding).",
-                           "set xlabel 'friction mobilisation I_m [–]'\nset ylabel 'share of contacts [–]'\n"
-                           "set xrange [0:1]\nset yrange [0:*]\nset key left top\n" +
-                               Plot(im_peak)});
+    rep.figures.push_back(
+        {"mobilisation_peak",
+         "Distribution of the friction mobilisation I<sub>m</sub> of the particle "
+         "contacts at peak shear stress (share per bin; I<sub>m</sub> = 1: sliding).",
+         "set xlabel 'friction mobilisation I_m [–]'\nset ylabel 'share of contacts [–]'\n"
+         "set xrange [0:1]\nset yrange [0:*]\nset key left top\n" +
+             Plot(im_peak)});
   }
 }
 
@@ -344,7 +361,8 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
   for (size_t k = 0; k < sn.size(); ++k) {
     const std::string g = "/tests/test_" + std::to_string(k);
     if (!Has(f, g)) continue;
-    tests.push_back({g, "test_" + std::to_string(k), "σ_n = " + Short(sn[k] / 1000, 4) + " kPa", sn[k]});
+    tests.push_back(
+        {g, "test_" + std::to_string(k), "σ_n = " + Short(sn[k] / 1000, 4) + " kPa", sn[k]});
     const std::vector<double> e = h5::ReadDoubles(f, g + "/series/void_ratio");
     e_end.push_back(e.empty() ? 0.0 : e.back());
   }
@@ -356,8 +374,10 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
   }
   d.Close();
   rep.data_files.push_back(d.name());
-  const double phi_p = Attr(f, "/", "peak_friction_angle_deg"), c_p = Attr(f, "/", "peak_cohesion_pa");
-  const double phi_r = Attr(f, "/", "residual_friction_angle_deg"), c_r = Attr(f, "/", "residual_cohesion_pa");
+  const double phi_p = Attr(f, "/", "peak_friction_angle_deg"),
+               c_p = Attr(f, "/", "peak_cohesion_pa");
+  const double phi_r = Attr(f, "/", "residual_friction_angle_deg"),
+               c_r = Attr(f, "/", "residual_cohesion_pa");
   const double r2_p = Attr(f, "/", "peak_r_squared"), r2_r = Attr(f, "/", "residual_r_squared");
   const double smax = sn.empty() ? 1.0 : *std::max_element(sn.begin(), sn.end());
   const double deg = M_PI / 180.0;
@@ -370,12 +390,15 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
        "Peak and residual shear stress against normal stress with the Mohr–Coulomb lines "
        "τ = c + σ<sub>n</sub> tan φ fitted through them (paper Fig. 10).",
        "set xlabel 'normal stress σ_n [kPa]'\nset ylabel 'shear stress τ [kPa]'\n"
-       "set xrange [0:" + Num(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
-           Plot({src + " using ($1/1000):($2/1000) with points pt 7 ps 1.5 lc rgb '#d62728' title 'peak'",
+       "set xrange [0:" +
+           Num(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
+           Plot({src + " using ($1/1000):($2/1000) with points pt 7 ps 1.5 lc rgb '#d62728' title "
+                       "'peak'",
                  line(phi_p, c_p) + " with lines lw 2 lc rgb '#d62728' title " +
                      Quote("peak: φ = " + Short(phi_p, 4) + "°, c = " + Short(c_p / 1000, 4) +
                            " kPa, R^2 = " + Short(r2_p, 4)),
-                 src + " using ($1/1000):($3/1000) with points pt 5 ps 1.5 lc rgb '#1f77b4' title 'residual'",
+                 src + " using ($1/1000):($3/1000) with points pt 5 ps 1.5 lc rgb '#1f77b4' title "
+                       "'residual'",
                  line(phi_r, c_r) + " with lines lw 2 dt 2 lc rgb '#1f77b4' title " +
                      Quote("residual: φ = " + Short(phi_r, 4) + "°, c = " + Short(c_r / 1000, 4) +
                            " kPa, R^2 = " + Short(r2_r, 4))})});
@@ -384,18 +407,20 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
        "Void ratio against normal stress: after consolidation (e<sub>0</sub>, before shearing) and "
        "at the end of shearing.",
        "set xlabel 'normal stress σ_n [kPa]'\nset ylabel 'void ratio e [–]'\nset key right top\n" +
-           Plot({src + " using ($1/1000):4 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#1f77b4' title "
-                       "'after consolidation (e_0)'",
-                 src + " using ($1/1000):5 with linespoints pt 5 ps 1.5 lw 2 lc rgb '#d62728' title "
-                       "'end of shearing'"})});
+           Plot(
+               {src + " using ($1/1000):4 with linespoints pt 7 ps 1.5 lw 2 lc rgb '#1f77b4' title "
+                      "'after consolidation (e_0)'",
+                src + " using ($1/1000):5 with linespoints pt 5 ps 1.5 lw 2 lc rgb '#d62728' title "
+                      "'end of shearing'"})});
   Table t{"Campaign results",
-          {"test", "σ_n [kPa]", "τ_peak [kPa]", "τ_residual [kPa]", "e_0 [–]", "φ_peak of the test [deg]",
-           "max dilation [%]"},
+          {"test", "σ_n [kPa]", "τ_peak [kPa]", "τ_residual [kPa]", "e_0 [–]",
+           "φ_peak of the test [deg]", "max dilation [%]"},
           {}};
   for (size_t k = 0; k < tests.size(); ++k) {
     const std::string& g = tests[k].group;
-    t.rows.push_back({tests[k].tag, Short(sn[k] / 1000, 5), Short(peak[k] / 1000, 5), Short(res[k] / 1000, 5),
-                      Short(e0[k], 5), Short(Attr(f, g, "peak_friction_angle_deg"), 4),
+    t.rows.push_back({tests[k].tag, Short(sn[k] / 1000, 5), Short(peak[k] / 1000, 5),
+                      Short(res[k] / 1000, 5), Short(e0[k], 5),
+                      Short(Attr(f, g, "peak_friction_angle_deg"), 4),
                       Short(100 * Attr(f, g, "max_dilation"), 4)});
   }
   rep.tables.push_back(t);
@@ -405,7 +430,8 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
                          {"residual", Short(phi_r, 5), Short(c_r / 1000, 5), Short(r2_r, 5)}}});
   ShearFigures(f, tests, dir, rep);
   rep.tables.push_back(AttributeTable("Campaign file attributes", f.openGroup("/")));
-  if (!tests.empty()) rep.tables.push_back(AttributeTable("Shear parameters (test_0)", f.openGroup(tests[0].group)));
+  if (!tests.empty())
+    rep.tables.push_back(AttributeTable("Shear parameters (test_0)", f.openGroup(tests[0].group)));
 }
 
 // ---- scene run files ----------------------------------------------------------------------------
@@ -418,15 +444,18 @@ void RunFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
   std::vector<hsize_t> wdims;
   const std::vector<double> wf = h5::ReadDoubles(f, "/timeseries/wall_force_N", &wdims);
   const size_t walls = wdims.size() == 3 ? wdims[1] : 0;
-  std::string header = "time_s[s] kinetic_energy_translational_J[J] kinetic_energy_rotational_J[J] contact_count[1]";
+  std::string header =
+      "time_s[s] kinetic_energy_translational_J[J] kinetic_energy_rotational_J[J] contact_count[1]";
   H5::Group wg = f.openGroup("/walls");
   std::vector<std::string> names;
   {
-    std::stringstream ss(wg.attrExists("names") ? h5::ReadStringAttribute(wg, "names") : std::string());
+    std::stringstream ss(wg.attrExists("names") ? h5::ReadStringAttribute(wg, "names")
+                                                : std::string());
     std::string n;
     while (std::getline(ss, n, ',')) names.push_back(n);
   }
-  for (size_t w = 0; w < walls; ++w) header += " wall_" + std::to_string(w) + "_force_magnitude_N[N]";
+  for (size_t w = 0; w < walls; ++w)
+    header += " wall_" + std::to_string(w) + "_force_magnitude_N[N]";
   DataFile d(dir, "timeseries.dat", header + "  (from /timeseries)");
   for (size_t i = 0; i < t.size(); ++i) {
     std::vector<double> row{t[i], ket[i], ker[i], static_cast<double>(cc[i])};
@@ -439,23 +468,31 @@ void RunFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
   d.Close();
   rep.data_files.push_back(d.name());
   const std::string src = Quote(d.name());
-  rep.figures.push_back({"kinetic_energy", "Translational and rotational kinetic energy of all bodies.",
-                         "set xlabel 'time t [s]'\nset ylabel 'kinetic energy [J]'\nset logscale y\n"
-                         "set format y '10^{%L}'\nset key right top\n" +
-                             Plot({src + " using 1:($2>0?$2:NaN) with lines lw 2 lc rgb '#1f77b4' title 'translational'",
-                                   src + " using 1:($3>0?$3:NaN) with lines lw 2 lc rgb '#d62728' title 'rotational'"})});
-  rep.figures.push_back({"contact_count", "Number of contacts (sphere–sphere and sphere–wall) with overlap.",
+  rep.figures.push_back(
+      {"kinetic_energy", "Translational and rotational kinetic energy of all bodies.",
+       "set xlabel 'time t [s]'\nset ylabel 'kinetic energy [J]'\nset logscale y\n"
+       "set format y '10^{%L}'\nset key right top\n" +
+           Plot(
+               {src +
+                    " using 1:($2>0?$2:NaN) with lines lw 2 lc rgb '#1f77b4' title 'translational'",
+                src + " using 1:($3>0?$3:NaN) with lines lw 2 lc rgb '#d62728' title "
+                      "'rotational'"})});
+  rep.figures.push_back({"contact_count",
+                         "Number of contacts (sphere–sphere and sphere–wall) with overlap.",
                          "set xlabel 'time t [s]'\nset ylabel 'contacts [–]'\nset key off\n" +
                              Plot({src + " using 1:4 with lines lw 2 lc rgb '#2ca02c' notitle"})});
   if (walls > 0) {
     std::vector<std::string> parts;
     for (size_t w = 0; w < walls; ++w) {
-      parts.push_back(src + " using 1:" + std::to_string(5 + w) + " with lines lw 2 lc rgb '" + Colour(w) +
-                      "' title " + Quote(w < names.size() ? names[w] : "wall " + std::to_string(w)) + " noenhanced");
+      parts.push_back(src + " using 1:" + std::to_string(5 + w) + " with lines lw 2 lc rgb '" +
+                      Colour(w) + "' title " +
+                      Quote(w < names.size() ? names[w] : "wall " + std::to_string(w)) +
+                      " noenhanced");
     }
-    rep.figures.push_back({"wall_forces", "Magnitude of the total force each wall receives from the spheres.",
-                           "set xlabel 'time t [s]'\nset ylabel 'wall force |F| [N]'\nset key outside right top\n" +
-                               Plot(parts)});
+    rep.figures.push_back(
+        {"wall_forces", "Magnitude of the total force each wall receives from the spheres.",
+         "set xlabel 'time t [s]'\nset ylabel 'wall force |F| [N]'\nset key outside right top\n" +
+             Plot(parts)});
   }
   rep.tables.push_back(AttributeTable("Run", f.openGroup("/"), {"scene_json"}));
   H5::Group root = f.openGroup("/");
@@ -471,24 +508,26 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
   auto lib = ReadTemplateLibrary(path);
   if (!lib.ok()) throw std::runtime_error(lib.status().message());
   Table t{"Templates: clump against its SH particle (quasi-Monte Carlo clump sampling)",
-          {"template", "spheres", "volume [mm³]", "volume deviation [%]", "PMI deviations I1, I2, I3 [%]",
-           "mean |PMI deviation| [%]", "sphericity [–]"},
+          {"template", "spheres", "volume [mm³]", "volume deviation [%]",
+           "PMI deviations I1, I2, I3 [%]", "mean |PMI deviation| [%]", "sphericity [–]"},
           {}};
   constexpr size_t kMaxGallery = 24;
   size_t shown = 0;
   for (const ShapeTemplate& tp : lib.value()) {
     const ClumpAccuracy& a = tp.accuracy;
-    t.rows.push_back({tp.name, std::to_string(tp.spheres.size()), Short(tp.particle.volume * 1e9, 5),
-                      Short(100 * a.volume_deviation, 3),
-                      Short(100 * a.moment_deviation.x(), 3) + ", " + Short(100 * a.moment_deviation.y(), 3) +
-                          ", " + Short(100 * a.moment_deviation.z(), 3),
-                      Short(100 * a.mean_moment_deviation, 3), Short(tp.descriptors.sphericity, 4)});
+    t.rows.push_back(
+        {tp.name, std::to_string(tp.spheres.size()), Short(tp.particle.volume * 1e9, 5),
+         Short(100 * a.volume_deviation, 3),
+         Short(100 * a.moment_deviation.x(), 3) + ", " + Short(100 * a.moment_deviation.y(), 3) +
+             ", " + Short(100 * a.moment_deviation.z(), 3),
+         Short(100 * a.mean_moment_deviation, 3), Short(tp.descriptors.sphericity, 4)});
     if (shown >= kMaxGallery) continue;
     std::string safe;
     for (char c : tp.name) safe += std::isalnum(static_cast<unsigned char>(c)) ? c : '_';
     const std::string stem = "template_" + std::to_string(shown) + "_" + safe;
     // SH surface on a θ–φ grid, in the body frame (x_body = axesᵀ (x_source − origin)) [m].
-    DataFile s(dir, stem + "_surface.dat", "x_m[m] y_m[m] z_m[m]; body frame; blocks of constant theta");
+    DataFile s(dir, stem + "_surface.dat",
+               "x_m[m] y_m[m] z_m[m]; body frame; blocks of constant theta");
     const int nt = 24, np = 48;
     for (int i = 0; i <= nt; ++i) {
       const double th = M_PI * i / nt;
@@ -501,30 +540,41 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
       s.BlankBlock();
     }
     s.Close();
-    DataFile c(dir, stem + "_spheres.dat", "x_m[m] y_m[m] z_m[m] radius_m[m]; body frame (/templates/<name>/spheres)");
-    for (const Sphere& sp : tp.spheres) c.Row({sp.center.x(), sp.center.y(), sp.center.z(), sp.radius});
+    DataFile c(dir, stem + "_spheres.dat",
+               "x_m[m] y_m[m] z_m[m] radius_m[m]; body frame (/templates/<name>/spheres)");
+    for (const Sphere& sp : tp.spheres)
+      c.Row({sp.center.x(), sp.center.y(), sp.center.z(), sp.radius});
     c.Close();
     rep.data_files.push_back(s.name());
     rep.data_files.push_back(c.name());
     double reach = 0.0;
-    for (const Sphere& sp : tp.spheres) reach = std::max(reach, (sp.center.norm() + sp.radius) * 1e3);
+    for (const Sphere& sp : tp.spheres)
+      reach = std::max(reach, (sp.center.norm() + sp.radius) * 1e3);
     reach = std::max(reach, tp.surface.BoundingRadius() * 1e3);
     const std::string r = Num(1.05 * reach);
-    const std::string axes = "set xrange [-" + r + ":" + r + "]\nset yrange [-" + r + ":" + r + "]\nset zrange [-" +
-                             r + ":" + r + "]\nset view equal xyz\nset view 60, 30\nset xlabel 'x [mm]'\n"
-                             "set ylabel 'y [mm]'\nset zlabel 'z [mm]'\nset ticslevel 0\nunset key\n";
+    const std::string axes =
+        "set xrange [-" + r + ":" + r + "]\nset yrange [-" + r + ":" + r + "]\nset zrange [-" + r +
+        ":" + r +
+        "]\nset view equal xyz\nset view 60, 30\nset xlabel 'x [mm]'\n"
+        "set ylabel 'y [mm]'\nset zlabel 'z [mm]'\nset ticslevel 0\nunset key\n";
     rep.figures.push_back(
         {stem,
-         "<b>" + Html(tp.name) + "</b>: spherical-harmonic surface (degree " + std::to_string(tp.surface.degree()) +
-             ", left) and its clump of " + std::to_string(tp.spheres.size()) +
+         "<b>" + Html(tp.name) + "</b>: spherical-harmonic surface (degree " +
+             std::to_string(tp.surface.degree()) + ", left) and its clump of " +
+             std::to_string(tp.spheres.size()) +
              " spheres (right, drawn as discs of their radius), body frame, mm; volume deviation " +
              Short(100 * a.volume_deviation, 3) + " %, mean |PMI deviation| " +
              Short(100 * a.mean_moment_deviation, 3) + " %.",
-         "set multiplot layout 1,2\n" + axes + "set title 'SH surface'\nset hidden3d\n"
-         "splot " + Quote(s.name()) + " using ($1*1000):($2*1000):($3*1000) with lines lc rgb '#1f77b4' notitle\n"
-         "unset hidden3d\nset title 'clump'\n"
-         "splot " + Quote(c.name()) + " using ($1*1000):($2*1000):($3*1000):($4*1000) with circles "
-         "lc rgb '#d62728' fs transparent solid 0.3 border notitle\nunset multiplot\n"});
+         "set multiplot layout 1,2\n" + axes +
+             "set title 'SH surface'\nset hidden3d\n"
+             "splot " +
+             Quote(s.name()) +
+             " using ($1*1000):($2*1000):($3*1000) with lines lc rgb '#1f77b4' notitle\n"
+             "unset hidden3d\nset title 'clump'\n"
+             "splot " +
+             Quote(c.name()) +
+             " using ($1*1000):($2*1000):($3*1000):($4*1000) with circles "
+             "lc rgb '#d62728' fs transparent solid 0.3 border notitle\nunset multiplot\n"});
     ++shown;
   }
   if (lib->size() > kMaxGallery) {
@@ -534,29 +584,36 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
   rep.tables.push_back(t);
 }
 
-// ---- output ---------------------------------------------------------------------------------------
+// ---- output
+// ---------------------------------------------------------------------------------------
 
 std::string TerminalBlock(const Figure& fig, const std::string& terminal, const std::string& ext) {
   const std::string size = fig.square ? "720,820" : "900,560";
-  return "reset\nset terminal " + terminal + " size " + size + " enhanced font 'DejaVu Sans,12'\n"
-         "set output " + Quote(fig.name + "." + ext) + "\nset encoding utf8\nset grid\n" + fig.body +
+  return "reset\nset terminal " + terminal + " size " + size +
+         " enhanced font 'DejaVu Sans,12'\n"
+         "set output " +
+         Quote(fig.name + "." + ext) + "\nset encoding utf8\nset grid\n" + fig.body +
          "unset output\n";
 }
 
 std::string IndexHtml(const Report& rep) {
   std::ostringstream o;
-  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" << Html(rep.title)
-    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222}\n"
+  o << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+    << Html(rep.title)
+    << "</title>\n<style>\nbody{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 "
+       "1em;color:#222}\n"
        "figure{margin:2em 0}figure img{max-width:100%;border:1px solid #ddd}\n"
-       "figcaption{font-size:0.95em;color:#444}table{border-collapse:collapse;margin:1em 0;font-size:0.9em}\n"
+       "figcaption{font-size:0.95em;color:#444}table{border-collapse:collapse;margin:1em "
+       "0;font-size:0.9em}\n"
        "td,th{border:1px solid #ccc;padding:3px 8px;text-align:left}th{background:#f2f2f2}\n"
-       "pre{white-space:pre-wrap;font-size:0.85em;background:#f8f8f8;padding:0.5em}\n</style>\n</head>\n"
+       "pre{white-space:pre-wrap;font-size:0.85em;background:#f8f8f8;padding:0.5em}\n</style>\n</"
+       "head>\n"
     << "<body>\n<h1>" << Html(rep.title) << "</h1>\n<p>" << rep.subtitle << "</p>\n";
   o << "<h2>Figures</h2>\n";
   for (const Figure& fig : rep.figures) {
     o << "<figure id=\"" << fig.name << "\"><img src=\"" << fig.name << ".svg\" alt=\"" << fig.name
-      << "\"><figcaption>" << fig.caption << " <a href=\"" << fig.name << ".png\">PNG</a> · <a href=\""
-      << fig.name << ".svg\">SVG</a></figcaption></figure>\n";
+      << "\"><figcaption>" << fig.caption << " <a href=\"" << fig.name
+      << ".png\">PNG</a> · <a href=\"" << fig.name << ".svg\">SVG</a></figcaption></figure>\n";
   }
   o << "<h2>Parameters and results</h2>\n";
   for (const Table& t : rep.tables) {
@@ -571,9 +628,12 @@ std::string IndexHtml(const Report& rep) {
     o << "</table>\n";
   }
   for (const std::string& n : rep.notes) o << n << "\n";
-  o << "<h2>Data files</h2>\n<p>Each figure is drawn by gnuplot (<code>report.gp</code>) from these "
-       "columns (SI units, full precision; the header line names each column and its unit):</p>\n<ul>\n";
-  for (const std::string& d : rep.data_files) o << "<li><a href=\"" << d << "\">" << d << "</a></li>\n";
+  o << "<h2>Data files</h2>\n<p>Each figure is drawn by gnuplot (<code>report.gp</code>) from "
+       "these "
+       "columns (SI units, full precision; the header line names each column and its "
+       "unit):</p>\n<ul>\n";
+  for (const std::string& d : rep.data_files)
+    o << "<li><a href=\"" << d << "\">" << d << "</a></li>\n";
   o << "</ul>\n"
        "<script>\nwindow.addEventListener('load', function () {\n"
        "  var images = document.querySelectorAll('figure img'), loaded = 0;\n"
@@ -606,7 +666,8 @@ bool GnuplotAvailable() { return std::system("command -v gnuplot > /dev/null 2>&
 
 StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir) {
   std::error_code ec;
-  if (!fs::is_regular_file(h5_path, ec)) return NotFound("report: file '" + h5_path + "' does not exist");
+  if (!fs::is_regular_file(h5_path, ec))
+    return NotFound("report: file '" + h5_path + "' does not exist");
   if (!GnuplotAvailable()) {
     return Status(StatusCode::kFailedPrecondition,
                   "report: gnuplot is not installed (Debian: apt-get install gnuplot-nox)");
@@ -616,7 +677,8 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
     return InvalidArgument("report: output '" + out_dir + "' exists and is not a folder");
   }
   fs::create_directories(target, ec);
-  if (ec) return InvalidArgument("report: cannot create the folder '" + out_dir + "': " + ec.message());
+  if (ec)
+    return InvalidArgument("report: cannot create the folder '" + out_dir + "': " + ec.message());
   const fs::path work = target / ".report.tmp";
   fs::remove_all(work, ec);
   fs::create_directories(work, ec);
@@ -631,9 +693,10 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
       H5::Group root = f.openGroup("/");
       format = root.attrExists("format") ? h5::ReadStringAttribute(root, "format") : std::string();
       const std::string file_name = fs::path(h5_path).filename().string();
-      rep.subtitle = "From <code>" + Html(file_name) + "</code> (format <code>" + Html(format) +
-                     "</code>). Figures beside this page as SVG and PNG; data files and the gnuplot "
-                     "script listed at the end.";
+      rep.subtitle =
+          "From <code>" + Html(file_name) + "</code> (format <code>" + Html(format) +
+          "</code>). Figures beside this page as SVG and PNG; data files and the gnuplot "
+          "script listed at the end.";
       if (format == "graindem.direct_shear_campaign") {
         rep.title = "Direct shear campaign: " + file_name;
         CampaignFigures(f, work, rep);
@@ -647,7 +710,8 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
         RunFigures(f, work, rep);
       } else if (format != "graindem.template_library") {
         fs::remove_all(work, ec);
-        return InvalidArgument("report: '" + h5_path + "' is not a graindem result file (format '" + format +
+        return InvalidArgument("report: '" + h5_path + "' is not a graindem result file (format '" +
+                               format +
                                "'; expected graindem.direct_shear_campaign, graindem.direct_shear, "
                                "graindem.run or graindem.template_library)");
       }
@@ -658,7 +722,8 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
     }
   } catch (const H5::Exception& e) {
     fs::remove_all(work, ec);
-    return InvalidArgument("report: cannot read '" + h5_path + "': HDF5 error: " + e.getDetailMsg());
+    return InvalidArgument("report: cannot read '" + h5_path +
+                           "': HDF5 error: " + e.getDetailMsg());
   } catch (const std::exception& e) {
     fs::remove_all(work, ec);
     return InvalidArgument("report: cannot read '" + h5_path + "': " + e.what());
@@ -666,10 +731,11 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
 
   {
     std::ofstream gp(work / "report.gp");
-    gp << "# Figures of " << fs::path(h5_path).filename().string() << " (graindem report); run: gnuplot report.gp\n";
+    gp << "# Figures of " << fs::path(h5_path).filename().string()
+       << " (graindem report); run: gnuplot report.gp\n";
     for (const Figure& fig : rep.figures) {
-      gp << "\n# ---- " << fig.name << "\n" << TerminalBlock(fig, "pngcairo", "png")
-         << TerminalBlock(fig, "svg dynamic", "svg");
+      gp << "\n# ---- " << fig.name << "\n"
+         << TerminalBlock(fig, "pngcairo", "png") << TerminalBlock(fig, "svg dynamic", "svg");
     }
     if (!gp) {
       fs::remove_all(work, ec);
@@ -682,7 +748,8 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
   }
   for (const Figure& fig : rep.figures) {
     for (const char* ext : {".png", ".svg"}) {
-      if (!fs::exists(work / (fig.name + ext), ec) || fs::file_size(work / (fig.name + ext), ec) == 0) {
+      if (!fs::exists(work / (fig.name + ext), ec) ||
+          fs::file_size(work / (fig.name + ext), ec) == 0) {
         fs::remove_all(work, ec);
         return Internal("report: gnuplot wrote no " + fig.name + ext);
       }
@@ -710,10 +777,11 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
 
 ReportCommand::ReportCommand(CLI::App& app) {
   connection_ = ConnectionFromEnvironment();
-  cmd_ = app.add_subcommand("report",
-                            "figures (PNG, SVG) and an index.html of a result file or of a job on graindemd");
-  cmd_->add_option("result", input_,
-                   "HDF5 file (campaign, shear result, run, template library), or jobs/ID on the server")
+  cmd_ = app.add_subcommand(
+      "report", "figures (PNG, SVG) and an index.html of a result file or of a job on graindemd");
+  cmd_->add_option(
+          "result", input_,
+          "HDF5 file (campaign, shear result, run, template library), or jobs/ID on the server")
       ->required();
   cmd_->add_option("-o,--output", output_dir_, "report folder (default: report)");
   AddConnectionOptions(cmd_, connection_);
@@ -743,10 +811,14 @@ int ReportCommand::Run() const {
   if (!index.ok()) {
     spdlog::error("{}", index.status().message());
     switch (index.status().code()) {
-      case StatusCode::kInvalidArgument: return 2;
-      case StatusCode::kNotFound: return 3;
-      case StatusCode::kFailedPrecondition: return 4;
-      default: return 1;
+      case StatusCode::kInvalidArgument:
+        return 2;
+      case StatusCode::kNotFound:
+        return 3;
+      case StatusCode::kFailedPrecondition:
+        return 4;
+      default:
+        return 1;
     }
   }
   std::printf("report: %s\n", fs::absolute(index.value()).string().c_str());
@@ -754,8 +826,10 @@ int ReportCommand::Run() const {
 }
 
 XdmfCommand::XdmfCommand(CLI::App& app) {
-  cmd_ = app.add_subcommand("xdmf", "write the ParaView sidecar (.xdmf) of existing HDF5 result files");
-  cmd_->add_option("files", files_, "HDF5 files (run, specimen, shear result, campaign, template library)")
+  cmd_ = app.add_subcommand("xdmf",
+                            "write the ParaView sidecar (.xdmf) of existing HDF5 result files");
+  cmd_->add_option("files", files_,
+                   "HDF5 files (run, specimen, shear result, campaign, template library)")
       ->required();
 }
 
@@ -765,10 +839,12 @@ int XdmfCommand::Run() const {
     const Status s = WriteXdmfSidecar(f);
     if (!s.ok()) {
       spdlog::error("{}", s.message());
-      rc = s.code() == StatusCode::kNotFound ? 3 : (s.code() == StatusCode::kInvalidArgument ? 2 : 1);
+      rc = s.code() == StatusCode::kNotFound ? 3
+                                             : (s.code() == StatusCode::kInvalidArgument ? 2 : 1);
       continue;
     }
-    std::printf("xdmf: %s (open in ParaView; see docs/visualisation.md)\n", XdmfSidecarPath(f).c_str());
+    std::printf("xdmf: %s (open in ParaView; see docs/visualisation.md)\n",
+                XdmfSidecarPath(f).c_str());
   }
   return rc;
 }

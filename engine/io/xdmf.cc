@@ -80,7 +80,8 @@ class Items {
                    const std::vector<hsize_t>& count, const std::vector<hsize_t>& result) const {
     std::vector<hsize_t> stride(start.size(), 1);
     std::ostringstream o;
-    o << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << Join(result) << "\" Type=\"HyperSlab\">"
+    o << "<DataItem ItemType=\"HyperSlab\" Dimensions=\"" << Join(result)
+      << "\" Type=\"HyperSlab\">"
       << "<DataItem Dimensions=\"3 " << start.size() << "\" Format=\"XML\">" << Join(start) << " "
       << Join(stride) << " " << Join(count) << "</DataItem>" << Heavy(path, info) << "</DataItem>";
     return o.str();
@@ -129,8 +130,8 @@ std::string AttributeXml(const Attr& a) {
 
 // One uniform grid. `topology`: Polyvertex | Polyline | Quadrilateral; `time` < 0: none.
 std::string Grid(const std::string& name, const std::string& topology, hsize_t elements,
-                 int nodes_per_element, const std::string& connectivity, const std::string& geometry,
-                 const std::vector<Attr>& attributes, double time) {
+                 int nodes_per_element, const std::string& connectivity,
+                 const std::string& geometry, const std::vector<Attr>& attributes, double time) {
   std::ostringstream o;
   o << "<Grid Name=\"" << name << "\" GridType=\"Uniform\">";
   if (time >= 0.0) o << "<Time Value=\"" << Number(time) << "\"/>";
@@ -143,13 +144,15 @@ std::string Grid(const std::string& name, const std::string& topology, hsize_t e
 }
 
 std::string Temporal(const std::string& name, const std::vector<std::string>& grids) {
-  std::string s = "<Grid Name=\"" + name + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
+  std::string s =
+      "<Grid Name=\"" + name + "\" GridType=\"Collection\" CollectionType=\"Temporal\">\n";
   for (const std::string& g : grids) s += g;
   return s + "</Grid>\n";
 }
 
 std::string Spatial(const std::string& name, const std::vector<std::string>& grids) {
-  std::string s = "<Grid Name=\"" + name + "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
+  std::string s =
+      "<Grid Name=\"" + name + "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n";
   for (const std::string& g : grids) s += g;
   return s + "</Grid>\n";
 }
@@ -226,7 +229,8 @@ std::string RunFileGrids(const H5::H5File& file, const Items& it) {
         geometry = it.Row("/trajectory/position_m", *pos, f);
         AddRowAttr(it, attrs, "velocity_m_s", "/trajectory/velocity_m_s", f, "Node");
       }
-      grids.push_back(Grid("particles", "Polyvertex", m, 1, *member_conn, geometry, attrs, times[f]));
+      grids.push_back(
+          Grid("particles", "Polyvertex", m, 1, *member_conn, geometry, attrs, times[f]));
     }
     out += Temporal("particles", grids);
   }
@@ -239,12 +243,13 @@ std::string RunFileGrids(const H5::H5File& file, const Items& it) {
       AddRowAttr(it, attrs, "orientation_wxyz", "/trajectory/orientation_wxyz", f, "Node");
       AddRowAttr(it, attrs, "rotation_vector_rad", "/trajectory/rotation_vector_rad", f, "Node");
       AddRowAttr(it, attrs, "velocity_m_s", "/trajectory/velocity_m_s", f, "Node");
-      AddRowAttr(it, attrs, "angular_velocity_rad_s", "/trajectory/angular_velocity_rad_s", f, "Node");
+      AddRowAttr(it, attrs, "angular_velocity_rad_s", "/trajectory/angular_velocity_rad_s", f,
+                 "Node");
       AddWholeAttr(it, attrs, "radius_m", "/bodies/radius_m", n, "Node");
       AddWholeAttr(it, attrs, "template", "/bodies/clump_type", n, "Node");
       AddWholeAttr(it, attrs, "mass_kg", "/bodies/mass_kg", n, "Node");
-      grids.push_back(Grid("bodies", "Polyvertex", n, 1, *conn, it.Row("/trajectory/position_m", *pos, f),
-                           attrs, times[f]));
+      grids.push_back(Grid("bodies", "Polyvertex", n, 1, *conn,
+                           it.Row("/trajectory/position_m", *pos, f), attrs, times[f]));
     }
     out += Temporal("bodies", grids);
   }
@@ -279,14 +284,16 @@ std::string RunFileGrids(const H5::H5File& file, const Items& it) {
       if (c == 0 || first + c > segment->dims[0]) continue;
       std::vector<Attr> attrs;
       AddRowsAttr(it, attrs, "normal_force_N", "/contacts/normal_force_N", first, c, "Cell");
-      AddRowsAttr(it, attrs, "tangential_force_N", "/contacts/tangential_force_N", first, c, "Cell");
+      AddRowsAttr(it, attrs, "tangential_force_N", "/contacts/tangential_force_N", first, c,
+                  "Cell");
       AddRowsAttr(it, attrs, "mobilisation", "/contacts/mobilisation", first, c, "Cell");
       AddRowsAttr(it, attrs, "overlap_m", "/contacts/overlap_m", first, c, "Cell");
       AddRowsAttr(it, attrs, "normal", "/contacts/normal", first, c, "Cell");
-      grids.push_back(Grid("force_chains", "Polyline", c, 2,
-                           it.Rows("/contacts/segment_index", *seg_index, first, c),
-                           it.Slab("/contacts/segment_m", *segment, {first, 0, 0}, {c, 2, 3}, {2 * c, 3}),
-                           attrs, times[f]));
+      grids.push_back(
+          Grid("force_chains", "Polyline", c, 2,
+               it.Rows("/contacts/segment_index", *seg_index, first, c),
+               it.Slab("/contacts/segment_m", *segment, {first, 0, 0}, {c, 2, 3}, {2 * c, 3}),
+               attrs, times[f]));
     }
     if (!grids.empty()) out += Temporal("force_chains", grids);
   }
@@ -306,8 +313,8 @@ std::string SpecimenGrids(const Items& it) {
       AddWholeAttr(it, attrs, "body", "/members/body", m, "Node");
       AddWholeAttr(it, attrs, "template", "/members/shape", m, "Node");
       AddWholeAttr(it, attrs, "velocity_m_s", "/members/velocity_m_s", m, "Node");
-      out += Grid("particles", "Polyvertex", m, 1, *conn, it.Whole("/members/position_m", *member_pos),
-                  attrs, -1.0);
+      out += Grid("particles", "Polyvertex", m, 1, *conn,
+                  it.Whole("/members/position_m", *member_pos), attrs, -1.0);
     }
   }
   const auto pos = it.Inspect("/bodies/position_m");
@@ -320,7 +327,8 @@ std::string SpecimenGrids(const Items& it) {
       AddWholeAttr(it, attrs, "velocity_m_s", "/bodies/velocity_m_s", n, "Node");
       AddWholeAttr(it, attrs, "template", "/bodies/shape", n, "Node");
       AddWholeAttr(it, attrs, "volume_m3", "/bodies/volume_m3", n, "Node");
-      out += Grid("bodies", "Polyvertex", n, 1, *conn, it.Whole("/bodies/position_m", *pos), attrs, -1.0);
+      out += Grid("bodies", "Polyvertex", n, 1, *conn, it.Whole("/bodies/position_m", *pos), attrs,
+                  -1.0);
     }
   }
   const auto corners = it.Inspect("/walls/corner_m");
@@ -329,8 +337,9 @@ std::string SpecimenGrids(const Items& it) {
     const hsize_t w = corners->dims[0];
     std::vector<Attr> attrs;
     AddWholeAttr(it, attrs, "kind", "/walls/kind", w, "Cell");
-    out += Grid("walls", "Quadrilateral", w, 4, it.Whole("/walls/quad_index", *quads),
-                it.Slab("/walls/corner_m", *corners, {0, 0, 0}, {w, 4, 3}, {4 * w, 3}), attrs, -1.0);
+    out +=
+        Grid("walls", "Quadrilateral", w, 4, it.Whole("/walls/quad_index", *quads),
+             it.Slab("/walls/corner_m", *corners, {0, 0, 0}, {w, 4, 3}, {4 * w, 3}), attrs, -1.0);
   }
   return out;
 }
@@ -352,13 +361,14 @@ std::vector<Snapshot> Snapshots(const H5::H5File& file, const std::string& group
     if (!s.attrExists("shear_ratio")) continue;
     out.push_back({name, h5::ReadDoubleAttribute(s, "shear_ratio")});
   }
-  std::sort(out.begin(), out.end(), [](const Snapshot& a, const Snapshot& b) { return a.ratio < b.ratio; });
+  std::sort(out.begin(), out.end(),
+            [](const Snapshot& a, const Snapshot& b) { return a.ratio < b.ratio; });
   return out;
 }
 
 // The bodies and force chains of one snapshot (`base` = its force_chains group), or nothing.
-std::vector<std::string> SnapshotGrids(const Items& it, const std::string& base, const std::string& tag,
-                                       double time) {
+std::vector<std::string> SnapshotGrids(const Items& it, const std::string& base,
+                                       const std::string& tag, double time) {
   std::vector<std::string> out;
   const auto pos = it.Inspect(base + "/body_position_m");
   if (pos && pos->dims.size() == 2) {
@@ -378,9 +388,9 @@ std::vector<std::string> SnapshotGrids(const Items& it, const std::string& base,
     AddWholeAttr(it, attrs, "mobilisation", base + "/mobilisation", c, "Cell");
     AddWholeAttr(it, attrs, "strong", base + "/strong", c, "Cell");
     AddWholeAttr(it, attrs, "normal", base + "/normal", c, "Cell");
-    out.push_back(Grid("force_chains" + tag, "Polyline", c, 2, it.Whole(base + "/segment_index", *seg_index),
-                       it.Slab(base + "/segment_m", *segment, {0, 0, 0}, {c, 2, 3}, {2 * c, 3}), attrs,
-                       time));
+    out.push_back(Grid(
+        "force_chains" + tag, "Polyline", c, 2, it.Whole(base + "/segment_index", *seg_index),
+        it.Slab(base + "/segment_m", *segment, {0, 0, 0}, {c, 2, 3}, {2 * c, 3}), attrs, time));
   }
   return out;
 }
@@ -425,9 +435,10 @@ std::string TemplateGrids(const H5::H5File& file, const Items& it) {
     std::vector<hsize_t> iota(s);
     std::iota(iota.begin(), iota.end(), hsize_t{0});
     conn += Join(iota) + "</DataItem>";
-    std::vector<Attr> attrs{{"radius_m", "Scalar", "Node", it.Slab(path, *info, {0, 3}, {s, 1}, {s})}};
-    grids.push_back(Grid(name, "Polyvertex", s, 1, conn, it.Slab(path, *info, {0, 0}, {s, 3}, {s, 3}),
-                         attrs, -1.0));
+    std::vector<Attr> attrs{
+        {"radius_m", "Scalar", "Node", it.Slab(path, *info, {0, 3}, {s, 1}, {s})}};
+    grids.push_back(Grid(name, "Polyvertex", s, 1, conn,
+                         it.Slab(path, *info, {0, 0}, {s, 3}, {s, 3}), attrs, -1.0));
   }
   return grids.empty() ? std::string() : Spatial("templates", grids);
 }
@@ -442,7 +453,8 @@ std::string XdmfSidecarPath(const std::string& h5_path) {
 
 Status WriteXdmfSidecar(const std::string& h5_path) {
   std::error_code ec;
-  if (!fs::is_regular_file(h5_path, ec)) return NotFound("xdmf: file '" + h5_path + "' does not exist");
+  if (!fs::is_regular_file(h5_path, ec))
+    return NotFound("xdmf: file '" + h5_path + "' does not exist");
   H5::Exception::dontPrint();
   std::string body, format;
   try {
@@ -466,7 +478,8 @@ Status WriteXdmfSidecar(const std::string& h5_path) {
     } else if (format == "graindem.template_library") {
       body = TemplateGrids(file, it);
     } else {
-      return InvalidArgument("xdmf: '" + h5_path + "' is not a graindem result file (format '" + format +
+      return InvalidArgument("xdmf: '" + h5_path + "' is not a graindem result file (format '" +
+                             format +
                              "'; expected graindem.run, graindem.specimen, graindem.direct_shear, "
                              "graindem.direct_shear_campaign or graindem.template_library)");
     }

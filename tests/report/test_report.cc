@@ -39,7 +39,8 @@ const std::string kCli = std::string(GRAINDEM_BINARY_DIR) + "/graindem";
 const std::string kChecker = std::string(GRAINDEM_SOURCE_DIR) + "/tests/report/check_xdmf.py";
 
 fs::path FreshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("graindem_report_" + name + "_" + std::to_string(getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("graindem_report_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -116,14 +117,18 @@ std::vector<std::vector<double>> ReadColumns(const fs::path& file) {
 void ExpectRendersInChromium(const fs::path& dir, size_t figures) {
   const fs::path index = dir / "index.html";
   ASSERT_TRUE(fs::exists(index));
-  const auto r = RunCommand("chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
-                            "--user-data-dir=" + (dir / ".chromium").string() +
-                            " --virtual-time-budget=5000 --dump-dom file://" + fs::absolute(index).string());
+  const auto r = RunCommand(
+      "chromium --headless --no-sandbox --disable-gpu --enable-logging=stderr --v=0 "
+      "--user-data-dir=" +
+      (dir / ".chromium").string() + " --virtual-time-budget=5000 --dump-dom file://" +
+      fs::absolute(index).string());
   fs::remove_all(dir / ".chromium");
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.output.find(":CONSOLE"), std::string::npos) << r.output;
-  const std::string loaded = "data-figures-loaded=\"" + std::to_string(figures) + "/" + std::to_string(figures) + "\"";
-  EXPECT_NE(r.output.find(loaded), std::string::npos) << "expected " << loaded << " in\n" << r.output;
+  const std::string loaded =
+      "data-figures-loaded=\"" + std::to_string(figures) + "/" + std::to_string(figures) + "\"";
+  EXPECT_NE(r.output.find(loaded), std::string::npos) << "expected " << loaded << " in\n"
+                                                      << r.output;
 }
 
 // Every <img> of index.html names a non-empty SVG with its PNG beside it; returns their count.
@@ -134,7 +139,8 @@ size_t ExpectFiguresPresent(const fs::path& dir) {
   const std::string html = ss.str();
   const std::regex img("<img src=\"([^\"]+)\\.svg\"");
   size_t n = 0;
-  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator(); ++it) {
+  for (auto it = std::sregex_iterator(html.begin(), html.end(), img); it != std::sregex_iterator();
+       ++it) {
     const std::string stem = (*it)[1];
     for (const char* ext : {".svg", ".png"}) {
       const fs::path p = dir / (stem + ext);
@@ -179,13 +185,18 @@ TEST(Xdmf, SceneRunSidecarValidatesWithAnotherReaderAndReportRenders) {
     EXPECT_LE(v, 1.0);
   }
   // Time series report: data file = /timeseries values.
-  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install gnuplot-nox chromium)";
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
   const fs::path rep = dir / "report";
   r = RunCommand(kCli + " report " + h5 + " -o " + rep.string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find("report: " + fs::absolute(rep / "index.html").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("report: " + fs::absolute(rep / "index.html").string()),
+            std::string::npos)
+      << r.output;
   const auto cols = ReadColumns(rep / "timeseries.dat");
-  const std::vector<double> ke = h5::ReadDoubles(file, "/timeseries/kinetic_energy_translational_J");
+  const std::vector<double> ke =
+      h5::ReadDoubles(file, "/timeseries/kinetic_energy_translational_J");
   ASSERT_EQ(cols.size(), ke.size());
   for (size_t i = 0; i < ke.size(); ++i) EXPECT_EQ(cols[i][1], ke[i]);
   const size_t figures = ExpectFiguresPresent(rep);
@@ -219,7 +230,8 @@ TEST(Xdmf, ClumpMembersAreAtTheirBodyFramePositions) {
       const Quat qq(qb[0], qb[1], qb[2], qb[3]);
       const Vec3 expect = Vec3(x[(f * n + b) * 3], x[(f * n + b) * 3 + 1], x[(f * n + b) * 3 + 2]) +
                           qq.toRotationMatrix() * Vec3(off[3 * k], off[3 * k + 1], off[3 * k + 2]);
-      for (int d = 0; d < 3; ++d) EXPECT_NEAR(mp[(f * m + k) * 3 + static_cast<size_t>(d)], expect[d], 1e-15);
+      for (int d = 0; d < 3; ++d)
+        EXPECT_NEAR(mp[(f * m + k) * 3 + static_cast<size_t>(d)], expect[d], 1e-15);
     }
     // Rotation vector: |r| = 2 acos(|w|), along the quaternion's axis.
     const double* q0 = &q[f * n * 4];
@@ -300,7 +312,9 @@ TEST(Xdmf, SpecimenAndShearResultSidecarsValidateAndShearReportRenders) {
               s.force == last->force_chains.front().normal_force)
       << s.force;
 
-  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install gnuplot-nox chromium)";
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
   const fs::path rep = dir / "report";
   const auto cmd = RunCommand(kCli + " report " + shear + " -o " + rep.string());
   ASSERT_EQ(cmd.exit_code, 0) << cmd.output;
@@ -331,7 +345,9 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
   const XdmfSummary s = CheckXdmf((dir / "campaign.xdmf").string());
   EXPECT_EQ(s.grids, 3 * (2 * 2 + 2));  // per test: bodies + chains at 2 ratios, and the peak pair
 
-  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install gnuplot-nox chromium)";
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
   const fs::path rep = dir / "report";
   const auto cmd = RunCommand(kCli + " report " + h5 + " -o " + rep.string());
   ASSERT_EQ(cmd.exit_code, 0) << cmd.output;
@@ -347,19 +363,22 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
   // The peak line drawn is the least-squares line through the three points.
   double mx = 0, my = 0, sxx = 0, sxy = 0;
   for (size_t k = 0; k < 3; ++k) mx += sn[k] / 3, my += peak[k] / 3;
-  for (size_t k = 0; k < 3; ++k) sxx += (sn[k] - mx) * (sn[k] - mx), sxy += (sn[k] - mx) * (peak[k] - my);
+  for (size_t k = 0; k < 3; ++k)
+    sxx += (sn[k] - mx) * (sn[k] - mx), sxy += (sn[k] - mx) * (peak[k] - my);
   const double slope = sxy / sxx, intercept = my - slope * mx;
   std::ifstream gp(rep / "report.gp");
   std::stringstream ss;
   ss << gp.rdbuf();
-  const std::regex line("\\(([-0-9.eE+]+) \\+ x\\*([-0-9.eE+]+)\\) with lines lw 2 lc rgb '#d62728'");
+  const std::regex line(
+      "\\(([-0-9.eE+]+) \\+ x\\*([-0-9.eE+]+)\\) with lines lw 2 lc rgb '#d62728'");
   std::smatch m;
   const std::string script = ss.str();
   ASSERT_TRUE(std::regex_search(script, m, line));
   EXPECT_NEAR(std::stod(m[2]), slope, 1e-9 * std::abs(slope));
   EXPECT_NEAR(std::stod(m[1]) * 1000, intercept, 1e-6 * std::max(1.0, std::abs(intercept)));
   // Rose data: the first block holds test_0's first snapshot's fractions (each bin twice).
-  const std::vector<double> rose = h5::ReadDoubles(file, "/tests/test_0/snapshots/ratio_0.000/strong_rose_fraction");
+  const std::vector<double> rose =
+      h5::ReadDoubles(file, "/tests/test_0/snapshots/ratio_0.000/strong_rose_fraction");
   const auto rc = ReadColumns(rep / "test_0_rose.dat");
   ASSERT_GE(rc.size(), 2 * rose.size());
   for (size_t b = 0; b < rose.size(); ++b) EXPECT_EQ(rc[2 * b][1], rose[b]);
@@ -370,11 +389,15 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
 }
 
 TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
-  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install gnuplot-nox chromium)";
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
   const fs::path dir = FreshDir("templates");
   const std::string lib = (dir / "lib.h5").string();
-  auto r = RunCommand(kCli + " templates build " + std::string(GRAINDEM_SOURCE_DIR) +
-                      "/data/nist-sand-sh/MA106A-1-fine --limit 2 --max-spheres 12 --level 3 --no-progress -o " + lib);
+  auto r = RunCommand(
+      kCli + " templates build " + std::string(GRAINDEM_SOURCE_DIR) +
+      "/data/nist-sand-sh/MA106A-1-fine --limit 2 --max-spheres 12 --level 3 --no-progress -o " +
+      lib);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   r = RunCommand(kCli + " xdmf " + lib);
   ASSERT_EQ(r.exit_code, 0) << r.output;
@@ -390,7 +413,9 @@ TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
   fs::path dat;
   for (const auto& e : fs::directory_iterator(rep)) {
     const std::string n = e.path().filename().string();
-    if (n.rfind("template_0_", 0) == 0 && n.size() > 12 && n.substr(n.size() - 12) == "_spheres.dat") dat = e.path();
+    if (n.rfind("template_0_", 0) == 0 && n.size() > 12 &&
+        n.substr(n.size() - 12) == "_spheres.dat")
+      dat = e.path();
   }
   ASSERT_FALSE(dat.empty());
   const auto cols = ReadColumns(dat);
@@ -405,13 +430,15 @@ TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
 }
 
 TEST(Report, AJobOnTheServerIsFetchedThenReported) {
-  if (!ToolsForReport()) GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install gnuplot-nox chromium)";
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
   const fs::path dir = FreshDir("server");
   const std::string daemon = std::string(GRAINDEM_BINARY_DIR) + "/graindemd";
   const fs::path port_file = dir / "port";
-  const auto start = RunCommand(daemon + " --listen 127.0.0.1:0 --data-dir " + (dir / "data").string() +
-                                " --port-file " + port_file.string() + " > " + (dir / "daemon.log").string() +
-                                " 2>&1 & echo $!");
+  const auto start = RunCommand(daemon + " --listen 127.0.0.1:0 --data-dir " +
+                                (dir / "data").string() + " --port-file " + port_file.string() +
+                                " > " + (dir / "daemon.log").string() + " 2>&1 & echo $!");
   const std::string pid = start.output.substr(0, start.output.find('\n'));
   for (int k = 0; k < 100 && !fs::exists(port_file); ++k) RunCommand("sleep 0.1");
   std::ifstream pf(port_file);
@@ -430,7 +457,9 @@ TEST(Report, AJobOnTheServerIsFetchedThenReported) {
   EXPECT_NE(r.output.find("verified"), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(rep / "report-test.h5"));
   EXPECT_TRUE(fs::exists(rep / "report-test.xdmf"));
-  EXPECT_NE(r.output.find("report: " + fs::absolute(rep / "index.html").string()), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("report: " + fs::absolute(rep / "index.html").string()),
+            std::string::npos)
+      << r.output;
   H5::H5File file((rep / "report-test.h5").string(), H5F_ACC_RDONLY);
   const auto cols = ReadColumns(rep / "timeseries.dat");
   const std::vector<double> t = h5::ReadDoubles(file, "/timeseries/time_s");
@@ -442,16 +471,16 @@ TEST(Report, AJobOnTheServerIsFetchedThenReported) {
 
 TEST(Report, BadInputIsRefusedAndWritesNothing) {
   const fs::path dir = FreshDir("bad");
-  auto r = RunCommand(kCli + " report " + (dir / "missing.h5").string() + " -o " + (dir / "out").string());
+  auto r = RunCommand(kCli + " report " + (dir / "missing.h5").string() + " -o " +
+                      (dir / "out").string());
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find("missing.h5"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir / "out" / "index.html"));
   // An HDF5 file that is not a graindem file.
-  {
-    H5::H5File f((dir / "other.h5").string(), H5F_ACC_TRUNC);
-  }
+  { H5::H5File f((dir / "other.h5").string(), H5F_ACC_TRUNC); }
   if (OnPath("gnuplot")) {
-    r = RunCommand(kCli + " report " + (dir / "other.h5").string() + " -o " + (dir / "out").string());
+    r = RunCommand(kCli + " report " + (dir / "other.h5").string() + " -o " +
+                   (dir / "out").string());
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("not a graindem result file"), std::string::npos) << r.output;
     EXPECT_FALSE(fs::exists(dir / "out" / "index.html"));
