@@ -123,14 +123,16 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         h5::WriteDataset(bodies, "material", H5::PredType::NATIVE_INT64, {nbh}, material.data(), "");
         // Point connectivity 0..n-1 and per-member template, for viewers (XDMF sidecar).
         std::vector<std::int64_t> point_index(std::max(nm, nbh)), member_template(nm);
-        for (size_t k = 0; k < point_index.size(); ++k) point_index[k] = static_cast<std::int64_t>(k);
-        for (size_t k = 0; k < nm; ++k) member_template[k] = clump_type[static_cast<size_t>(members.body[k])];
+        for (size_t k = 0; k < point_index.size(); ++k)
+          point_index[k] = static_cast<std::int64_t>(k);
+        for (size_t k = 0; k < nm; ++k)
+          member_template[k] = clump_type[static_cast<size_t>(members.body[k])];
         h5::WriteDataset(mg, "point_index", H5::PredType::NATIVE_INT64, {nm}, point_index.data(),
                          "0..M-1, point connectivity for viewers");
         h5::WriteDataset(mg, "template", H5::PredType::NATIVE_INT64, {nm}, member_template.data(),
                          "clump type of the member's body, -1 = plain sphere");
-        h5::WriteDataset(bodies, "point_index", H5::PredType::NATIVE_INT64, {nbh}, point_index.data(),
-                         "0..N-1, point connectivity for viewers");
+        h5::WriteDataset(bodies, "point_index", H5::PredType::NATIVE_INT64, {nbh},
+                         point_index.data(), "0..N-1, point connectivity for viewers");
         m.member_frames = world.has_clumps();
         std::vector<double> inertia(nbh * 3);
         for (Index b = 0; b < nb; ++b) {
@@ -178,8 +180,9 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         m.tr_orientation = h5::GrowingDataset(tr, "orientation_wxyz", D, {nbh, 4}, "");
         m.tr_rotation_vector = h5::GrowingDataset(tr, "rotation_vector_rad", D, {nbh, 3},
                                                   "rad, axis times angle of orientation_wxyz");
-        m.tr_wall_corner = h5::GrowingDataset(tr, "wall_corner_m", D, {nw, 4, 3},
-                                              "m, quad corners (planes: over the frame's bounding box of the spheres)");
+        m.tr_wall_corner = h5::GrowingDataset(
+            tr, "wall_corner_m", D, {nw, 4, 3},
+            "m, quad corners (planes: over the frame's bounding box of the spheres)");
         if (m.member_frames) {
           m.tr_member_position = h5::GrowingDataset(tr, "member_position_m", D, {nm, 3}, "m");
           m.tr_member_velocity = h5::GrowingDataset(tr, "member_velocity_m_s", D, {nm, 3}, "m/s");
@@ -196,8 +199,9 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         m.c_overlap = h5::GrowingDataset(c, "overlap_m", D, {}, "m");
         m.c_fn = h5::GrowingDataset(c, "normal_force_N", D, {}, "N");
         m.c_ft = h5::GrowingDataset(c, "tangential_force_N", D, {3}, "N");
-        m.c_segment = h5::GrowingDataset(c, "segment_m", D, {2, 3},
-                                         "m, centre of body_i, then centre of body_j or the wall contact point");
+        m.c_segment = h5::GrowingDataset(
+            c, "segment_m", D, {2, 3},
+            "m, centre of body_i, then centre of body_j or the wall contact point");
         m.c_segment_index = h5::GrowingDataset(c, "segment_index", I, {2},
                                                "2k, 2k+1 for the k-th contact of its frame");
         m.c_mobilisation = h5::GrowingDataset(c, "mobilisation", D, {},
@@ -333,9 +337,10 @@ Status RunFileWriter::AppendFrame(const World& world, bool with_contacts) {
             }
             segment_index[2 * k] = static_cast<std::int64_t>(2 * k);
             segment_index[2 * k + 1] = static_cast<std::int64_t>(2 * k + 1);
-            mobilisation[k] = mu[k] > 0.0 && c.normal_force > 0.0
-                                  ? std::min(1.0, c.tangential_force.norm() / (mu[k] * c.normal_force))
-                                  : 0.0;
+            mobilisation[k] =
+                mu[k] > 0.0 && c.normal_force > 0.0
+                    ? std::min(1.0, c.tangential_force.norm() / (mu[k] * c.normal_force))
+                    : 0.0;
           }
           m.c_i.Append(ci.data(), n);
           m.c_j.Append(cj.data(), n);

@@ -106,7 +106,8 @@ void WriteSnapshot(H5::Group& parent, const MicroSnapshot& m, double friction) {
                           ? std::min(1.0, r.tangential_force.norm() / (friction * r.normal_force))
                           : 0.0;
   }
-  h5::WriteDataset(c, "segment_m", D(), {n, 2, 3}, segment.data(), "m, centre of body_i, centre of body_j");
+  h5::WriteDataset(c, "segment_m", D(), {n, 2, 3}, segment.data(),
+                   "m, centre of body_i, centre of body_j");
   h5::WriteDataset(c, "segment_index", I(), {n, 2}, segment_index.data(),
                    "2k, 2k+1: point connectivity of segment_m, for viewers");
   h5::WriteDataset(c, "mobilisation", D(), {n}, mobilisation.data(),

@@ -121,7 +121,8 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     // For viewers (XDMF sidecar, docs/visualisation.md).
     std::vector<Vec3> rotation_vector;
     for (const Quat& o : b.orientation) rotation_vector.push_back(RotationVector(o));
-    WriteVec3s(bodies, "rotation_vector_rad", rotation_vector, "rad, axis times angle of orientation_wxyz");
+    WriteVec3s(bodies, "rotation_vector_rad", rotation_vector,
+               "rad, axis times angle of orientation_wxyz");
     const size_t n_points = std::max(nb, sp.members.body.size());
     std::vector<std::int64_t> point_index(n_points);
     for (size_t k = 0; k < n_points; ++k) point_index[k] = static_cast<std::int64_t>(k);
