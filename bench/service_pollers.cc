@@ -38,6 +38,7 @@ struct Options {
   int repeat = 2;
   int history_jobs = 20;
   int engine_threads = 1;
+  int busy_threads = 0;  // spinning threads in this process during every run (scheduler check)
 };
 
 struct Latencies {
@@ -194,6 +195,13 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
   }
 
   std::atomic<bool> stop{false};
+  std::vector<std::thread> busy;
+  std::atomic<unsigned long long> spins{0};
+  for (int b = 0; b < o.busy_threads; ++b) {
+    busy.emplace_back([&] {
+      while (!stop.load(std::memory_order_relaxed)) spins.fetch_add(1, std::memory_order_relaxed);
+    });
+  }
   std::vector<Latencies> lat(static_cast<size_t>(with_pollers ? o.pollers : 0));
   std::vector<std::thread> threads;
   for (size_t p = 0; p < lat.size(); ++p) {
@@ -210,6 +218,7 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
   r.wall_s = std::chrono::duration<double>(Clock::now() - submitted).count();
   stop.store(true);
   for (std::thread& t : threads) t.join();
+  for (std::thread& t : busy) t.join();
   for (const Latencies& l : lat) {
     r.lat.get_ms.insert(r.lat.get_ms.end(), l.get_ms.begin(), l.get_ms.end());
     r.lat.list_ms.insert(r.lat.list_ms.end(), l.list_ms.begin(), l.list_ms.end());
@@ -251,6 +260,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1000));
   app.add_option("--engine-threads", o.engine_threads, "graindemd --engine-threads")
       ->check(CLI::Range(1, 1024));
+  app.add_option("--busy-threads", o.busy_threads,
+                 "threads spinning in this process during every run (a scheduler check)")
+      ->check(CLI::Range(0, 64));
   CLI11_PARSE(app, argc, argv);
 
   const fs::path dir = fs::temp_directory_path() / ("graindem_pollers_" + std::to_string(getpid()));
