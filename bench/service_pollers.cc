@@ -122,8 +122,8 @@ void Poller(const std::string& address, const std::string& job, double rate_hz, 
   args.SetInt("grpc.use_local_subchannel_pool", 1);  // a connection of its own
   auto stub = v1::Jobs::NewStub(
       grpc::CreateCustomChannel(address, grpc::InsecureChannelCredentials(), args));
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / rate_hz));
+  const auto period =
+      std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / rate_hz));
   // Spread the pollers over one period so they do not all fire at once.
   auto next = Clock::now() + period * index / 64;
   bool get = index % 2 == 0;
@@ -162,8 +162,8 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
   RunResult r;
   r.pollers = with_pollers;
   fs::remove_all(dir);
-  graindem::testing::ServerProcess server(
-      (dir / "data").string(), {"--engine-threads", std::to_string(o.engine_threads)});
+  graindem::testing::ServerProcess server((dir / "data").string(),
+                                          {"--engine-threads", std::to_string(o.engine_threads)});
   if (!server.Start()) {
     std::fprintf(stderr, "graindemd did not start:\n%s\n", server.log().c_str());
     return r;
@@ -189,8 +189,9 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
   const auto submitted = Clock::now();
   if (!Submit(*stub, graindem::testing::SphereDropSceneJson(bed), "sphere bed", &job)) return r;
   const std::string name = job.name();
-  if (!WaitFor(*stub, name, [](const v1::Job& j) { return j.state() != v1::QUEUED; }, 60.0,
-               std::chrono::milliseconds(5), &job)) {
+  if (!WaitFor(
+          *stub, name, [](const v1::Job& j) { return j.state() != v1::QUEUED; }, 60.0,
+          std::chrono::milliseconds(5), &job)) {
     return r;
   }
 
@@ -266,14 +267,16 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
 
   const fs::path dir = fs::temp_directory_path() / ("graindem_pollers_" + std::to_string(getpid()));
-  std::printf("# %d spheres, %.3g s simulated, %d finished jobs in the store, engine threads %d; "
-              "pollers: %d at %.3g Hz each (GetJob and ListJobs alternately)\n",
-              o.spheres, o.duration_s, o.history_jobs, o.engine_threads, o.pollers, o.rate_hz);
+  std::printf(
+      "# %d spheres, %.3g s simulated, %d finished jobs in the store, engine threads %d; "
+      "pollers: %d at %.3g Hz each (GetJob and ListJobs alternately)\n",
+      o.spheres, o.duration_s, o.history_jobs, o.engine_threads, o.pollers, o.rate_hz);
   std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "rep",
               "pollers", "compute_s", "steps", "steps/s", "prog_st/s", "get_n", "get_p50",
               "get_p99", "get_max", "list_n", "list_p50", "list_p99", "list_max", "fail", "wall_s");
-  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "", "", "[s]",
-              "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]", "[ms]", "", "[s]");
+  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "", "",
+              "[s]", "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]", "[ms]",
+              "", "[s]");
   std::vector<double> drops, drops_progress;
   Latencies all;
   bool ok = true;
@@ -287,13 +290,13 @@ int main(int argc, char** argv) {
         return 1;
       }
       const Latencies& l = r.lat;
-      std::printf("%-4d %-8d %10.3f %10lld %12.1f %12.1f %7zu %8.2f %8.2f %8.2f %7zu %8.2f %8.2f "
-                  "%8.2f %5d %7.2f\n",
-                  rep, with ? o.pollers : 0, r.compute_time_s, r.steps, StepsPerSecond(r),
-                  r.progress_steps_per_second, l.get_ms.size(), Percentile(l.get_ms, 0.5),
-                  Percentile(l.get_ms, 0.99), Max(l.get_ms), l.list_ms.size(),
-                  Percentile(l.list_ms, 0.5), Percentile(l.list_ms, 0.99), Max(l.list_ms),
-                  l.failures, r.wall_s);
+      std::printf(
+          "%-4d %-8d %10.3f %10lld %12.1f %12.1f %7zu %8.2f %8.2f %8.2f %7zu %8.2f %8.2f "
+          "%8.2f %5d %7.2f\n",
+          rep, with ? o.pollers : 0, r.compute_time_s, r.steps, StepsPerSecond(r),
+          r.progress_steps_per_second, l.get_ms.size(), Percentile(l.get_ms, 0.5),
+          Percentile(l.get_ms, 0.99), Max(l.get_ms), l.list_ms.size(), Percentile(l.list_ms, 0.5),
+          Percentile(l.list_ms, 0.99), Max(l.list_ms), l.failures, r.wall_s);
       std::fflush(stdout);
       (with ? loaded : base) = std::move(r);
     }
@@ -303,18 +306,19 @@ int main(int argc, char** argv) {
     all.get_ms.insert(all.get_ms.end(), loaded.lat.get_ms.begin(), loaded.lat.get_ms.end());
     all.list_ms.insert(all.list_ms.end(), loaded.lat.list_ms.begin(), loaded.lat.list_ms.end());
     all.failures += loaded.lat.failures;
-    std::printf("rep %d: throughput drop %.2f %% (ResultInfo steps / compute_time_s), %.2f %% "
-                "(Progress.steps_per_second)\n",
-                rep, drops.back(), drops_progress.back());
+    std::printf(
+        "rep %d: throughput drop %.2f %% (ResultInfo steps / compute_time_s), %.2f %% "
+        "(Progress.steps_per_second)\n",
+        rep, drops.back(), drops_progress.back());
   }
   const double get_p99 = Percentile(all.get_ms, 0.99), list_p99 = Percentile(all.list_ms, 0.99);
   double mean_drop = 0.0;
   for (double d : drops) mean_drop += d / static_cast<double>(drops.size());
-  std::printf("all loaded runs: GetJob %zu calls p50 %.2f ms p99 %.2f ms max %.2f ms; ListJobs %zu "
-              "calls p50 %.2f ms p99 %.2f ms max %.2f ms; %d failed calls\n",
-              all.get_ms.size(), Percentile(all.get_ms, 0.5), get_p99, Max(all.get_ms),
-              all.list_ms.size(), Percentile(all.list_ms, 0.5), list_p99, Max(all.list_ms),
-              all.failures);
+  std::printf(
+      "all loaded runs: GetJob %zu calls p50 %.2f ms p99 %.2f ms max %.2f ms; ListJobs %zu "
+      "calls p50 %.2f ms p99 %.2f ms max %.2f ms; %d failed calls\n",
+      all.get_ms.size(), Percentile(all.get_ms, 0.5), get_p99, Max(all.get_ms), all.list_ms.size(),
+      Percentile(all.list_ms, 0.5), list_p99, Max(all.list_ms), all.failures);
   ok = get_p99 < 5.0 && list_p99 < 5.0 && mean_drop < 3.0 && all.failures == 0;
   std::printf("goal (p99 < 5 ms, mean drop < 3 %%, no failed call): %s (mean drop %.2f %%)\n",
               ok ? "met" : "NOT met", mean_drop);
