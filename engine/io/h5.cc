@@ -31,8 +31,8 @@ GrowingDataset::GrowingDataset(H5::Group& group, const std::string& name,
   chunk[0] = std::max<hsize_t>(1, 8192 / std::max<hsize_t>(1, row_size));
   for (hsize_t d : row_shape_) {
     dims.push_back(d);
-    max_dims.push_back(d);
-    chunk.push_back(d);
+    max_dims.push_back(d == 0 ? H5S_UNLIMITED : d);  // a zero chunk or a chunk above a
+    chunk.push_back(std::max<hsize_t>(1, d));        // fixed zero size is refused (no walls)
   }
   H5::DataSpace space(static_cast<int>(dims.size()), dims.data(), max_dims.data());
   H5::DSetCreatPropList props;

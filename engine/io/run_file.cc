@@ -71,7 +71,11 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
   Status s = Guard(
       [&] {
         Impl& m = *impl;
-        m.file = H5::H5File(m.tmp_path, H5F_ACC_TRUNC);
+        // The 1.8 file format stores attributes above 64 KiB (a large scene's scene_json) in
+        // dense storage; the default (earliest) format refuses them.
+        H5::FileAccPropList access;
+        access.setLibverBounds(H5F_LIBVER_V18, H5F_LIBVER_LATEST);
+        m.file = H5::H5File(m.tmp_path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
         m.open = true;
         H5::Group root = m.file.openGroup("/");
         h5::WriteAttribute(root, "format", std::string("graindem.run"));

@@ -129,6 +129,30 @@ TEST_F(Cli, BlowUpIsReportedAndNoFileIsLeft) {
   EXPECT_FALSE(fs::exists(out + ".tmp"));
 }
 
+TEST_F(Cli, LargeSceneKeepsItsJsonVerbatim) {
+  // 2000 spheres: ~110 KiB of JSON, above the 64 KiB an HDF5 attribute may hold in the
+  // earliest file format (the run used to fail with "H5Acreate2 failed").
+  std::string bodies;
+  for (int i = 0; i < 2000; ++i) {
+    char b[200];
+    std::snprintf(b, sizeof b,
+                  "%s{\"position_m\": {\"x\": %.4f, \"y\": %.4f, \"z\": %.4f}, "
+                  "\"radius_m\": 0.001, \"density_kg_m3\": 2600}",
+                  i > 0 ? ", " : "", 0.0025 * (i % 20), 0.0025 * (i / 20 % 10), 0.002 + 0.0025 * (i / 200));
+    bodies += b;
+  }
+  const std::string json =
+      "{\"materials\": [{\"name\": \"sand\", \"youngs_modulus_pa\": 5e7, \"poisson_ratio\": 0.15, "
+      "\"restitution\": 0.3, \"friction\": 0.4}], \"bodies\": [" + bodies +
+      "], \"gravity_m_s2\": {\"z\": -9.81}, \"duration_s\": 1e-4}";
+  ASSERT_GT(json.size(), 65536u);
+  const std::string out = (dir_ / "large.h5").string();
+  const Result r = RunCli("run --local " + Write("large.json", json) + " -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  H5::H5File file(out, H5F_ACC_RDONLY);
+  EXPECT_EQ(graindem::h5::ReadStringAttribute(file.openGroup("/"), "scene_json"), json);
+}
+
 TEST_F(Cli, MissingOutputFolderIsAnError) {
   const Result r = RunCli("run --local " + kExample + " -o " + (dir_ / "no/such/dir/out.h5").string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
