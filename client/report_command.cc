@@ -210,6 +210,38 @@ std::string Plot(const std::vector<std::string>& parts) {
   return s + "\n";
 }
 
+// Radial axis of a rose diagram whose largest value is `rmax`: a "nice" step (1, 2, 2.5 or 5
+// times a power of ten) giving at most four rings, the range rounded up to a whole step, the
+// outer circle drawn, and the ring values written as labels on opaque boxes just below the
+// 0° axis so that neither the curves nor each other hide them.
+std::string RoseRadialAxis(double rmax) {
+  if (!(rmax > 0) || !std::isfinite(rmax)) rmax = 1;
+  const int e = static_cast<int>(std::floor(std::log10(rmax / 4)));
+  const double p = std::pow(10.0, e);
+  double step = 10 * p;
+  int decimals = std::max(0, -e - 1);
+  for (const double m : {1.0, 2.0, 2.5, 5.0}) {
+    if (m * p * 4 >= rmax * (1 - 1e-9)) {
+      step = m * p;
+      decimals = std::max(0, -e + (m == 2.5 ? 1 : 0));
+      break;
+    }
+  }
+  const int rings = static_cast<int>(std::ceil(rmax / step - 1e-9));
+  const double top = rings * step;
+  std::string s = "set rrange [0:" + Short(top, 6) + "]\nset rtics " + Short(step, 6) + ", " +
+                  Short(step, 6) + ", " + Short(top, 6) +
+                  " format '' scale 0.5\nset border 0 polar\n"
+                  "set style textbox opaque noborder margins 1,0\n";
+  for (int k = 1; k <= rings; ++k) {
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.*f", decimals, k * step);
+    s += "set label '" + std::string(buf) + "' at first " + Short(k * step, 6) +
+         ", first 0 center offset 0,-1 boxed front\n";
+  }
+  return s;
+}
+
 void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, const fs::path& dir,
                   Report& rep) {
   // Series of each test.
@@ -238,7 +270,8 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
     dil.push_back(src + " using ($1*100):($3*100)" + style);
     mob.push_back(src + " using ($1*100):4" + style);
   }
-  const std::string xr = "set xlabel 'shear displacement ratio Δ/L_x [%]'\nset key left top\n";
+  const std::string xr =
+      "set xlabel 'shear displacement ratio Δ/L_x [%]'\nset autoscale xfix\nset key left top\n";
   rep.figures.push_back({"shear_stress",
                          "Shear stress τ against the shear displacement ratio (paper Fig. 8a), "
                          "every test.",
@@ -269,10 +302,13 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
               "mean I_m [–]", "sliding fraction [–]"},
              {}};
     int block = 0;
+    double rose_max = 0, rose_width = 0;
     for (const SnapshotRef& s : snaps) {
       const std::string g = t.group + "/snapshots/" + s.name;
       const std::vector<double> fr = h5::ReadDoubles(f, g + "/strong_rose_fraction");
       const double width = Attr(f, g, "rose_bin_width_deg");
+      rose_width = width;
+      for (const double v : fr) rose_max = std::max(rose_max, v);
       for (int half = 0; half < 2; ++half) {
         for (size_t b = 0; b < fr.size(); ++b) {
           const double lo = half * 180.0 + static_cast<double>(b) * width;
@@ -311,11 +347,12 @@ void ShearFigures(const H5::H5File& f, const std::vector<ShearTest>& tests, cons
          "in the shear plane x–z, share per bin, at the saved shear ratios" +
              (t.label.empty() ? std::string() : " — " + Html(t.label)) +
              "; a<sub>xz</sub> is the anisotropy intensity in that plane (paper Fig. 11).",
-         "set polar\nset angles degrees\nunset border\nunset xtics\nunset ytics\n"
-         "set size square\nset grid polar 30\nset rrange [0:*]\nset rtics format '%.2f'\n"
-         "set ttics 0, 30 format '%.0f°'\nset key below vertical\n"
-         "set title 'share of strong contacts per bin [–] against θ = atan2(n_z, n_x)'\n" +
-             Plot(parts),
+         "set polar\nset angles degrees\nunset xtics\nunset ytics\n"
+         "set size square\nset grid polar 30 lt 1 lc rgb '#c8c8c8' dt 3\n" +
+             RoseRadialAxis(rose_max) +
+             "set ttics 0, 30 format '%.0f°'\nset key below vertical\n"
+             "set title 'share of strong contacts per " +
+             Short(rose_width, 3) + "° bin [–] against θ = atan2(n_z, n_x)'\n" + Plot(parts),
          true});
 
     // I_m distribution at peak.
@@ -588,7 +625,7 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
 // ---------------------------------------------------------------------------------------
 
 std::string TerminalBlock(const Figure& fig, const std::string& terminal, const std::string& ext) {
-  const std::string size = fig.square ? "720,820" : "900,560";
+  const std::string size = fig.square ? "720,860" : "900,560";
   return "reset\nset terminal " + terminal + " size " + size +
          " enhanced font 'DejaVu Sans,12'\n"
          "set output " +
