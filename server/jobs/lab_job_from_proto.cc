@@ -26,10 +26,20 @@ std::string Num(double v) {
   return b;
 }
 
-Status NonNegative(double v, const std::string& field, const char* unit) {
-  if (!(v >= 0.0) || !std::isfinite(v)) {
-    return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range [0, inf) " +
-                           unit + " (0 → default)");
+struct NumericField {
+  double value;
+  const char* name;
+  const char* unit;
+};
+
+// Every numeric field of a spec is ≥ 0 and finite (0 → the default).
+Status NonNegative(std::initializer_list<NumericField> fields, const std::string& prefix) {
+  for (const NumericField& x : fields) {
+    if (!(x.value >= 0.0) || !std::isfinite(x.value)) {
+      return InvalidArgument(prefix + x.name + " = " + Num(x.value) +
+                             " is outside the allowed range [0, inf) " + x.unit +
+                             " (0 → default)");
+    }
   }
   return Status::Ok();
 }
@@ -50,26 +60,20 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
                                                    const TemplateLookup& templates) {
   SpecimenOptions o;
   const std::string f = field + ".";
-  struct {
-    double v;
-    const char* name;
-    const char* unit;
-  } const fields[] = {
-      {spec.box_size_m().x(), "box_size_m.x", "m"},
-      {spec.box_size_m().y(), "box_size_m.y", "m"},
-      {spec.box_size_m().z(), "box_size_m.z", "m"},
-      {spec.density_kg_m3(), "density_kg_m3", "kg/m3"},
-      {spec.total_mass_kg(), "total_mass_kg", "kg"},
-      {spec.diameter_min_m(), "diameter_min_m", "m"},
-      {spec.diameter_max_m(), "diameter_max_m", "m"},
-      {spec.target_stress_pa(), "target_stress_pa", "Pa"},
-      {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
-      {spec.wall_speed_m_s(), "wall_speed_m_s", "m/s"},
-      {spec.max_time_s(), "max_time_s", "s"},
-  };
-  for (const auto& x : fields) {
-    if (Status s = NonNegative(x.v, f + x.name, x.unit); !s.ok()) return s;
-  }
+  Status checked = NonNegative(
+      {{spec.box_size_m().x(), "box_size_m.x", "m"},
+       {spec.box_size_m().y(), "box_size_m.y", "m"},
+       {spec.box_size_m().z(), "box_size_m.z", "m"},
+       {spec.density_kg_m3(), "density_kg_m3", "kg/m3"},
+       {spec.total_mass_kg(), "total_mass_kg", "kg"},
+       {spec.diameter_min_m(), "diameter_min_m", "m"},
+       {spec.diameter_max_m(), "diameter_max_m", "m"},
+       {spec.target_stress_pa(), "target_stress_pa", "Pa"},
+       {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
+       {spec.wall_speed_m_s(), "wall_speed_m_s", "m/s"},
+       {spec.max_time_s(), "max_time_s", "s"}},
+      f);
+  if (!checked.ok()) return checked;
   if (spec.particle_count() < 0) {
     return InvalidArgument(f + "particle_count = " + std::to_string(spec.particle_count()) +
                            " is outside the allowed range [0, inf) (0 → total_mass_kg)");
@@ -135,20 +139,14 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
                                                    const std::string& field) {
   DirectShearOptions o;
   const std::string f = field + ".";
-  struct {
-    double v;
-    const char* name;
-    const char* unit;
-  } const fields[] = {
-      {spec.normal_stress_pa(), "normal_stress_pa", "Pa"},
-      {spec.shear_velocity_m_s(), "shear_velocity_m_s", "m/s"},
-      {spec.max_shear_ratio(), "max_shear_ratio", ""},
-      {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
-      {spec.residual_from_ratio(), "residual_from_ratio", ""},
-  };
-  for (const auto& x : fields) {
-    if (Status s = NonNegative(x.v, f + x.name, x.unit); !s.ok()) return s;
-  }
+  Status checked = NonNegative(
+      {{spec.normal_stress_pa(), "normal_stress_pa", "Pa"},
+       {spec.shear_velocity_m_s(), "shear_velocity_m_s", "m/s"},
+       {spec.max_shear_ratio(), "max_shear_ratio", ""},
+       {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
+       {spec.residual_from_ratio(), "residual_from_ratio", ""}},
+      f);
+  if (!checked.ok()) return checked;
   Set(spec.normal_stress_pa(), o.normal_stress_pa);
   Set(spec.shear_velocity_m_s(), o.shear_velocity_m_s);
   Set(spec.max_shear_ratio(), o.max_shear_ratio);
