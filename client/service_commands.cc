@@ -231,8 +231,11 @@ int ServiceCommands::Submit() const {
   std::string display = display_name_;
   if (lab_.any()) {
     std::string error;
-    if (!scene_path_.empty()) error = "give a file or --shear-test / --specimen / --campaign, not both";
-    if (error.empty() && !LabSpecFromFlags(lab_, request.mutable_spec(), &error)) {}
+    if (!scene_path_.empty()) {
+      error = "give a file or --shear-test / --specimen / --campaign, not both";
+    } else {
+      LabSpecFromFlags(lab_, request.mutable_spec(), &error);  // sets `error` when it fails
+    }
     if (!error.empty()) {
       std::fprintf(stderr, "error: submit: %s\n", error.c_str());
       return kExitInvalid;

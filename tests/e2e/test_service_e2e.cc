@@ -552,6 +552,25 @@ TEST_F(ServiceE2E, CampaignJobFitsMohrCoulombOverItsTests) {
   EXPECT_EQ(h5::ReadStringAttribute(file, "format"), "graindem.direct_shear_campaign");
 }
 
+TEST_F(ServiceE2E, SubmitShearTestFromFlagsWatchesAndPrintsTheFrictionAngles) {
+  StartServer();
+  const CliResult r = RunClient(
+      "submit --shear-test --particles 60 --box-m 0.006,0.006,0.018 --target-stress 20e3 "
+      "--rayleigh-fraction 0.2 --shear-velocity 0.05 --max-shear-ratio 0.08 --seed 5 --watch" +
+      Server());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("SUCCEEDED"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("peak friction angle"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("shear_test.h5"), std::string::npos) << r.output;
+  const CliResult both = RunClient("submit --shear-test --campaign" + Server());
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.output.find("choose one of"), std::string::npos) << both.output;
+  const CliResult bad = RunClient("submit --shear-test --rayleigh-fraction 0.3" + Server());
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.output.find("spec.shear_test.shear.rayleigh_fraction"), std::string::npos)
+      << bad.output;
+}
+
 TEST_F(ServiceE2E, TemplatesListIncludesThePlainSphere) {
   StartServer();
   grpc::ClientContext ctx;
