@@ -122,6 +122,8 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   h5::WriteAttribute(root, "normal_stress_target_pa", r.normal_stress_target_pa);
   h5::WriteAttribute(root, "peak_shear_stress_pa", r.peak_shear_stress_pa);
   h5::WriteAttribute(root, "peak_shear_ratio", r.peak_shear_ratio);
+  h5::WriteAttribute(root, "peak_shear_stress_raw_pa", r.peak_shear_stress_raw_pa);
+  h5::WriteAttribute(root, "shear_stress_noise_pa", r.shear_stress_noise_pa);
   h5::WriteAttribute(root, "residual_shear_stress_pa", r.residual_shear_stress_pa);
   h5::WriteAttribute(root, "peak_friction_angle_deg", r.peak_friction_angle_deg);
   h5::WriteAttribute(root, "residual_friction_angle_deg", r.residual_friction_angle_deg);
@@ -141,6 +143,7 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   h5::WriteAttribute(root, "wall_friction", o.wall_friction);
   h5::WriteAttribute(root, "shear_velocity_m_s", o.shear_velocity_m_s);
   h5::WriteAttribute(root, "max_shear_ratio", o.max_shear_ratio);
+  h5::WriteAttribute(root, "peak_window_ratio", o.peak_window_ratio);
   h5::WriteAttribute(root, "moving_half",
                      std::string(o.moving_half == ShearedHalf::kLower ? "lower" : "upper"));
   const char* measure = o.force_measure == ShearForceMeasure::kMovingHalf  ? "moving_half"
@@ -171,6 +174,8 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   Column(s, "normal_stress_corrected_pa", v,
          [](const ShearSample& p) { return p.normal_stress_corrected_pa; }, "Pa");
   Column(s, "top_wall_z_m", v, [](const ShearSample& p) { return p.top_wall_z_m; }, "m");
+  Column(s, "upper_box_vertical_stress_pa", v,
+         [](const ShearSample& p) { return p.upper_box_vertical_stress_pa; }, "Pa");
   Column(s, "volume_change_m3", v, [](const ShearSample& p) { return p.volume_change_m3; }, "m^3");
   Column(s, "dilation", v, [](const ShearSample& p) { return p.dilation; }, "1 (dV/V0)");
   Column(s, "void_ratio", v, [](const ShearSample& p) { return p.void_ratio; }, "1");
