@@ -149,17 +149,7 @@ Table AttributeTable(const std::string& title, const H5::H5Object& obj,
   return t;
 }
 
-bool Has(const H5::H5File& f, const std::string& path) {
-  std::string prefix;
-  std::stringstream ss(path);
-  std::string part;
-  while (std::getline(ss, part, '/')) {
-    if (part.empty()) continue;
-    prefix += "/" + part;
-    if (!f.nameExists(prefix)) return false;
-  }
-  return true;
-}
+bool Has(const H5::H5File& f, const std::string& path) { return h5::PathExists(f, path); }
 
 double Attr(const H5::H5File& f, const std::string& group, const std::string& name) {
   return h5::ReadDoubleAttribute(f.openGroup(group.empty() ? "/" : group), name);

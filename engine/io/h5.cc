@@ -1,6 +1,7 @@
 #include "engine/io/h5.h"
 
 #include <numeric>
+#include <sstream>
 
 namespace graindem::h5 {
 
@@ -104,6 +105,18 @@ std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name
   std::int64_t v = 0;
   obj.openAttribute(name).read(H5::PredType::NATIVE_INT64, &v);
   return v;
+}
+
+bool PathExists(const H5::H5File& file, const std::string& path) {
+  std::string prefix;
+  std::stringstream ss(path);
+  std::string part;
+  while (std::getline(ss, part, '/')) {
+    if (part.empty()) continue;
+    prefix += "/" + part;
+    if (!file.nameExists(prefix)) return false;
+  }
+  return true;
 }
 
 }  // namespace graindem::h5

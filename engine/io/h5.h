@@ -34,6 +34,10 @@ class GrowingDataset {
 void WriteDataset(H5::Group& group, const std::string& name, const H5::PredType& type,
                   const std::vector<hsize_t>& dims, const void* data, const std::string& units);
 
+// Whether every group along `path` and the object itself exist (a missing group is no
+// exception: the path is walked from the root).
+bool PathExists(const H5::H5File& file, const std::string& path);
+
 // Readers used by tests and tools.
 std::vector<double> ReadDoubles(const H5::H5File& file, const std::string& path,
                                 std::vector<hsize_t>* dims = nullptr);

@@ -58,16 +58,8 @@ class Items {
   }
 
   bool Exists(const std::string& path) const {
-    // Walk the path so a missing group is not an exception.
-    std::string prefix;
-    std::stringstream ss(path);
-    std::string part;
-    while (std::getline(ss, part, '/')) {
-      if (part.empty()) continue;
-      prefix += "/" + part;
-      if (!file_.nameExists(prefix)) return false;
-    }
-    return !prefix.empty() && file_.childObjType(prefix) == H5O_TYPE_DATASET;
+    return path != "/" && !path.empty() && h5::PathExists(file_, path) &&
+           file_.childObjType(path) == H5O_TYPE_DATASET;
   }
 
   // The whole dataset.
