@@ -5,13 +5,16 @@
 // (or 3-member rod clumps) 1 % closer than touching in a closed box, with random velocities
 // (0.1 m/s rms), e = 0.3, μ = 0.4, no gravity, 0.1 t_R; so the contacts per sphere (~3 pairs)
 // and the neighbour rebuild rate do not depend on the size and the cost per sphere-step should
-// be flat. Memory: bytes allocated (glibc mallinfo2, including mmap'd blocks) by the world
+// be flat. Every size is a full cube of side round(∛bodies) (a partly filled lattice would leave
+// a gap the lattice relaxes into), and every timing runs the same --steps from the same start
+// (small worlds are rebuilt and run again until --steps-budget sphere-steps are timed), so the
+// scene's state is the same at every size. Memory: bytes allocated (glibc mallinfo2, including mmap'd blocks) by the world
 // after its first steps, divided by the member spheres. Each timing is the median of
 // --repeats runs (default 3); the thread counts alternate within each repeat, so 1 and 2
 // threads are measured side by side.
 // The one-thread cost is also given as the thread's CPU time, which a machine shared with
 // other work does not inflate; the load average at the start is printed.
-//   bench_scaling [--max-spheres N] [--repeats R] [--steps-budget SPHERE_STEPS]
+//   bench_scaling [--max-spheres N] [--repeats R] [--steps S] [--steps-budget SPHERE_STEPS]
 #include <malloc.h>
 #include <omp.h>
 
@@ -39,10 +42,9 @@ struct Scene {
   WorldSettings settings;
 };
 
-// n bodies on a cubic lattice; clumps: rods of 3 members (pitch r) along a random axis.
-Scene Lattice(std::int64_t n, bool clumps) {
+// side³ bodies on a cubic lattice; clumps: rods of 3 members (pitch r) along x.
+Scene Lattice(int side, bool clumps) {
   const double r = 1e-3;
-  const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(n))));
   // Spheres 1.98 r apart; rods (length 4 r) aligned with x, 3.96 r apart along x and 1.98 r
   // across: every member overlaps its lattice neighbours by 1 % of r.
   const Vec3 spacing = clumps ? Vec3(3.96 * r, 1.98 * r, 1.98 * r) : Vec3::Constant(1.98 * r);
@@ -51,10 +53,9 @@ Scene Lattice(std::int64_t n, bool clumps) {
   std::normal_distribution<double> n01(0.0, 0.1 / std::sqrt(3.0));
   std::uniform_real_distribution<double> jitter(-0.005 * r, 0.005 * r);
   Scene s;
-  std::int64_t made = 0;
-  for (int i = 0; i < side && made < n; ++i) {
-    for (int j = 0; j < side && made < n; ++j) {
-      for (int k = 0; k < side && made < n; ++k, ++made) {
+  for (int i = 0; i < side; ++i) {
+    for (int j = 0; j < side; ++j) {
+      for (int k = 0; k < side; ++k) {
         const Vec3 x = (Vec3(i, j, k) + Vec3::Constant(0.5)).cwiseProduct(spacing) +
                        Vec3(jitter(rng), jitter(rng), jitter(rng));
         const Vec3 v(n01(rng), n01(rng), n01(rng));
@@ -89,34 +90,41 @@ struct Measure {
   double contacts_per_sphere = 0.0;
 };
 
-Measure Run(const Scene& scene, int threads, std::int64_t steps) {
+// Builds the world, runs 5 steps untimed, then times `steps` steps; again until `budget`
+// sphere-steps are timed (the same steps from the same start each time).
+Measure Run(const Scene& scene, int threads, std::int64_t steps, double budget) {
   omp_set_num_threads(threads);
   // In-use heap: small chunks (uordblks) plus large mmap'd blocks (hblkhd).
   auto in_use = [] {
     const struct mallinfo2 mi = mallinfo2();
     return mi.uordblks + mi.hblkhd;
   };
-  const std::size_t before = in_use();
-  World world(MaterialTable({Paper(0.3, 0.4)}), scene.bodies, scene.members, scene.walls,
-              scene.settings);
-  for (int s = 0; s < 5; ++s) {
-    if (!world.Step().ok()) std::abort();
-  }
   Measure m;
-  const double spheres = world.members().size();
-  m.bytes_per_sphere = static_cast<double>(in_use() - before) / spheres;
-  const auto start = std::chrono::steady_clock::now();
-  const double cpu_start = CpuNow();
-  for (std::int64_t s = 0; s < steps; ++s) {
-    if (Status st = world.Step(); !st.ok()) {
-      std::fprintf(stderr, "%s\n", st.message().c_str());
-      std::abort();
+  double seconds = 0.0, cpu_seconds = 0.0, sphere_steps = 0.0;
+  while (sphere_steps == 0.0 || sphere_steps < budget) {
+    const std::size_t before = in_use();
+    World world(MaterialTable({Paper(0.3, 0.4)}), scene.bodies, scene.members, scene.walls,
+                scene.settings);
+    for (int s = 0; s < 5; ++s) {
+      if (!world.Step().ok()) std::abort();
     }
+    const double spheres = static_cast<double>(world.members().size());
+    m.bytes_per_sphere = static_cast<double>(in_use() - before) / spheres;
+    const auto start = std::chrono::steady_clock::now();
+    const double cpu_start = CpuNow();
+    for (std::int64_t s = 0; s < steps; ++s) {
+      if (Status st = world.Step(); !st.ok()) {
+        std::fprintf(stderr, "%s\n", st.message().c_str());
+        std::abort();
+      }
+    }
+    seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    cpu_seconds += CpuNow() - cpu_start;
+    sphere_steps += spheres * static_cast<double>(steps);
+    m.contacts_per_sphere = static_cast<double>(world.Contacts().size()) / spheres;
   }
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  m.ns_per_sphere_step = 1e9 * seconds / (spheres * static_cast<double>(steps));
-  m.cpu_ns_per_sphere_step = 1e9 * (CpuNow() - cpu_start) / (spheres * static_cast<double>(steps));
-  m.contacts_per_sphere = static_cast<double>(world.Contacts().size()) / spheres;
+  m.ns_per_sphere_step = 1e9 * seconds / sphere_steps;
+  m.cpu_ns_per_sphere_step = 1e9 * cpu_seconds / sphere_steps;
   return m;
 }
 
@@ -130,11 +138,13 @@ double Median(std::vector<double> v) {
 int main(int argc, char** argv) {
   std::int64_t max_spheres = 1000000;
   int repeats = 3;
-  double budget = 3e7;  // sphere-steps per timing
+  std::int64_t steps = 100;  // per world
+  double budget = 3e7;       // sphere-steps per timing
   for (int a = 1; a + 1 < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--max-spheres") max_spheres = std::atoll(argv[++a]);
     else if (arg == "--repeats") repeats = std::atoi(argv[++a]);
+    else if (arg == "--steps") steps = std::atoll(argv[++a]);
     else if (arg == "--steps-budget") budget = std::atof(argv[++a]);
   }
   if (FILE* f = std::fopen("/proc/loadavg", "r")) {
@@ -147,17 +157,16 @@ int main(int argc, char** argv) {
               "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (int clumps = 0; clumps < 2; ++clumps) {
     for (std::int64_t n = 1000; n <= max_spheres; n *= 10) {
-      const std::int64_t bodies = clumps ? n / 3 : n;
-      const Scene scene = Lattice(bodies, clumps != 0);
+      const double bodies = clumps ? static_cast<double>(n) / 3.0 : static_cast<double>(n);
+      const Scene scene = Lattice(static_cast<int>(std::lround(std::cbrt(bodies))), clumps != 0);
       const double spheres = static_cast<double>(scene.members.size());
-      const auto steps = std::max<std::int64_t>(20, static_cast<std::int64_t>(budget / spheres));
       std::vector<double> one, two, cpu;
       Measure last;
       for (int r = 0; r < repeats; ++r) {
-        last = Run(scene, 1, steps);
+        last = Run(scene, 1, steps, budget);
         one.push_back(last.ns_per_sphere_step);
         cpu.push_back(last.cpu_ns_per_sphere_step);
-        two.push_back(Run(scene, 2, steps).ns_per_sphere_step);
+        two.push_back(Run(scene, 2, steps, budget).ns_per_sphere_step);
       }
       const double t1 = Median(one), t2 = Median(two);
       std::printf("| %lld | %s | %.0f | %.2f | %.1f | %.1f | %.1f | %.2f | %.0f |\n",

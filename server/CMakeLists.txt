@@ -8,8 +8,9 @@ add_library(graindem_jobs
   jobs/scene_job_runner.cc
   jobs/lab_job_from_proto.cc
   jobs/lab_job_runner.cc
+  jobs/template_job_runner.cc
   store/atomic_file.cc)
-target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_proto OpenMP::OpenMP_CXX
+target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_shape graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 
 # Pieces the server and the client share: digests and the engine → gRPC status mapping.

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <random>
 
+#include "engine/io/template_library.h"
 #include "server/page_token.h"
 #include "server/service_status.h"
 #include "server/sha256.h"
@@ -173,7 +174,7 @@ JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* statu
 
 grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* out) {
   ValidatedJob validated;
-  if (grpc::Status s = ValidateSubmit(request, options_.limits, options_.templates, &validated);
+  if (grpc::Status s = ValidateSubmit(request, options_.limits, options_.catalog, &validated);
       !s.ok()) {
     return s;
   }
@@ -194,6 +195,24 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
             (sj.kind() == v1::JOB_KIND_SPECIMEN ? std::string("specimen") : std::string("non-specimen")) +
             " job in state " + StateName(sj.state()) +
             "; a shear test needs a SUCCEEDED specimen job");
+      }
+    }
+    // Checked again under the lock that DeleteTemplate holds: a template this job names cannot
+    // disappear between the validation and the job's creation.
+    for (const std::string& t : TemplatesNamedBy(request.spec())) {
+      if (options_.catalog != nullptr && !options_.catalog->Find(t)) {
+        return NotFoundError("spec: template '" + t + "' was deleted meanwhile");
+      }
+    }
+    if (validated.kind == v1::JOB_KIND_TEMPLATE) {
+      for (const auto& [other_id, other] : jobs_) {
+        if (other->job.kind() != v1::JOB_KIND_TEMPLATE || IsTerminal(other->job.state())) continue;
+        if (other->job.spec().template_build().template_id() ==
+            request.spec().template_build().template_id()) {
+          return {grpc::StatusCode::ALREADY_EXISTS,
+                  "spec.template_build.template_id: jobs/" + other_id + " is already making '" +
+                      request.spec().template_build().template_id() + "'"};
+        }
       }
     }
     if (!request.request_id().empty()) {
@@ -383,7 +402,7 @@ void JobManager::PublishTerminal(Entry& entry) {
   for (const auto& w : watchers) w->Publish(update);
 }
 
-void JobManager::OnProgress(Entry& entry, const World& world,
+void JobManager::OnProgress(Entry& entry, const World* world,
                             const std::function<void(v1::Progress*)>& fill) {
   std::vector<std::shared_ptr<WatchSink>> watchers;
   v1::JobUpdate update;
@@ -394,16 +413,20 @@ void JobManager::OnProgress(Entry& entry, const World& world,
     watchers = entry.watchers;
     *update.mutable_job() = WithoutSpec(entry.job);
   }
+  if (world == nullptr) {
+    for (const auto& w : watchers) w->Publish(update);
+    return;
+  }
   // Snapshots cost a pass over the contacts: only when a watcher asked and is due.
   std::unique_ptr<v1::ForceChainSnapshot> snapshot;
   for (const auto& w : watchers) {
     const double interval = w->force_chain_interval_s();
-    if (interval > 0.0 && world.time() - w->last_force_chain_time_s >= interval) {
+    if (interval > 0.0 && world->time() - w->last_force_chain_time_s >= interval) {
       if (!snapshot) {
         snapshot = std::make_unique<v1::ForceChainSnapshot>(
-            StrongContacts(world, options_.max_strong_contacts));
+            StrongContacts(*world, options_.max_strong_contacts));
       }
-      w->last_force_chain_time_s = world.time();
+      w->last_force_chain_time_s = world->time();
       v1::JobUpdate with = update;
       *with.mutable_force_chains() = *snapshot;
       with.mutable_job()->mutable_progress()->set_contact_count(snapshot->contact_count());
@@ -441,12 +464,13 @@ void JobManager::RunJob(Entry& entry) {
   const std::string id = entry.job.name().substr(5);
   if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
   ValidatedJob spec;
-  grpc::Status status = JobOfSpec(entry.job.spec(), options_.templates, &spec);
+  grpc::Status status = JobOfSpec(entry.job.spec(), options_.catalog, &spec);
   v1::ResultInfo info;
   if (status.ok()) {
     spdlog::info("{}: running (attempt {})", entry.job.name(), entry.job.attempts());
-    StatusOr<v1::ResultInfo> r =
-        spec.kind == v1::JOB_KIND_SCENE ? RunScene(entry, spec) : RunLab(entry, spec);
+    StatusOr<v1::ResultInfo> r = spec.kind == v1::JOB_KIND_SCENE      ? RunScene(entry, spec)
+                                 : spec.kind == v1::JOB_KIND_TEMPLATE ? RunTemplate(entry, spec)
+                                                                      : RunLab(entry, spec);
     status = ToGrpcStatus(r.status());
     if (r.ok()) info = std::move(r.value());
   }
@@ -516,7 +540,7 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   o.checkpoint_interval_s = options_.checkpoint_interval_s;
   o.progress_interval_s = options_.progress_interval_s;
   o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
-    OnProgress(entry, w, [&p](v1::Progress* pr) {
+    OnProgress(entry, &w, [&p](v1::Progress* pr) {
       pr->set_stage("scene");
       pr->set_step(p.step);
       pr->set_total_steps(p.total_steps);
@@ -562,7 +586,7 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   o.interrupt = &interrupt_;
   o.progress_interval_s = options_.progress_interval_s;
   o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
-    OnProgress(entry, w, [&p](v1::Progress* pr) {
+    OnProgress(entry, &w, [&p](v1::Progress* pr) {
       pr->set_stage(p.stage);
       pr->set_step(p.figures.step);
       pr->set_simulated_time_s(p.figures.time_s);
@@ -590,6 +614,100 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   info.set_peak_friction_angle_deg(r->peak_friction_angle_deg);
   info.set_residual_friction_angle_deg(r->residual_friction_angle_deg);
   return info;
+}
+
+StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const ValidatedJob& spec) {
+  const std::string id = entry.job.name().substr(5);
+  jobs::TemplateJobOptions o;
+  o.output_path = store_.ResultPath(id);
+  o.job_name = entry.job.name();
+  o.cancel = &entry.cancel;
+  o.interrupt = &interrupt_;
+  const auto start = std::chrono::steady_clock::now();
+  o.progress = [this, &entry, start](int done, int total, const std::string& name) {
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    OnProgress(entry, nullptr, [&](v1::Progress* pr) {
+      pr->set_stage("building templates (" + name + ")");
+      pr->set_step(done);
+      pr->set_total_steps(total);
+      pr->set_fraction(static_cast<double>(done) / static_cast<double>(total));
+      pr->set_eta_s(elapsed / done * (total - done));
+    });
+  };
+  OnProgress(entry, nullptr, [&](v1::Progress* pr) {
+    pr->set_stage(spec.template_build.source == jobs::TemplateBuild::Source::kVirtualSand
+                      ? "generating virtual sand"
+                      : "building templates");
+    pr->set_total_steps(static_cast<std::int64_t>(spec.template_build.names.size()));
+  });
+  StatusOr<jobs::TemplateJobSummary> r = jobs::RunTemplateJob(spec.template_build, o);
+  if (!r.ok()) return r.status();
+  if (Status s = InstallTemplates(entry.job.name(), r->templates); !s.ok()) return s;
+  v1::ResultInfo info;
+  if (Status s = DescribeResultFile(o.output_path, "templates.h5", &info); !s.ok()) return s;
+  info.set_compute_time_s(r->wall_seconds);
+  info.set_steps(static_cast<std::int64_t>(r->templates.size()));
+  for (const std::string& name : spec.template_build.names) info.add_template_names(name);
+  return info;
+}
+
+Status JobManager::InstallTemplates(const std::string& job_name,
+                                    const std::vector<ShapeTemplate>& built) {
+  TemplateCatalog& catalog = *options_.catalog;
+  const std::string mark = "created by " + job_name + ":";
+  // A rerun after a crash finds what it installed before: those are kept; any other template
+  // of the same name makes the job fail before anything is written.
+  std::vector<const ShapeTemplate*> todo;
+  for (const ShapeTemplate& t : built) {
+    const std::string name = "templates/" + t.name;
+    if (std::optional<v1::ShapeTemplate> there = catalog.Find(name)) {
+      if (there->source().rfind(mark, 0) == 0) continue;
+      return AlreadyExists("template '" + name + "' was made meanwhile by another job or file");
+    }
+    todo.push_back(&t);
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(options_.created_templates_dir, ec);
+  for (const ShapeTemplate* t : todo) {
+    const std::string path = options_.created_templates_dir + "/" + t->name + ".h5";
+    const std::string tmp = path + ".tmp";
+    if (Status s = WriteTemplateLibrary(tmp, {*t}); !s.ok()) return s;
+    std::filesystem::rename(tmp, path, ec);
+    if (ec) return Internal("cannot install " + path + ": " + ec.message());
+    if (Status s = catalog.AddCreated(path); !s.ok()) {
+      std::filesystem::remove(path, ec);
+      return s;
+    }
+  }
+  return Status::Ok();
+}
+
+grpc::Status JobManager::DeleteTemplate(const std::string& name) {
+  if (name.rfind("templates/", 0) != 0 || !IsValidTemplateId(name.substr(10))) {
+    return InvalidArgumentError("name: '" + name +
+                                "' is not a template name; expected templates/{id} with id [a-z0-9-]");
+  }
+  if (options_.catalog == nullptr) return NotFoundError("name: no template '" + name + "'");
+  StatusOr<std::string> file = Status::Ok();
+  {
+    std::lock_guard lock(mu_);
+    for (const auto& [id, e] : jobs_) {
+      if (IsTerminal(e->job.state())) continue;
+      const std::vector<std::string> named = TemplatesNamedBy(e->job.spec());
+      if (std::find(named.begin(), named.end(), name) != named.end()) {
+        return FailedPreconditionError("name: " + name + " is used by jobs/" + id + ", which is " +
+                                       StateName(e->job.state()) + "; cancel it or wait for it to end");
+      }
+    }
+    file = options_.catalog->RemoveCreated(name);
+  }
+  if (!file.ok()) return ToGrpcStatus(file.status());
+  std::error_code ec;
+  std::filesystem::remove(file.value(), ec);
+  if (ec) spdlog::warn("{}: removed from the catalog, but {} stays: {}", name, file.value(), ec.message());
+  spdlog::info("{}: deleted", name);
+  return grpc::Status::OK;
 }
 
 }  // namespace graindem::server

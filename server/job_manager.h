@@ -24,6 +24,7 @@
 #include "server/job_validation.h"
 #include "server/jobs/scene_job_runner.h"
 #include "server/store/job_store.h"
+#include "server/template_catalog.h"
 #include "server/watch_sink.h"
 
 namespace graindem::server {
@@ -36,7 +37,9 @@ struct JobManagerOptions {
   double progress_interval_s = 0.05;    // wall clock between live updates [s]
   int max_strong_contacts = 5000;       // per force-chain snapshot
   ProblemLimits limits;
-  jobs::TemplateLookup templates;       // for specimen templates; null → plain spheres only
+  // Specimen templates and template jobs; null → plain spheres only, no template jobs.
+  TemplateCatalog* catalog = nullptr;
+  std::string created_templates_dir;    // where template jobs install their templates
 };
 
 class JobManager {
@@ -56,6 +59,9 @@ class JobManager {
   grpc::Status Get(const std::string& name, v1::Job* out) const;
   grpc::Status List(const v1::ListJobsRequest& request, v1::ListJobsResponse* out) const;
   grpc::Status Cancel(const std::string& name, v1::Job* out);
+  // Removes a template made by a template job; FAILED_PRECONDITION while a QUEUED or RUNNING
+  // job names it, or for library templates.
+  grpc::Status DeleteTemplate(const std::string& name);
   // The result file of a SUCCEEDED job.
   grpc::Status Result(const std::string& name, std::string* path, v1::ResultInfo* info) const;
   // Registers `sink` and returns the job as it is now (without its spec).
@@ -85,9 +91,13 @@ class JobManager {
   void RunJob(Entry& entry);
   // Updates the job's progress with `fill` and publishes it (and a force-chain snapshot where a
   // watcher is due for one).
-  void OnProgress(Entry& entry, const World& world, const std::function<void(v1::Progress*)>& fill);
+  // `world` null: no snapshot (template jobs).
+  void OnProgress(Entry& entry, const World* world, const std::function<void(v1::Progress*)>& fill);
   StatusOr<v1::ResultInfo> RunScene(Entry& entry, const ValidatedJob& spec);
   StatusOr<v1::ResultInfo> RunLab(Entry& entry, const ValidatedJob& spec);
+  StatusOr<v1::ResultInfo> RunTemplate(Entry& entry, const ValidatedJob& spec);
+  // Writes each built template to created_templates_dir/{id}.h5 and adds it to the catalog.
+  Status InstallTemplates(const std::string& job_name, const std::vector<ShapeTemplate>& built);
   // Writes the newest state of the job (copied under the lock) to the store.
   Status SaveEntry(Entry& entry);
   void PublishTerminal(Entry& entry);

@@ -57,8 +57,9 @@ grpc::Status ParseJobName(const std::string& name, const char* field, std::strin
   return grpc::Status::OK;
 }
 
-grpc::Status JobOfSpec(const v1::JobSpec& spec, const jobs::TemplateLookup& templates,
-                       ValidatedJob* out) {
+grpc::Status JobOfSpec(const v1::JobSpec& spec, const TemplateCatalog* catalog, ValidatedJob* out) {
+  jobs::TemplateLookup templates;
+  if (catalog != nullptr) templates = [catalog](const std::string& n) { return catalog->Find(n); };
   switch (spec.kind_case()) {
     case v1::JobSpec::kScene: {
       StatusOr<SceneDescription> scene = jobs::SceneFromProto(spec.scene());
@@ -119,14 +120,37 @@ grpc::Status JobOfSpec(const v1::JobSpec& spec, const jobs::TemplateLookup& temp
       out->lab.campaign = std::move(o.value());
       return grpc::Status::OK;
     }
+    case v1::JobSpec::kTemplateBuild: {
+      if (catalog == nullptr) return FailedPreconditionError("spec.template_build: this server has no template library");
+      StatusOr<jobs::TemplateBuild> b = jobs::TemplateBuildFromProto(
+          spec.template_build(), "spec.template_build",
+          [catalog](const std::string& n) { return catalog->Surface(n); }, catalog->BuiltinClumps());
+      if (!b.ok()) return ToGrpcStatus(b.status());
+      out->kind = v1::JOB_KIND_TEMPLATE;
+      out->template_build = std::move(b.value());
+      return grpc::Status::OK;
+    }
     case v1::JobSpec::KIND_NOT_SET: break;
   }
   return InvalidArgumentError(
-      "spec: set one job kind: scene, scene_json, specimen, shear_test or campaign");
+      "spec: set one job kind: scene, scene_json, specimen, shear_test, campaign or template_build");
+}
+
+std::vector<std::string> TemplatesNamedBy(const v1::JobSpec& spec) {
+  std::vector<std::string> names;
+  auto add = [&names](const auto& list) { names.insert(names.end(), list.begin(), list.end()); };
+  switch (spec.kind_case()) {
+    case v1::JobSpec::kSpecimen: add(spec.specimen().template_names()); break;
+    case v1::JobSpec::kShearTest: add(spec.shear_test().specimen().template_names()); break;
+    case v1::JobSpec::kCampaign: add(spec.campaign().specimen().template_names()); break;
+    case v1::JobSpec::kTemplateBuild: add(spec.template_build().virtual_sand().source_templates()); break;
+    default: break;
+  }
+  return names;
 }
 
 grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLimits& limits,
-                            const jobs::TemplateLookup& templates, ValidatedJob* out) {
+                            const TemplateCatalog* catalog, ValidatedJob* out) {
   if (!request.request_id().empty() && !IsValidRequestId(request.request_id())) {
     return InvalidArgumentError("request_id: 1-64 characters [A-Za-z0-9._-]");
   }
@@ -138,7 +162,7 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
   if (request.spec().display_name().size() > kMaxDisplayName) {
     return InvalidArgumentError("spec.display_name: at most 200 characters");
   }
-  if (grpc::Status s = JobOfSpec(request.spec(), templates, out); !s.ok()) return s;
+  if (grpc::Status s = JobOfSpec(request.spec(), catalog, out); !s.ok()) return s;
   switch (out->kind) {
     case v1::JOB_KIND_SPECIMEN: return CheckParticles(out->lab.specimen, "spec.specimen", limits);
     case v1::JOB_KIND_SHEAR_TEST:
@@ -147,6 +171,15 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
                  : grpc::Status::OK;
     case v1::JOB_KIND_CAMPAIGN:
       return CheckParticles(out->lab.campaign.specimen, "spec.campaign.specimen", limits);
+    case v1::JOB_KIND_TEMPLATE: {
+      for (const std::string& name : out->template_build.names) {
+        if (catalog->Find(name)) {
+          return {grpc::StatusCode::ALREADY_EXISTS,
+                  "spec.template_build.template_id: template '" + name + "' already exists"};
+        }
+      }
+      return grpc::Status::OK;
+    }
     default: break;
   }
   const char* field =

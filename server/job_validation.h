@@ -6,11 +6,14 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/scenes/scene.h"
 #include "graindem/v1/jobs.pb.h"
 #include "server/jobs/lab_job_from_proto.h"
 #include "server/jobs/lab_job_runner.h"
+#include "server/jobs/template_job_runner.h"
+#include "server/template_catalog.h"
 
 namespace graindem::server {
 
@@ -26,13 +29,16 @@ struct ValidatedJob {
   std::int64_t steps = 0;  // JOB_KIND_SCENE; 0 (unknown in advance) for laboratory jobs
   jobs::LabJob lab;        // SPECIMEN, SHEAR_TEST, CAMPAIGN
   std::string specimen_job_id;  // SHEAR_TEST of a stored specimen: the specimen job's id
+  jobs::TemplateBuild template_build;  // TEMPLATE
 };
 
+// `catalog` may be null: plain spheres only, no template jobs.
 grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLimits& limits,
-                            const jobs::TemplateLookup& templates, ValidatedJob* out);
+                            const TemplateCatalog* catalog, ValidatedJob* out);
 // The engine-side job of a stored (already validated) spec.
-grpc::Status JobOfSpec(const v1::JobSpec& spec, const jobs::TemplateLookup& templates,
-                       ValidatedJob* out);
+grpc::Status JobOfSpec(const v1::JobSpec& spec, const TemplateCatalog* catalog, ValidatedJob* out);
+// Every template name a spec refers to (specimen shapes, virtual-sand sources).
+std::vector<std::string> TemplatesNamedBy(const v1::JobSpec& spec);
 
 // "jobs/{job_id}" with job_id 1–63 characters [a-z0-9-] starting with a letter: nothing that
 // could name another folder.

@@ -41,6 +41,19 @@ std::vector<std::string> LibrariesIn(const std::string& dir) {
   return files;
 }
 
+// The library the server ships (built from the bundled NIST sand with the server): next to the
+// executable in a build tree (build/share/...), or in ../share of an installed bin/.
+std::string DefaultBuiltinTemplates() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  for (const char* rel : {"share/graindem/templates", "../share/graindem/templates"}) {
+    const std::filesystem::path dir = exe.parent_path() / rel;
+    if (std::filesystem::is_directory(dir, ec)) return dir.lexically_normal().string();
+  }
+  return "";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -75,6 +88,11 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--templates", libraries, "template library files (graindem templates build)")
       ->check(CLI::ExistingFile);
+  std::string builtin_templates = DefaultBuiltinTemplates();
+  app.add_option("--builtin-templates", builtin_templates,
+                 "folder of the built-in template libraries (*.h5, the bundled NIST sand); "
+                 "empty: plain spheres only")
+      ->capture_default_str();
   app.add_option("--token-file", token_file, "file holding the bearer token clients must send")
       ->check(CLI::ExistingFile);
   app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS")->check(CLI::ExistingFile);
@@ -118,17 +136,30 @@ int main(int argc, char** argv) {
     spdlog::error("{}", store.status().message());
     return 2;
   }
-  std::filesystem::create_directories(data_dir + "/templates");
-  for (const std::string& f : LibrariesIn(data_dir + "/templates")) libraries.push_back(f);
-
+  using Library = graindem::server::TemplateCatalog::LibraryFile;
+  using Origin = graindem::server::TemplateCatalog::Origin;
+  std::vector<Library> library_files;
   std::vector<std::string> log;
-  graindem::server::TemplateCatalog catalog(libraries, &log);
-  jobs.templates = [&catalog](const std::string& name) { return catalog.Find(name); };
+  if (builtin_templates.empty()) {
+    log.push_back("no built-in template library (--builtin-templates is empty): plain spheres only");
+  } else if (!std::filesystem::is_directory(builtin_templates)) {
+    spdlog::error("--builtin-templates: '{}' is not a folder", builtin_templates);
+    return 2;
+  }
+  for (const std::string& f : LibrariesIn(builtin_templates)) library_files.push_back({f, Origin::kBuiltin});
+  for (const std::string& f : libraries) library_files.push_back({f, Origin::kServerLibrary});
+  jobs.created_templates_dir = data_dir + "/templates";
+  std::filesystem::create_directories(jobs.created_templates_dir);
+  for (const std::string& f : LibrariesIn(jobs.created_templates_dir)) {
+    library_files.push_back({f, Origin::kCreated});
+  }
+  graindem::server::TemplateCatalog catalog(library_files, &log);
+  jobs.catalog = &catalog;
   graindem::server::JobManager manager(std::move(store.value()), jobs, &log);
   for (const std::string& line : log) spdlog::info("{}", line);
   graindem::server::BlockingPool pool(2);
   graindem::server::JobsService jobs_service(manager, auth, pool, read_chunk_bytes);
-  graindem::server::TemplatesService templates_service(catalog, auth);
+  graindem::server::TemplatesService templates_service(catalog, manager, auth, pool);
 
   std::shared_ptr<grpc::ServerCredentials> credentials = grpc::InsecureServerCredentials();
   if (!tls_cert.empty()) {

@@ -3,16 +3,20 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <mutex>
 #include <numbers>
 
 #include "engine/io/template_library.h"
 
 namespace graindem::server {
 
-namespace {
+bool IsValidTemplateId(const std::string& id) {
+  return !id.empty() && id.size() <= 63 && std::islower(static_cast<unsigned char>(id[0])) != 0 &&
+         id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") == std::string::npos;
+}
 
-// Template ids follow the job id rule: [a-z0-9-], so names are safe in paths and URLs.
-std::string TemplateId(const std::string& name) {
+std::string TemplateIdOf(const std::string& name) {
   std::string id;
   for (char c : name) {
     const auto u = static_cast<unsigned char>(c);
@@ -20,6 +24,8 @@ std::string TemplateId(const std::string& name) {
   }
   return id;
 }
+
+namespace {
 
 v1::ShapeTemplate PlainSphere() {
   // A sphere of 1 mm diameter; specimen jobs scale templates to their size distribution.
@@ -49,7 +55,7 @@ v1::ShapeTemplate PlainSphere() {
 
 v1::ShapeTemplate FromEngine(const ShapeTemplate& e, const std::string& library) {
   v1::ShapeTemplate t;
-  t.set_name("templates/" + TemplateId(e.name));
+  t.set_name("templates/" + TemplateIdOf(e.name));
   t.set_kind(v1::TEMPLATE_KIND_CLUMP);
   t.set_source(e.source);
   t.set_library(library);
@@ -79,36 +85,119 @@ v1::ShapeTemplate FromEngine(const ShapeTemplate& e, const std::string& library)
 
 }  // namespace
 
-TemplateCatalog::TemplateCatalog(const std::vector<std::string>& library_files,
+TemplateCatalog::TemplateCatalog(const std::vector<LibraryFile>& files,
                                  std::vector<std::string>* log) {
-  templates_.push_back(PlainSphere());
-  for (const std::string& file : library_files) {
-    StatusOr<std::vector<ShapeTemplate>> read = ReadTemplateLibrary(file);
-    if (!read.ok()) {
-      if (log != nullptr) log->push_back(file + ": skipped: " + read.status().message());
+  Item sphere;
+  sphere.proto = PlainSphere();
+  sphere.origin = Origin::kBuiltin;
+  items_.emplace(sphere.proto.name(), std::move(sphere));
+  for (const LibraryFile& file : files) {
+    int added = 0;
+    if (Status s = Load(file, false, &added, log); !s.ok()) {
+      if (log != nullptr) log->push_back(file.path + ": skipped: " + s.message());
       continue;
     }
-    int added = 0;
-    for (const ShapeTemplate& e : read.value()) {
-      v1::ShapeTemplate t = FromEngine(e, file);
-      if (Find(t.name()) != nullptr) {
-        if (log != nullptr) log->push_back(file + ": " + t.name() + " already loaded, skipped");
-        continue;
-      }
-      templates_.push_back(std::move(t));
-      ++added;
-    }
-    if (log != nullptr) log->push_back(file + ": " + std::to_string(added) + " templates");
+    if (log != nullptr) log->push_back(file.path + ": " + std::to_string(added) + " templates");
   }
-  std::sort(templates_.begin(), templates_.end(),
-            [](const auto& a, const auto& b) { return a.name() < b.name(); });
 }
 
-const v1::ShapeTemplate* TemplateCatalog::Find(const std::string& name) const {
-  for (const v1::ShapeTemplate& t : templates_) {
-    if (t.name() == name) return &t;
+Status TemplateCatalog::Load(const LibraryFile& file, bool all_or_nothing, int* added,
+                             std::vector<std::string>* log) {
+  StatusOr<std::vector<ShapeTemplate>> read = ReadTemplateLibrary(file.path);
+  if (!read.ok()) return read.status();
+  Origin origin = file.origin;
+  // A created template is one file per template, named after it; anything else placed in the
+  // data directory is a server library (not deletable template by template).
+  if (origin == Origin::kCreated &&
+      (read->size() != 1 ||
+       std::filesystem::path(file.path).stem().string() != TemplateIdOf(read->front().name))) {
+    origin = Origin::kServerLibrary;
   }
-  return nullptr;
+  std::string library = file.path;
+  if (origin == Origin::kBuiltin) library = "builtin:" + std::filesystem::path(file.path).filename().string();
+  if (origin == Origin::kCreated) library = "created";
+  std::unique_lock lock(mu_);
+  if (all_or_nothing) {
+    for (const ShapeTemplate& e : read.value()) {
+      const std::string name = "templates/" + TemplateIdOf(e.name);
+      if (items_.count(name) != 0) return AlreadyExists("template '" + name + "' already exists");
+    }
+  }
+  for (const ShapeTemplate& e : read.value()) {
+    Item item;
+    item.proto = FromEngine(e, library);
+    item.surface = e.surface;
+    item.origin = origin;
+    item.file = file.path;
+    const std::string name = item.proto.name();
+    if (!items_.emplace(name, std::move(item)).second) {
+      if (log != nullptr) log->push_back(file.path + ": " + name + " already loaded, skipped");
+      continue;
+    }
+    ++*added;
+  }
+  return Status::Ok();
+}
+
+std::optional<v1::ShapeTemplate> TemplateCatalog::Find(const std::string& name) const {
+  std::shared_lock lock(mu_);
+  auto it = items_.find(name);
+  if (it == items_.end()) return std::nullopt;
+  return it->second.proto;
+}
+
+std::optional<ShSurface> TemplateCatalog::Surface(const std::string& name) const {
+  std::shared_lock lock(mu_);
+  auto it = items_.find(name);
+  if (it == items_.end()) return std::nullopt;
+  return it->second.surface;
+}
+
+int TemplateCatalog::size() const {
+  std::shared_lock lock(mu_);
+  return static_cast<int>(items_.size());
+}
+
+std::vector<v1::ShapeTemplate> TemplateCatalog::Page(const std::string& after, int page_size,
+                                                     bool full, bool* more) const {
+  std::shared_lock lock(mu_);
+  std::vector<v1::ShapeTemplate> page;
+  auto it = after.empty() ? items_.begin() : items_.upper_bound(after);
+  for (; it != items_.end() && static_cast<int>(page.size()) < page_size; ++it) {
+    page.push_back(it->second.proto);
+    if (!full) page.back().clear_spheres();
+  }
+  *more = it != items_.end();
+  return page;
+}
+
+std::vector<std::string> TemplateCatalog::BuiltinClumps() const {
+  std::shared_lock lock(mu_);
+  std::vector<std::string> names;
+  for (const auto& [name, item] : items_) {
+    if (item.origin == Origin::kBuiltin && item.surface.has_value()) names.push_back(name);
+  }
+  return names;
+}
+
+Status TemplateCatalog::AddCreated(const std::string& path) {
+  int added = 0;
+  return Load({path, Origin::kCreated}, true, &added, nullptr);
+}
+
+StatusOr<std::string> TemplateCatalog::RemoveCreated(const std::string& name) {
+  std::unique_lock lock(mu_);
+  auto it = items_.find(name);
+  if (it == items_.end()) return NotFound("name: no template '" + name + "'");
+  if (it->second.origin != Origin::kCreated) {
+    return FailedPrecondition("name: '" + name + "' belongs to the library '" +
+                              it->second.proto.library() +
+                              "' of this server; only templates made by CreateTemplate can be "
+                              "deleted");
+  }
+  std::string file = it->second.file;
+  items_.erase(it);
+  return file;
 }
 
 }  // namespace graindem::server

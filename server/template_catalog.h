@@ -1,27 +1,70 @@
-// The server's template library, read once at start: the built-in plain sphere plus every
-// template of the library files given (made by `graindem templates build`, e.g. from the
-// bundled NIST sand in data/nist-sand-sh) and of `<data-dir>/templates/*.h5`. Read-only after
-// construction, so the Templates service reads it without locks.
+// The server's template library: the built-in plain sphere, the library the server ships (made
+// from the bundled NIST sand at build time, share/graindem/templates/*.h5), the library files
+// given with --templates, and `<data-dir>/templates/*.h5` — among them one file per template
+// made by CreateTemplate ("created", the only deletable ones). Thread-safe: the Templates
+// service reads it while template jobs add to it and DeleteTemplate removes from it; readers get
+// copies, so a template deleted meanwhile never dangles.
 #pragma once
 
+#include <map>
+#include <optional>
+#include <shared_mutex>
 #include <string>
 #include <vector>
 
+#include "engine/core/status.h"
+#include "engine/shape/sh_surface.h"
 #include "graindem/v1/templates.pb.h"
 
 namespace graindem::server {
 
+// Template ids: [a-z0-9-], 1–63 characters starting with a letter (the job-id rule), so names
+// are safe in paths and URLs.
+bool IsValidTemplateId(const std::string& id);
+// A library template's name mapped onto that alphabet (lower case, other characters → '-').
+std::string TemplateIdOf(const std::string& name);
+
 class TemplateCatalog {
  public:
-  // `log` receives one line per library read or skipped.
-  TemplateCatalog(const std::vector<std::string>& library_files, std::vector<std::string>* log);
+  enum class Origin { kBuiltin, kServerLibrary, kCreated };
+  struct LibraryFile {
+    std::string path;
+    Origin origin = Origin::kServerLibrary;
+  };
 
-  // In name order.
-  const std::vector<v1::ShapeTemplate>& templates() const { return templates_; }
-  const v1::ShapeTemplate* Find(const std::string& name) const;
+  // `log` receives one line per library read or skipped. A file that holds exactly one
+  // template under `created_dir` whose file name is its id is a created template.
+  TemplateCatalog(const std::vector<LibraryFile>& files, std::vector<std::string>* log);
+
+  std::optional<v1::ShapeTemplate> Find(const std::string& name) const;
+  // The SH surface a clump template was built from (for virtual sand), in metres.
+  std::optional<ShSurface> Surface(const std::string& name) const;
+  int size() const;
+  // Up to `page_size` templates after `after` (name order), without member spheres unless
+  // `full`; `more` tells whether any follow.
+  std::vector<v1::ShapeTemplate> Page(const std::string& after, int page_size, bool full,
+                                      bool* more) const;
+  // Names of the clump templates of the built-in library.
+  std::vector<std::string> BuiltinClumps() const;
+
+  // Adds every template of the library file `path` as "created". ALREADY_EXISTS (nothing added)
+  // when a name is taken.
+  Status AddCreated(const std::string& path);
+  // Removes a created template and returns the library file it came from, for the caller to
+  // delete. NOT_FOUND / FAILED_PRECONDITION (built-in or server library).
+  StatusOr<std::string> RemoveCreated(const std::string& name);
 
  private:
-  std::vector<v1::ShapeTemplate> templates_;
+  struct Item {
+    v1::ShapeTemplate proto;
+    std::optional<ShSurface> surface;
+    Origin origin = Origin::kServerLibrary;
+    std::string file;
+  };
+  Status Load(const LibraryFile& file, bool all_or_nothing, int* added, std::vector<std::string>* log);
+
+  mutable std::shared_mutex mu_;
+  std::map<std::string, Item> items_;  // by name
 };
 
 }  // namespace graindem::server

@@ -13,6 +13,7 @@ enum class StatusCode {
   kCancelled = 1,
   kInvalidArgument = 3,
   kNotFound = 5,
+  kAlreadyExists = 6,
   kFailedPrecondition = 9,
   kOutOfRange = 11,
   kInternal = 13,
@@ -39,6 +40,9 @@ inline Status InvalidArgument(std::string message) {
   return {StatusCode::kInvalidArgument, std::move(message)};
 }
 inline Status NotFound(std::string message) { return {StatusCode::kNotFound, std::move(message)}; }
+inline Status AlreadyExists(std::string message) {
+  return {StatusCode::kAlreadyExists, std::move(message)};
+}
 inline Status Internal(std::string message) { return {StatusCode::kInternal, std::move(message)}; }
 inline Status FailedPrecondition(std::string message) {
   return {StatusCode::kFailedPrecondition, std::move(message)};

@@ -75,7 +75,7 @@ std::string OpsServer::MetricsText() const {
   for (const v1::Job& j : in.jobs) {
     if (j.state() == v1::RUNNING) in.spheres[j.name()] = SpheresOf(j.name());
   }
-  in.templates = static_cast<int>(catalog_.templates().size());
+  in.templates = catalog_.size();
   in.workers = jobs_.options().workers;
   in.engine_threads = jobs_.options().engine_threads;
   in.ready = in.stats.accepting;

@@ -108,9 +108,10 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
     std::string names;
     for (int k = 0; k < spec.template_names_size(); ++k) {
       const std::string& name = spec.template_names(k);
-      const v1::ShapeTemplate* t = templates ? templates(name) : nullptr;
+      const std::optional<v1::ShapeTemplate> t =
+          templates ? templates(name) : std::nullopt;
       const std::string at = f + "template_names[" + std::to_string(k) + "]";
-      if (t == nullptr) return NotFound(at + ": no template '" + name + "' on this server");
+      if (!t) return NotFound(at + ": no template '" + name + "' on this server");
       if (t->spheres_size() == 0) {
         return FailedPrecondition(at + ": template '" + name + "' has no member spheres");
       }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -17,8 +18,9 @@
 
 namespace graindem::jobs {
 
-// Finds a template by name ("templates/{id}"); null when there is none.
-using TemplateLookup = std::function<const v1::ShapeTemplate*(const std::string& name)>;
+// Finds a template by name ("templates/{id}"): a copy (the catalog may change meanwhile), or
+// nothing when there is none.
+using TemplateLookup = std::function<std::optional<v1::ShapeTemplate>(const std::string& name)>;
 
 // `field` is the path of the spec in the request, e.g. "spec.specimen".
 StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,

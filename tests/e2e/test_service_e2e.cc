@@ -571,15 +571,23 @@ TEST_F(ServiceE2E, SubmitShearTestFromFlagsWatchesAndPrintsTheFrictionAngles) {
       << bad.output;
 }
 
-TEST_F(ServiceE2E, TemplatesListIncludesThePlainSphere) {
+TEST_F(ServiceE2E, TemplatesListHoldsTheBuiltInLibraryAndThePlainSphere) {
   StartServer();
   grpc::ClientContext ctx;
   v1::ListTemplatesRequest req;
   v1::ListTemplatesResponse resp;
   ASSERT_TRUE(server_->Templates()->ListTemplates(&ctx, req, &resp).ok());
-  ASSERT_GE(resp.templates_size(), 1);
-  EXPECT_EQ(resp.templates(0).name(), "templates/sphere");
-  EXPECT_EQ(resp.templates(0).spheres_size(), 0);  // BASIC view by default
+  // The ten bundled NIST particles (data/nist-sand-sh) and the plain sphere, in name order.
+  ASSERT_EQ(resp.templates_size(), 11);
+  EXPECT_EQ(resp.total_size(), 11);
+  EXPECT_EQ(resp.templates(0).name(), "templates/ma106a-1-fine-anm-00003");
+  EXPECT_EQ(resp.templates(0).library(), "builtin:nist-sand.h5");
+  EXPECT_EQ(resp.templates(0).kind(), v1::TEMPLATE_KIND_CLUMP);
+  EXPECT_GT(resp.templates(0).sphere_count(), 10);
+  EXPECT_EQ(resp.templates(10).name(), "templates/sphere");
+  for (const v1::ShapeTemplate& t : resp.templates()) {
+    EXPECT_EQ(t.spheres_size(), 0);  // BASIC view by default
+  }
   grpc::ClientContext ctx2;
   v1::GetTemplateRequest get;
   get.set_name("templates/sphere");

@@ -1,0 +1,255 @@
+#include "server/jobs/template_job_runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+
+#include "engine/io/template_library.h"
+#include "engine/shape/real_spherical_harmonics.h"
+#include "engine/shape/sh_fit.h"
+
+namespace graindem::jobs {
+
+namespace {
+
+constexpr int kMaxDegree = 30;
+constexpr int kMaxPoints = 1000000;
+
+std::string Num(double v) {
+  char b[32];
+  std::snprintf(b, sizeof(b), "%g", v);
+  return b;
+}
+
+Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeTemplateOptions* o) {
+  SphereFillingParameters& p = o->filling;
+  auto fraction = [&](double v, const char* name, bool closed, double* out) -> Status {
+    if (v == 0.0) return Status::Ok();  // default
+    if (!std::isfinite(v) || v < 0.0 || v > 1.0 || (!closed && v == 1.0)) {
+      return InvalidArgument(f + name + " = " + Num(v) + " is outside the allowed range (0, 1" +
+                             (closed ? "]" : ")"));
+    }
+    *out = v;
+    return Status::Ok();
+  };
+  if (Status s = fraction(c.d_min(), "d_min", false, &p.d_min); !s.ok()) return s;
+  if (Status s = fraction(c.r_min(), "r_min", false, &p.r_min); !s.ok()) return s;
+  if (Status s = fraction(c.p_max(), "p_max", true, &p.p_max); !s.ok()) return s;
+  if (c.max_spheres() < 0 || c.max_spheres() > 10000) {
+    return InvalidArgument(f + "max_spheres = " + std::to_string(c.max_spheres()) +
+                           " is outside the allowed range [0, 10000] (0: no cap)");
+  }
+  p.max_spheres = c.max_spheres();
+  if (c.seed() != 0) p.seed = c.seed();
+  if (c.mesh_level() != 0) {
+    if (c.mesh_level() < 1 || c.mesh_level() > 6) {
+      return InvalidArgument(f + "mesh_level = " + std::to_string(c.mesh_level()) +
+                             " is outside the allowed range [1, 6]");
+    }
+    o->mesh_level = c.mesh_level();
+  }
+  return Status::Ok();
+}
+
+}  // namespace
+
+StatusOr<TemplateBuild> TemplateBuildFromProto(const v1::TemplateBuildSpec& spec,
+                                               const std::string& field,
+                                               const SurfaceLookup& surfaces,
+                                               const std::vector<std::string>& default_sources) {
+  const std::string f = field + ".";
+  TemplateBuild b;
+  const std::string& id = spec.template_id();
+  if (id.empty() || id.size() > 59 || id[0] < 'a' || id[0] > 'z' ||
+      id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") != std::string::npos) {
+    return InvalidArgument(f + "template_id: '" + id +
+                           "' is not a template id: 1-59 characters [a-z0-9-] starting with a letter");
+  }
+  b.template_id = id;
+  if (Status s = ClumpFromProto(spec.clump(), f + "clump.", &b.shape); !s.ok()) return s;
+  switch (spec.source_case()) {
+    case v1::TemplateBuildSpec::kSphericalHarmonics: {
+      const v1::ShCoefficients& sh = spec.spherical_harmonics();
+      const std::string g = f + "spherical_harmonics.";
+      if (sh.degree() < 0 || sh.degree() > kMaxDegree) {
+        return InvalidArgument(g + "degree = " + std::to_string(sh.degree()) +
+                               " is outside the allowed range [0, " + std::to_string(kMaxDegree) + "]");
+      }
+      const int need = sh::CoefficientCount(sh.degree());
+      if (sh.coefficients_m_size() != need) {
+        return InvalidArgument(g + "coefficients_m: degree " + std::to_string(sh.degree()) +
+                               " needs exactly " + std::to_string(need) + " coefficients, got " +
+                               std::to_string(sh.coefficients_m_size()));
+      }
+      Eigen::VectorXd c(need);
+      for (int k = 0; k < need; ++k) {
+        const double v = sh.coefficients_m(k);
+        if (!std::isfinite(v) || std::abs(v) > 1.0) {
+          return InvalidArgument(g + "coefficients_m[" + std::to_string(k) + "] = " + Num(v) +
+                                 " is outside the allowed range [-1, 1] m");
+        }
+        c[k] = v;
+      }
+      if (!(c[0] > 0.0)) {
+        return InvalidArgument(g + "coefficients_m[0] = " + Num(c[0]) +
+                               " must be > 0 (it sets the mean radius)");
+      }
+      StatusOr<ShSurface> surface = ShSurface::Create(sh.degree(), c);
+      if (!surface.ok()) return InvalidArgument(g + "coefficients_m: " + surface.status().message());
+      b.source = TemplateBuild::Source::kShCoefficients;
+      b.surface = std::move(surface.value());
+      b.names.push_back("templates/" + id);
+      return b;
+    }
+    case v1::TemplateBuildSpec::kPointCloud: {
+      const v1::PointCloud& pc = spec.point_cloud();
+      const std::string g = f + "point_cloud.";
+      const int degree = pc.degree() == 0 ? sh::kDefaultDegree : pc.degree();
+      if (degree < 1 || degree > kMaxDegree) {
+        return InvalidArgument(g + "degree = " + std::to_string(pc.degree()) +
+                               " is outside the allowed range [1, " + std::to_string(kMaxDegree) +
+                               "] (0: 15)");
+      }
+      const int need = sh::CoefficientCount(degree);
+      if (pc.points_m_size() < need || pc.points_m_size() > kMaxPoints) {
+        return InvalidArgument(g + "points_m: " + std::to_string(pc.points_m_size()) +
+                               " points; degree " + std::to_string(degree) + " needs [" +
+                               std::to_string(need) + ", " + std::to_string(kMaxPoints) + "]");
+      }
+      for (int k = 0; k < pc.points_m_size(); ++k) {
+        const v1::Vector3& p = pc.points_m(k);
+        const Vec3 v(p.x(), p.y(), p.z());
+        if (!v.allFinite() || v.cwiseAbs().maxCoeff() > 1.0) {
+          return InvalidArgument(g + "points_m[" + std::to_string(k) +
+                                 "]: coordinates must be finite and within [-1, 1] m");
+        }
+        b.points_m.push_back(v);
+      }
+      b.source = TemplateBuild::Source::kPointCloud;
+      b.fit_degree = degree;
+      b.names.push_back("templates/" + id);
+      return b;
+    }
+    case v1::TemplateBuildSpec::kVirtualSand: {
+      const v1::VirtualSandSource& vs = spec.virtual_sand();
+      const std::string g = f + "virtual_sand.";
+      const int count = vs.count() == 0 ? 10 : vs.count();
+      if (count < 1 || count > kMaxVirtualSandCount) {
+        return InvalidArgument(g + "count = " + std::to_string(vs.count()) +
+                               " is outside the allowed range [1, " +
+                               std::to_string(kMaxVirtualSandCount) + "] (0: 10)");
+      }
+      std::vector<std::string> sources(vs.source_templates().begin(), vs.source_templates().end());
+      const bool defaults = sources.empty();
+      if (defaults) sources = default_sources;
+      for (size_t k = 0; k < sources.size(); ++k) {
+        std::optional<ShSurface> s = surfaces ? surfaces(sources[k]) : std::nullopt;
+        const std::string at =
+            defaults ? g + "source_templates (default: the built-in library)"
+                     : g + "source_templates[" + std::to_string(k) + "]";
+        if (!s) {
+          return NotFound(at + ": '" + sources[k] +
+                          "' is not a clump template with a spherical-harmonic surface on this server");
+        }
+        b.source_surfaces.push_back(std::move(*s));
+      }
+      if (b.source_surfaces.size() < 2) {
+        return InvalidArgument(g + "source_templates: " + std::to_string(b.source_surfaces.size()) +
+                               " given; virtual sand needs at least 2 source particles");
+      }
+      b.source = TemplateBuild::Source::kVirtualSand;
+      b.source_templates = std::move(sources);
+      b.virtual_sand.count = count;
+      if (vs.seed() != 0) b.virtual_sand.seed = vs.seed();
+      for (int k = 1; k <= count; ++k) {
+        char suffix[8];
+        std::snprintf(suffix, sizeof(suffix), "-%03d", k);
+        b.names.push_back("templates/" + id + suffix);
+      }
+      return b;
+    }
+    case v1::TemplateBuildSpec::SOURCE_NOT_SET: break;
+  }
+  return InvalidArgument(f + "source: set one of spherical_harmonics, point_cloud or virtual_sand");
+}
+
+StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
+                                            const TemplateJobOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  auto stopped = [&]() -> Status {
+    if (options.cancel != nullptr && options.cancel->load()) return {StatusCode::kCancelled, "cancelled"};
+    if (options.interrupt != nullptr && options.interrupt->load()) {
+      return {StatusCode::kUnavailable, "interrupted by shutdown"};
+    }
+    return Status::Ok();
+  };
+  // The surfaces to fill, with what each was made from.
+  std::vector<ShSurface> surfaces;
+  std::vector<std::string> sources;
+  TemplateJobSummary summary;
+  switch (build.source) {
+    case TemplateBuild::Source::kShCoefficients:
+      surfaces.push_back(*build.surface);
+      sources.push_back("spherical-harmonic coefficients, degree " +
+                        std::to_string(build.surface->degree()));
+      break;
+    case TemplateBuild::Source::kPointCloud: {
+      ShFitOptions fit;
+      fit.degree = build.fit_degree;
+      StatusOr<ShFitResult> r = FitShSurface(build.points_m, fit);
+      if (!r.ok()) {
+        return Status(StatusCode::kInvalidArgument,
+                      "spec.template_build.point_cloud: " + r.status().message());
+      }
+      surfaces.push_back(r->surface);
+      sources.push_back("point cloud of " + std::to_string(build.points_m.size()) +
+                        " points, SH fit degree " + std::to_string(build.fit_degree));
+      break;
+    }
+    case TemplateBuild::Source::kVirtualSand: {
+      StatusOr<VirtualSand> sand = GenerateVirtualSand(build.source_surfaces, build.virtual_sand);
+      if (!sand.ok()) return sand.status();
+      summary.virtual_sand_rejected = sand->rejected;
+      std::string from;
+      for (const std::string& s : build.source_templates) from += (from.empty() ? "" : ", ") + s;
+      for (size_t k = 0; k < sand->particles.size(); ++k) {
+        surfaces.push_back(sand->particles[k]);
+        sources.push_back("virtual sand particle " + std::to_string(k + 1) + " of " +
+                          std::to_string(sand->particles.size()) + ", seed " +
+                          std::to_string(build.virtual_sand.seed) + ", from " + from);
+      }
+      break;
+    }
+  }
+  if (surfaces.size() != build.names.size()) {
+    return Internal("template job: " + std::to_string(surfaces.size()) + " surfaces for " +
+                    std::to_string(build.names.size()) + " names");
+  }
+  const int total = static_cast<int>(surfaces.size());
+  for (int k = 0; k < total; ++k) {
+    if (Status s = stopped(); !s.ok()) return s;
+    const std::string id = build.names[static_cast<size_t>(k)].substr(10);
+    StatusOr<ShapeTemplate> t = BuildShapeTemplate(
+        surfaces[static_cast<size_t>(k)], id,
+        "created by " + options.job_name + ": " + sources[static_cast<size_t>(k)], build.shape);
+    if (!t.ok()) {
+      return Status(t.status().code() == StatusCode::kInternal ? StatusCode::kInternal
+                                                                : StatusCode::kFailedPrecondition,
+                    "template " + id + ": " + t.status().message());
+    }
+    summary.templates.push_back(std::move(t.value()));
+    if (options.progress) options.progress(k + 1, total, id);
+  }
+  if (Status s = stopped(); !s.ok()) return s;
+  const std::string tmp = options.output_path + ".tmp";
+  if (Status s = WriteTemplateLibrary(tmp, summary.templates); !s.ok()) return s;
+  std::error_code ec;
+  std::filesystem::rename(tmp, options.output_path, ec);
+  if (ec) return Internal("cannot move the library into place: " + ec.message());
+  summary.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+}  // namespace graindem::jobs
