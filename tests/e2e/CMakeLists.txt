@@ -1,4 +1,4 @@
 # End-to-end tests: a real graindemd process on loopback and the real graindem client.
-graindem_test(e2e_tests SOURCES test_service_e2e.cc server_process.cc
-  LIBS graindem_proto graindem_service_test_support graindem_engine gRPC::grpc++)
+graindem_test(e2e_tests SOURCES test_service_e2e.cc test_templates_e2e.cc server_process.cc
+  LIBS graindem_proto graindem_service_test_support graindem_engine graindem_shape gRPC::grpc++)
 add_dependencies(e2e_tests graindem graindemd)
