@@ -141,7 +141,17 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   const DirectShearOptions& o = r.options;
   h5::WriteAttribute(root, "friction", o.friction);
   h5::WriteAttribute(root, "wall_friction", o.wall_friction);
-  h5::WriteAttribute(root, "shear_velocity_m_s", o.shear_velocity_m_s);
+  h5::WriteAttribute(root, "shear_velocity_m_s", o.shear_velocity_m_s);  // the one used
+  // How it was chosen: from an inertial-number ceiling (max_inertial_number > 0) with the
+  // height, number-mean diameter and target σn at the start, or as given.
+  h5::WriteAttribute(root, "shear_velocity_source",
+                     std::string(r.rate.from_inertial_number ? "max_inertial_number"
+                                                             : "shear_velocity_m_s"));
+  h5::WriteAttribute(root, "max_inertial_number", o.max_inertial_number);
+  h5::WriteAttribute(root, "start_inertial_number", r.rate.inertial_number);
+  h5::WriteAttribute(root, "start_height_m", r.rate.height_m);
+  h5::WriteAttribute(root, "mean_diameter_m", r.rate.mean_diameter_m);
+  h5::WriteAttribute(root, "accuracy", o.accuracy.empty() ? std::string("none") : o.accuracy);
   h5::WriteAttribute(root, "max_shear_ratio", o.max_shear_ratio);
   h5::WriteAttribute(root, "peak_window_ratio", o.peak_window_ratio);
   h5::WriteAttribute(root, "moving_half",

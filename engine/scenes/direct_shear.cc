@@ -15,6 +15,7 @@
 #include "engine/analysis/stress.h"
 #include "engine/analysis/void_ratio.h"
 #include "engine/physics/time_step.h"
+#include "engine/scenes/accuracy_presets.h"
 #include "engine/scenes/stage.h"
 
 namespace graindem {
@@ -344,6 +345,11 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
                            " is outside the allowed range [0, inf)");
   }
   if (Status s = positive(o.shear_velocity_m_s, "shear_velocity_m_s", "m/s"); !s.ok()) return s;
+  if (!(o.max_inertial_number >= 0.0 && o.max_inertial_number <= kMaxShearInertialNumber)) {
+    return InvalidArgument("direct_shear.max_inertial_number = " + Num(o.max_inertial_number) +
+                           " is outside the allowed range [0, " + Num(kMaxShearInertialNumber) +
+                           "] (0 → shear_velocity_m_s; quasi-static shear needs I ≤ 1e-3)");
+  }
   if (!(o.max_shear_ratio > 0.0 && o.max_shear_ratio < 1.0)) {
     return InvalidArgument("direct_shear.max_shear_ratio = " + Num(o.max_shear_ratio) +
                            " is outside the allowed range (0, 1)");
@@ -387,11 +393,47 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   return Status::Ok();
 }
 
-StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOptions& o) {
-  if (Status s = ValidateDirectShearOptions(o); !s.ok()) return s;
+StatusOr<ShearRate> ResolveShearRate(const Specimen& sp, const DirectShearOptions& o) {
+  if (sp.bodies.size() == 0 || sp.walls.size() < 2 || sp.body_volume_m3.empty()) {
+    return InvalidArgument("direct_shear: the specimen has no bodies or no walls");
+  }
+  ShearRate r;
+  r.height_m = sp.walls[kSpecimenTop].point.z() - sp.walls[kSpecimenBottom].point.z();
+  // Number mean of the volume-equivalent diameters d_b = (6 V_b / π)^(1/3): the mean a size
+  // distribution by number states (1.5 mm for 1–2 mm), 3–4 % below the d of the mean volume.
+  double sum_d = 0.0;
+  for (double v : sp.body_volume_m3) sum_d += std::cbrt(6.0 / std::numbers::pi * v);
+  r.mean_diameter_m = sum_d / static_cast<double>(sp.body_volume_m3.size());
+  r.normal_stress_pa = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
+  if (!(r.height_m > 0.0) || !(r.mean_diameter_m > 0.0) || !(r.normal_stress_pa > 0.0) ||
+      !(sp.density_kg_m3 > 0.0)) {
+    return InvalidArgument("direct_shear: the specimen's height " + Num(r.height_m) +
+                           " m, mean diameter " + Num(r.mean_diameter_m) + " m, normal stress " +
+                           Num(r.normal_stress_pa) + " Pa and density " + Num(sp.density_kg_m3) +
+                           " kg/m3 must all be > 0");
+  }
+  r.from_inertial_number = o.max_inertial_number > 0.0;
+  r.velocity_m_s = r.from_inertial_number
+                       ? ShearVelocityForInertialNumber(o.max_inertial_number, r.height_m,
+                                                        r.mean_diameter_m, r.normal_stress_pa,
+                                                        sp.density_kg_m3)
+                       : o.shear_velocity_m_s;
+  r.inertial_number = InertialNumber(r.velocity_m_s / r.height_m, r.mean_diameter_m,
+                                     r.normal_stress_pa, sp.density_kg_m3);
+  return r;
+}
+
+StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOptions& options) {
+  if (Status s = ValidateDirectShearOptions(options); !s.ok()) return s;
   if (sp.bodies.size() == 0 || sp.walls.size() < 2) {
     return InvalidArgument("direct_shear: the specimen has no bodies or no walls");
   }
+  // The velocity is fixed here, from the specimen as it is when shearing starts; every later
+  // use (recorder, step count, speed guard, result file) sees the one actually used.
+  StatusOr<ShearRate> rate = ResolveShearRate(sp, options);
+  if (!rate.ok()) return rate.status();
+  DirectShearOptions o = options;
+  o.shear_velocity_m_s = rate->velocity_m_s;
   const auto start = std::chrono::steady_clock::now();
   BoxGeometry g;
   g.lx = sp.box_x_m;
@@ -435,16 +477,13 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   result.bodies = world.bodies().size();
   result.time_step_s = settings.time_step;
   result.rayleigh_fraction = o.rayleigh_fraction;
+  result.rate = rate.value();
   result.initial_void_ratio = sp.state.void_ratio;
 
   ServoOptions servo_options = o.servo;
   servo_options.target_stress_pa = result.normal_stress_target_pa;
   WallServo servo(kShearTop, g.lx * g.ly, servo_options);
-  double volume = 0.0;
-  for (double v : sp.body_volume_m3) volume += v;
-  const double mean_diameter =
-      std::cbrt(6.0 / std::numbers::pi * volume / static_cast<double>(sp.body_volume_m3.size()));
-  auto recorder = std::make_unique<ShearRecorder>(o, g, sp.density_kg_m3, mean_diameter,
+  auto recorder = std::make_unique<ShearRecorder>(o, g, sp.density_kg_m3, rate->mean_diameter_m,
                                                   SolidVolume(world.bodies(), sp.density_kg_m3),
                                                   &servo, &result);
   ShearRecorder* rec = recorder.get();

@@ -49,6 +49,15 @@ struct DirectShearOptions {
   // (docs/validation.md). A lab box's walls are smooth or lubricated for the same reason.
   double wall_friction = 0.0;
   double shear_velocity_m_s = 1e-3;
+  // Shear velocity from an inertial-number ceiling (accuracy presets, accuracy_presets.h):
+  // > 0 → shear at the velocity that puts the specimen at I = (v/H) d / √(σn/ρ) equal to this
+  // when shearing starts, in place of shear_velocity_m_s (H: height between the bottom and top
+  // walls, d: number mean of the bodies' volume-equivalent diameters, σn: the target normal
+  // stress, ρ: the particle density; ResolveShearRate). 0 → shear_velocity_m_s. [0, 0.01]
+  double max_inertial_number = 0.0;
+  // Name of the accuracy preset these options came from ("fast", "default", "accurate"), or
+  // empty; recorded in the result, the engine does not read it.
+  std::string accuracy;
   double max_shear_ratio = 0.2;
   ShearedHalf moving_half = ShearedHalf::kLower;
   ShearForceMeasure force_measure = ShearForceMeasure::kMovingHalf;
@@ -77,7 +86,25 @@ struct DirectShearOptions {
   std::int64_t progress_interval_steps = 500;
 };
 
+// Largest max_inertial_number accepted: 10× the quasi-static bound I ≈ 1e-3 (GDR MiDi 2004);
+// above it a shear box measures a rate effect (+8 % peak at 4.4e-3, docs/performance.md).
+inline constexpr double kMaxShearInertialNumber = 0.01;
+
 Status ValidateDirectShearOptions(const DirectShearOptions& options);
+
+// The shear rate a test of `specimen` runs at: the velocity (given, or from
+// max_inertial_number), the height between the walls and the number-mean volume-equivalent
+// diameter it is measured with, the target σn, and the inertial number at the start,
+// I = (v/H) d / √(σn/ρ).
+struct ShearRate {
+  double velocity_m_s = 0.0;
+  double height_m = 0.0;
+  double mean_diameter_m = 0.0;
+  double normal_stress_pa = 0.0;
+  double inertial_number = 0.0;
+  bool from_inertial_number = false;  // velocity from max_inertial_number
+};
+StatusOr<ShearRate> ResolveShearRate(const Specimen& specimen, const DirectShearOptions& options);
 
 // One point of the series; forces and stresses are averages over the sample interval, the
 // rest is the state at its end.
@@ -102,7 +129,7 @@ struct ShearSample {
   double void_ratio = 0.0;
   double coordination_number = 0.0;
   double mean_mobilisation = 0.0;    // mean I_m over particle contacts
-  double inertial_number = 0.0;      // (v/H) d_mean / √(σn/ρ)
+  double inertial_number = 0.0;      // (v/H) d_mean / √(σn/ρ), current H and σn (ShearRate)
   double kinetic_energy_j = 0.0;
 };
 
@@ -144,6 +171,7 @@ struct ShearResult {
   Index escaped_bodies = 0;  // centres outside both box halves at the end
   double time_step_s = 0.0;
   double rayleigh_fraction = 0.0;
+  ShearRate rate;  // the velocity used (options.shear_velocity_m_s is set to it) and I at start
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
   DirectShearOptions options;

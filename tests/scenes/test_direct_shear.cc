@@ -8,7 +8,10 @@
 // (≈ 1 s in Release).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <limits>
+#include <numbers>
 
 #include "engine/io/h5.h"
 #include "engine/io/shear_result.h"
@@ -145,6 +148,103 @@ TEST(DirectShear, BadOptionsNameTheField) {
   d = DirectShearOptions{};
   d.shear_velocity_m_s = 0.0;
   EXPECT_EQ(ValidateDirectShearOptions(d).code(), StatusCode::kInvalidArgument);
+}
+
+// Velocity from an inertial-number ceiling: v = I H / d √(σn/ρ), with H the height between the
+// specimen's walls and d the number mean of its bodies' volume-equivalent diameters, measured
+// here from the specimen itself; the test runs at that velocity and records it.
+TEST(DirectShear, VelocityFromAnInertialNumberFollowsTheDefinition) {
+  const Specimen& sp = SharedSpecimen();
+  const double height = sp.walls[kSpecimenTop].point.z() - sp.walls[kSpecimenBottom].point.z();
+  double sum_d = 0.0;
+  for (double v : sp.body_volume_m3) sum_d += std::cbrt(6.0 * v / std::numbers::pi);
+  const double d = sum_d / static_cast<double>(sp.body_volume_m3.size());
+  // 1–2 mm uniform by number: mean 1.5 mm, within the sampling error of 400 draws.
+  EXPECT_NEAR(d, 1.5e-3, 0.05e-3);
+  const double sn = 40e3, rho = sp.density_kg_m3, target = 1e-3;
+  const double expected = target * height / d * std::sqrt(sn / rho);
+
+  DirectShearOptions o = FastShear(0.4);
+  o.normal_stress_pa = sn;
+  o.max_inertial_number = target;
+  o.shear_velocity_m_s = 123.0;  // ignored when the velocity comes from I
+  auto rate = ResolveShearRate(sp, o);
+  ASSERT_TRUE(rate.ok()) << rate.status().message();
+  EXPECT_TRUE(rate->from_inertial_number);
+  EXPECT_NEAR(rate->height_m, height, 1e-15);
+  EXPECT_NEAR(rate->mean_diameter_m, d, 1e-15);
+  EXPECT_NEAR(rate->velocity_m_s, expected, 1e-12 * expected);
+  EXPECT_NEAR(rate->inertial_number, target, 1e-12 * target);
+  // σn = 0 → the specimen's consolidation stress, v ∝ √σn.
+  o.normal_stress_pa = 0.0;
+  auto at_consolidation = ResolveShearRate(sp, o);
+  ASSERT_TRUE(at_consolidation.ok());
+  EXPECT_NEAR(at_consolidation->velocity_m_s / expected, std::sqrt(sp.target_stress_pa / sn),
+              1e-12);
+  // Without a ceiling the given velocity is used and its I reported.
+  o.max_inertial_number = 0.0;
+  o.shear_velocity_m_s = 0.02;
+  auto given = ResolveShearRate(sp, o);
+  ASSERT_TRUE(given.ok());
+  EXPECT_FALSE(given->from_inertial_number);
+  EXPECT_DOUBLE_EQ(given->velocity_m_s, 0.02);
+  EXPECT_NEAR(given->inertial_number,
+              0.02 / height * d / std::sqrt(sp.target_stress_pa / rho), 1e-15);
+
+  // A short test at that velocity: the walls move at it (displacement = v t), the result and
+  // its file record it, and the series' I starts at the target (H grows as the sample dilates).
+  o = FastShear(0.4);
+  o.normal_stress_pa = sn;
+  o.max_inertial_number = target;
+  o.max_shear_ratio = 0.01;
+  o.residual_from_ratio = 0.005;
+  o.peak_window_ratio = 0.0;
+  o.snapshot_ratios = {0.0};
+  o.keep_force_chains = false;
+  o.accuracy = "fast";
+  auto r = RunDirectShear(sp, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_NEAR(r->options.shear_velocity_m_s, expected, 1e-12 * expected);
+  EXPECT_NEAR(r->rate.inertial_number, target, 1e-12 * target);
+  const ShearSample& last = r->series.back();
+  EXPECT_NEAR(last.displacement_m, expected * last.time_s, 1e-6 * last.displacement_m);
+  for (size_t k = 1; k < r->series.size(); ++k) {
+    // I = (v/H) d / √(σn/ρ) with this sample's H and σn.
+    const ShearSample& p = r->series[k];
+    const double h = p.top_wall_z_m - sp.walls[kSpecimenBottom].point.z();
+    EXPECT_NEAR(p.inertial_number, expected / h * d / std::sqrt(p.normal_stress_pa / rho),
+                1e-9 * p.inertial_number);
+  }
+  const std::string path =
+      (std::filesystem::temp_directory_path() / "graindem_test_shear_rate.h5").string();
+  ASSERT_TRUE(WriteShearResultFile(path, r.value()).ok());
+  {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    const H5::Group root = file.openGroup("/");
+    EXPECT_NEAR(h5::ReadDoubleAttribute(root, "shear_velocity_m_s"), expected, 1e-12 * expected);
+    EXPECT_NEAR(h5::ReadDoubleAttribute(root, "start_inertial_number"), target, 1e-12 * target);
+    EXPECT_DOUBLE_EQ(h5::ReadDoubleAttribute(root, "max_inertial_number"), target);
+    EXPECT_NEAR(h5::ReadDoubleAttribute(root, "start_height_m"), height, 1e-15);
+    EXPECT_NEAR(h5::ReadDoubleAttribute(root, "mean_diameter_m"), d, 1e-15);
+    EXPECT_EQ(h5::ReadStringAttribute(root, "shear_velocity_source"), "max_inertial_number");
+    EXPECT_EQ(h5::ReadStringAttribute(root, "accuracy"), "fast");
+  }
+  std::filesystem::remove(path);
+  std::filesystem::remove(path.substr(0, path.size() - 3) + ".xdmf");
+}
+
+TEST(DirectShear, InertialNumberCeilingOutsideItsRangeIsRefused) {
+  for (double bad : {-1e-4, 0.011, std::numeric_limits<double>::quiet_NaN()}) {
+    DirectShearOptions d;
+    d.max_inertial_number = bad;
+    const Status s = ValidateDirectShearOptions(d);
+    EXPECT_EQ(s.code(), StatusCode::kInvalidArgument) << bad;
+    EXPECT_NE(s.message().find("direct_shear.max_inertial_number"), std::string::npos);
+    EXPECT_NE(s.message().find("[0, 0.01]"), std::string::npos) << s.message();
+  }
+  DirectShearOptions ok;
+  ok.max_inertial_number = kMaxShearInertialNumber;
+  EXPECT_TRUE(ValidateDirectShearOptions(ok).ok());
 }
 
 TEST(Campaign, TwoStressesGiveAMohrCoulombLine) {
