@@ -31,8 +31,33 @@ void AddLabFlags(CLI::App* s, LabFlags& f) {
                 "final shear displacement / box length (default 0.2)");
   s->add_option("--rayleigh-fraction", f.rayleigh_fraction,
                 "time step / Rayleigh time (default 0.1)");
+  s->add_option("--accuracy", f.accuracy,
+                "accuracy preset of the specimen and the shear test: fast (0.2 t_R, inertial "
+                "number <= 1e-3), default (0.1 t_R, I <= 3e-4) or accurate (0.05 t_R, I <= 1e-4); "
+                "sets the time step and the shear velocity (docs/performance.md)")
+      ->check(CLI::IsMember({"fast", "default", "accurate"}));
   s->add_option("--seed", f.seed, "random seed of the insertion (default 1)");
 }
+
+namespace {
+
+v1::Accuracy AccuracyFromName(const std::string& name) {
+  if (name == "fast") return v1::ACCURACY_FAST;
+  if (name == "default") return v1::ACCURACY_DEFAULT;
+  if (name == "accurate") return v1::ACCURACY_ACCURATE;
+  return v1::ACCURACY_UNSPECIFIED;
+}
+
+std::string AccuracyName(v1::Accuracy a) {
+  switch (a) {
+    case v1::ACCURACY_FAST: return "fast";
+    case v1::ACCURACY_DEFAULT: return "default";
+    case v1::ACCURACY_ACCURATE: return "accurate";
+    default: return "";
+  }
+}
+
+}  // namespace
 
 bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) {
   if (static_cast<int>(f.shear_test) + static_cast<int>(f.specimen) +
@@ -40,7 +65,23 @@ bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) 
     *error = "choose one of --shear-test, --specimen, --campaign";
     return false;
   }
+  const v1::Accuracy accuracy = AccuracyFromName(f.accuracy);
+  if (!f.accuracy.empty() && accuracy == v1::ACCURACY_UNSPECIFIED) {
+    *error = "--accuracy " + f.accuracy + ": not one of fast, default, accurate";
+    return false;
+  }
+  if (accuracy != v1::ACCURACY_UNSPECIFIED && f.rayleigh_fraction != 0.0) {
+    *error = "--accuracy sets the time step: give either --accuracy or --rayleigh-fraction, "
+             "not both";
+    return false;
+  }
+  if (accuracy != v1::ACCURACY_UNSPECIFIED && f.shear_velocity_m_s != 0.0) {
+    *error = "--accuracy sets the shear velocity: give either --accuracy or --shear-velocity, "
+             "not both";
+    return false;
+  }
   v1::SpecimenSpec sp;
+  sp.set_accuracy(accuracy);
   if (f.particles > 0) sp.set_particle_count(f.particles);
   for (const std::string& t : f.templates) {
     sp.add_template_names(t.rfind("templates/", 0) == 0 ? t : "templates/" + t);
@@ -58,6 +99,7 @@ bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) 
   sh.set_shear_velocity_m_s(f.shear_velocity_m_s);
   sh.set_max_shear_ratio(f.max_shear_ratio);
   sh.set_rayleigh_fraction(f.rayleigh_fraction);
+  sh.set_accuracy(accuracy);
   if (f.specimen) {
     *spec->mutable_specimen() = sp;
   } else if (f.shear_test) {
@@ -90,6 +132,22 @@ bool ParseLabJobSpec(const std::string& text, v1::JobSpec* spec) {
   return spec->has_specimen() || spec->has_shear_test() || spec->has_campaign();
 }
 
+std::string LabAccuracyText(const v1::JobSpec& spec) {
+  v1::Accuracy specimen = v1::ACCURACY_UNSPECIFIED, shear = v1::ACCURACY_UNSPECIFIED;
+  if (spec.has_specimen()) {
+    specimen = spec.specimen().accuracy();
+  } else if (spec.has_shear_test()) {
+    if (spec.shear_test().has_specimen()) specimen = spec.shear_test().specimen().accuracy();
+    shear = spec.shear_test().shear().accuracy();
+  } else if (spec.has_campaign()) {
+    specimen = spec.campaign().specimen().accuracy();
+    shear = spec.campaign().shear().accuracy();
+  }
+  const std::string a = AccuracyName(specimen), b = AccuracyName(shear);
+  if (a.empty() || b.empty() || a == b) return a.empty() ? b : a;
+  return "specimen " + a + ", shear " + b;
+}
+
 std::string LabProgressText(const v1::Job& j) {
   const v1::Progress& p = j.progress();
   char b[200] = "";
@@ -106,7 +164,8 @@ std::string LabProgressText(const v1::Job& j) {
   } else {
     std::snprintf(b, sizeof b, "%s%s", test.c_str(), p.stage().c_str());
   }
-  return b;
+  const std::string accuracy = LabAccuracyText(j.spec());
+  return accuracy.empty() ? std::string(b) : std::string(b) + "  accuracy " + accuracy;
 }
 
 std::string LabResultText(const v1::Job& j) {
@@ -123,7 +182,8 @@ std::string LabResultText(const v1::Job& j) {
                                                     : " (atan tau/sigma_n)",
                   r.void_ratio(), r.bodies());
   }
-  return b;
+  const std::string accuracy = LabAccuracyText(j.spec());
+  return accuracy.empty() ? std::string(b) : std::string(b) + "; accuracy " + accuracy;
 }
 
 }  // namespace graindem::client

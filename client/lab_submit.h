@@ -26,6 +26,10 @@ struct LabFlags {
   double shear_velocity_m_s = 0.0;
   double max_shear_ratio = 0.0;
   double rayleigh_fraction = 0.0;
+  // --accuracy fast|default|accurate: the preset for the specimen and the shear parts (sets the
+  // time step and the shear velocity; not together with --rayleigh-fraction or
+  // --shear-velocity). Empty → the knobs.
+  std::string accuracy;
   std::uint64_t seed = 0;
 
   bool any() const { return shear_test || specimen || campaign; }
@@ -41,9 +45,15 @@ bool LabSpecFromFlags(const LabFlags& flags, v1::JobSpec* spec, std::string* err
 // the file is a scene).
 bool ParseLabJobSpec(const std::string& text, v1::JobSpec* spec);
 
-// "consolidation 34.2 kPa e 0.712" / "test 2/4 shear 7.3 % tau 31.2 kPa sigma_n 50.1 kPa".
+// The accuracy presets a lab spec asks for: "fast", "specimen default, shear fast", or empty
+// when none is set.
+std::string LabAccuracyText(const v1::JobSpec& spec);
+
+// "consolidation 34.2 kPa e 0.712" / "test 2/4 shear 7.3 % tau 31.2 kPa sigma_n 50.1 kPa",
+// then "  accuracy fast" when the job carries its spec and it sets a preset.
 std::string LabProgressText(const v1::Job& job);
-// "peak friction angle 41.2 deg, residual 36.9 deg, void ratio 0.652" (SUCCEEDED lab jobs).
+// "peak friction angle 41.2 deg, residual 36.9 deg, void ratio 0.652" (SUCCEEDED lab jobs),
+// then "; accuracy fast" likewise.
 std::string LabResultText(const v1::Job& job);
 
 }  // namespace graindem::client

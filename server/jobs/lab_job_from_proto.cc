@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "engine/scenes/accuracy_presets.h"
 #include "engine/scenes/template_shape_source.h"
 
 namespace graindem::jobs {
@@ -49,6 +50,32 @@ void Set(double v, T& target) {
   if (v != 0.0) target = v;
 }
 
+// The preset an `accuracy` field asks for: nullptr for ACCURACY_UNSPECIFIED (the knobs as
+// given); INVALID_ARGUMENT with the allowed names for a value this server does not know.
+StatusOr<const AccuracyPreset*> PresetFromProto(v1::Accuracy a, const std::string& prefix) {
+  switch (a) {
+    case v1::ACCURACY_UNSPECIFIED: return static_cast<const AccuracyPreset*>(nullptr);
+    case v1::ACCURACY_FAST: return &kFastAccuracy;
+    case v1::ACCURACY_DEFAULT: return &kDefaultAccuracy;
+    case v1::ACCURACY_ACCURATE: return &kAccurateAccuracy;
+    default: break;
+  }
+  std::string names;
+  for (int k = v1::Accuracy_MIN; k <= v1::Accuracy_MAX; ++k) {
+    if (!v1::Accuracy_IsValid(k)) continue;
+    names += (names.empty() ? "" : ", ") + v1::Accuracy_Name(static_cast<v1::Accuracy>(k));
+  }
+  return InvalidArgument(prefix + "accuracy = " + std::to_string(static_cast<int>(a)) +
+                         " is not one of " + names);
+}
+
+// A preset sets its knobs; giving the knob too is ambiguous, so it is refused.
+Status PresetConflict(v1::Accuracy a, const std::string& prefix, const char* knob,
+                      const std::string& what_it_sets) {
+  return InvalidArgument(prefix + knob + ": set either accuracy (" + v1::Accuracy_Name(a) +
+                         " sets " + what_it_sets + ") or " + knob + ", not both");
+}
+
 Vec3 Moments(const v1::ShapeTemplate& t) {
   return Vec3(t.principal_moment_1_m5(), t.principal_moment_2_m5(), t.principal_moment_3_m5());
 }
@@ -89,6 +116,15 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
   o.sizes.basis = spec.size_basis() == v1::SIZE_BASIS_BY_MASS ? SizeBasis::kByMass
                                                               : SizeBasis::kByNumber;
   Set(spec.target_stress_pa(), o.consolidation.target_stress_pa);
+  StatusOr<const AccuracyPreset*> preset = PresetFromProto(spec.accuracy(), f);
+  if (!preset.ok()) return preset.status();
+  if (const AccuracyPreset* p = preset.value()) {
+    if (spec.rayleigh_fraction() != 0.0) {
+      return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
+                            "it to " + Num(p->rayleigh_fraction));
+    }
+    o.rayleigh_fraction = p->rayleigh_fraction;
+  }
   Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
   Set(spec.wall_speed_m_s(), o.consolidation.wall_speed_m_s);
   Set(spec.max_time_s(), o.consolidation.max_time_s);
@@ -149,6 +185,24 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
       f);
   if (!checked.ok()) return checked;
   Set(spec.normal_stress_pa(), o.normal_stress_pa);
+  // A preset sets the time step and, through its inertial-number ceiling, the velocity; the
+  // velocity itself is computed from the specimen when the test starts (ResolveShearRate).
+  StatusOr<const AccuracyPreset*> preset = PresetFromProto(spec.accuracy(), f);
+  if (!preset.ok()) return preset.status();
+  if (const AccuracyPreset* p = preset.value()) {
+    if (spec.rayleigh_fraction() != 0.0) {
+      return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
+                            "it to " + Num(p->rayleigh_fraction));
+    }
+    if (spec.shear_velocity_m_s() != 0.0) {
+      return PresetConflict(spec.accuracy(), f, "shear_velocity_m_s",
+                            "it from the inertial number I = " + Num(p->max_inertial_number) +
+                                " when the test starts");
+    }
+    o.rayleigh_fraction = p->rayleigh_fraction;
+    o.max_inertial_number = p->max_inertial_number;
+    o.accuracy = std::string(p->name);
+  }
   Set(spec.shear_velocity_m_s(), o.shear_velocity_m_s);
   Set(spec.max_shear_ratio(), o.max_shear_ratio);
   Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
