@@ -24,7 +24,9 @@
 // ceiling (1e-4) was not measured separately: it is a margin below the converged reference.
 // The default preset reproduces the engine's defaults (kDefaultRayleighFraction; the shape
 // template's clump sampling, 2^13 points × 16 replicas; DirectShearOptions' 1 mm/s is below its
-// ceiling for the paper's boxes).
+// ceiling for the paper's boxes). In a job spec (ShearOptions.accuracy) the ceiling becomes the
+// shear velocity, the fastest the preset allows (DirectShearOptions::max_inertial_number,
+// resolved from the specimen when the test starts; docs/direct-shear.md).
 #pragma once
 
 #include <array>

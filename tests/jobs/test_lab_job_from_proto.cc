@@ -57,14 +57,13 @@ TEST_P(Preset, ReachesBothPartsOfACampaign) {
   EXPECT_DOUBLE_EQ(o->shear.max_inertial_number, p.max_inertial_number);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Accuracy, Preset,
-    ::testing::Values(PresetCase{v1::ACCURACY_FAST, &kFastAccuracy},
-                      PresetCase{v1::ACCURACY_DEFAULT, &kDefaultAccuracy},
-                      PresetCase{v1::ACCURACY_ACCURATE, &kAccurateAccuracy}),
-    [](const ::testing::TestParamInfo<PresetCase>& p) {
-      return std::string(p.param.preset->name);
-    });
+INSTANTIATE_TEST_SUITE_P(Accuracy, Preset,
+                         ::testing::Values(PresetCase{v1::ACCURACY_FAST, &kFastAccuracy},
+                                           PresetCase{v1::ACCURACY_DEFAULT, &kDefaultAccuracy},
+                                           PresetCase{v1::ACCURACY_ACCURATE, &kAccurateAccuracy}),
+                         [](const ::testing::TestParamInfo<PresetCase>& p) {
+                           return std::string(p.param.preset->name);
+                         });
 
 TEST(PresetMapping, UnspecifiedLeavesTheKnobs) {
   v1::ShearOptions spec;
@@ -146,9 +145,9 @@ TEST(PresetConflict, UnknownPresetIsRefusedWithTheAllowedNames) {
                 "spec.shear_test.shear.accuracy = 7 " + names);
   v1::SpecimenSpec specimen;
   specimen.set_accuracy(static_cast<v1::Accuracy>(-1));
-  ExpectInvalid(SpecimenOptionsFromProto(specimen, "spec.shear_test.specimen", kNoTemplates)
-                    .status(),
-                "spec.shear_test.specimen.accuracy = -1 " + names);
+  ExpectInvalid(
+      SpecimenOptionsFromProto(specimen, "spec.shear_test.specimen", kNoTemplates).status(),
+      "spec.shear_test.specimen.accuracy = -1 " + names);
 }
 
 // A 150-sphere specimen made in the job and sheared 2 % with ACCURACY_FAST (0.2 t_R, I ≤ 1e-3):

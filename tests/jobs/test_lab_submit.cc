@@ -85,13 +85,11 @@ TEST(LabSubmitAccuracy, StatusLinesNameThePreset) {
   EXPECT_EQ(LabProgressText(job).find("accuracy"), std::string::npos);
   job.mutable_spec()->mutable_shear_test()->mutable_shear()->set_accuracy(v1::ACCURACY_FAST);
   const std::string result = LabResultText(job);
-  EXPECT_EQ(result.substr(result.size() - std::string("; accuracy fast").size()),
-            "; accuracy fast")
+  EXPECT_EQ(result.substr(result.size() - std::string("; accuracy fast").size()), "; accuracy fast")
       << result;
   EXPECT_NE(LabProgressText(job).find("  accuracy fast"), std::string::npos);
   // Parts with different presets (possible in a JSON spec) are both named.
-  job.mutable_spec()->mutable_shear_test()->mutable_specimen()->set_accuracy(
-      v1::ACCURACY_ACCURATE);
+  job.mutable_spec()->mutable_shear_test()->mutable_specimen()->set_accuracy(v1::ACCURACY_ACCURATE);
   EXPECT_EQ(LabAccuracyText(job.spec()), "specimen accurate, shear fast");
 }
 
