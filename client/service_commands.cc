@@ -75,18 +75,7 @@ std::string JobName(const std::string& given) {
 }
 
 std::unique_ptr<v1::Jobs::Stub> Connect(const ConnectionOptions& c) {
-  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
-  if (!c.tls_ca.empty()) {
-    std::ifstream in(c.tls_ca);
-    std::stringstream pem;
-    pem << in.rdbuf();
-    grpc::SslCredentialsOptions ssl;
-    ssl.pem_root_certs = pem.str();
-    creds = grpc::SslCredentials(ssl);
-  }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(64 << 20);
-  return v1::Jobs::NewStub(grpc::CreateCustomChannel(c.server, creds, args));
+  return v1::Jobs::NewStub(OpenChannel(c));
 }
 
 void Prepare(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline) {
@@ -131,7 +120,15 @@ void PrintJob(const v1::Job& j) {
                 CodeName(static_cast<grpc::StatusCode>(j.error().code())),
                 j.error().message().c_str());
   }
-  if (j.state() == v1::SUCCEEDED) {
+  if (j.state() == v1::SUCCEEDED && j.kind() == v1::JOB_KIND_TEMPLATE) {
+    // A template library (docs/template-library.md): no bodies, steps or simulated time.
+    const v1::ResultInfo& r = j.result();
+    std::printf("  result: %s, %lld bytes, sha256 %s; compute %.3f s\n  templates:",
+                r.file_name().c_str(), static_cast<long long>(r.size_bytes()),
+                r.sha256_hex().c_str(), r.compute_time_s());
+    for (const std::string& t : r.template_names()) std::printf(" %s", t.c_str());
+    std::printf("\n");
+  } else if (j.state() == v1::SUCCEEDED) {
     const v1::ResultInfo& r = j.result();
     std::printf("  result: %s, %lld bytes, sha256 %s; %d bodies, %lld steps, t = %.6g s, "
                 "kinetic energy %.4e J, compute %.3f s\n",
@@ -142,14 +139,41 @@ void PrintJob(const v1::Job& j) {
   }
 }
 
+}  // namespace
+
+std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c) {
+  std::shared_ptr<grpc::ChannelCredentials> creds = grpc::InsecureChannelCredentials();
+  if (!c.tls_ca.empty()) {
+    std::ifstream in(c.tls_ca);
+    std::stringstream pem;
+    pem << in.rdbuf();
+    grpc::SslCredentialsOptions ssl;
+    ssl.pem_root_certs = pem.str();
+    creds = grpc::SslCredentials(ssl);
+  }
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(64 << 20);
+  return grpc::CreateCustomChannel(c.server, creds, args);
+}
+
+void PrepareContext(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline) {
+  Prepare(ctx, c, deadline);
+}
+
+int ExitCodeForRpc(grpc::StatusCode code) { return ExitCodeFor(code); }
+
+int ReportRpcError(const grpc::Status& s) { return Report(s); }
+
+int ExitCodeForJob(const v1::Job& job) { return ExitForJob(job); }
+
+std::string MessageToJsonLine(const google::protobuf::Message& m) { return ToJson(m); }
+
 std::string RandomRequestId() {
   std::mt19937_64 rng(std::random_device{}());
   char id[40];
   std::snprintf(id, sizeof(id), "cli-%016llx", static_cast<unsigned long long>(rng()));
   return id;
 }
-
-}  // namespace
 
 void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c) {
   cmd->add_option("--server", c.server, "graindemd address host:port (env GRAINDEM_SERVER)");
@@ -344,21 +368,26 @@ int ServiceCommands::List() const {
 }
 
 int ServiceCommands::Watch(const std::string& name) const {
-  auto stub = Connect(connection_);
+  return WatchJobUntilDone(connection_, name, force_chain_interval_s_, nullptr);
+}
+
+int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& name,
+                      double force_chain_interval_s, v1::Job* final_job) {
+  auto stub = Connect(connection);
   grpc::ClientContext ctx;
-  Prepare(ctx, connection_, false);
+  Prepare(ctx, connection, false);
   v1::WatchJobRequest request;
   request.set_name(name);
-  request.set_force_chain_interval_s(force_chain_interval_s_);
+  request.set_force_chain_interval_s(force_chain_interval_s);
   auto reader = stub->WatchJob(&ctx, request);
-  const bool tty = !connection_.json && ::isatty(STDOUT_FILENO) != 0;
+  const bool tty = !connection.json && ::isatty(STDOUT_FILENO) != 0;
   v1::JobUpdate update;
   v1::Job last;
   std::string last_line;
   while (reader->Read(&update)) {
     last = update.job();
     const v1::Progress& p = last.progress();
-    if (connection_.json) {
+    if (connection.json) {
       std::printf("%s\n", ToJson(update).c_str());
     } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
       const int width = 30;
@@ -391,7 +420,7 @@ int ServiceCommands::Watch(const std::string& name) const {
       if (line != last_line) std::printf("%s\n", line);
       last_line = line;
     }
-    if (update.has_force_chains() && !connection_.json) {
+    if (update.has_force_chains() && !connection.json) {
       const v1::ForceChainSnapshot& f = update.force_chains();
       std::printf("%sforce chains at t = %.6g s: %d contacts, %d strong (mean normal force %.4e N)\n",
                   tty ? "\n" : "", f.simulated_time_s(), f.contact_count(), f.strong_size(),
@@ -402,7 +431,8 @@ int ServiceCommands::Watch(const std::string& name) const {
   if (tty) std::printf("\n");
   grpc::Status s = reader->Finish();
   if (!s.ok()) return Report(s);
-  if (!connection_.json) PrintJob(last);
+  if (!connection.json) PrintJob(last);
+  if (final_job != nullptr) *final_job = last;
   return ExitForJob(last);
 }
 

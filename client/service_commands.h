@@ -7,8 +7,11 @@
 //   9 resource exhausted            10 out of range               11 digest mismatch
 #pragma once
 
+#include <grpcpp/grpcpp.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,6 +30,28 @@ struct ConnectionOptions {
 // --server, --token, --tls-ca, --json, --timeout on `cmd`; defaults from the environment.
 void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c);
 ConnectionOptions ConnectionFromEnvironment();
+
+// The pieces every service command shares (also used by `graindem templates list | get | create
+// | delete`, client/templates_command.h).
+// A channel to c.server (TLS when c.tls_ca is set).
+std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c);
+// The bearer token and, with `deadline`, the per-call deadline c.timeout_s.
+void PrepareContext(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline);
+// The exit code of a gRPC status (the table above; OK → 0).
+int ExitCodeForRpc(grpc::StatusCode code);
+// Prints "error: CODE: message" to stderr; returns ExitCodeForRpc(s.error_code()).
+int ReportRpcError(const grpc::Status& s);
+// The exit code of a finished job: 0 SUCCEEDED, 5 CANCELLED, 6 FAILED (0 while not finished).
+int ExitCodeForJob(const v1::Job& job);
+// A message as JSON with the proto field names (one line).
+std::string MessageToJsonLine(const google::protobuf::Message& m);
+// "cli-" and 16 random hex digits: the request id of a call that gives none.
+std::string RandomRequestId();
+// Follows `job_name` (jobs/{id}) until it ends, printing progress (a bar on a terminal, plain
+// lines when piped, JSON updates with c.json) and then the job. `last` (if not null) receives
+// the final job. Returns ExitCodeForJob of it, or the exit code of the failed stream.
+int WatchJobUntilDone(const ConnectionOptions& c, const std::string& job_name,
+                      double force_chain_interval_s, v1::Job* last);
 
 // Downloads the result file of `job` (jobs/{id} or {id}) to `output` (resumable through
 // `output`.part, SHA-256 verified; `max_bytes` > 0 stops early). Prints one line; returns the

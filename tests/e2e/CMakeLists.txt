@@ -2,3 +2,8 @@
 graindem_test(e2e_tests SOURCES test_service_e2e.cc test_templates_e2e.cc server_process.cc
   LIBS graindem_proto graindem_service_test_support graindem_engine graindem_shape gRPC::grpc++)
 add_dependencies(e2e_tests graindem graindemd)
+
+# `graindem templates list | get | create | delete` against a real graindemd.
+graindem_test(templates_cli_e2e_tests SOURCES test_templates_cli_e2e.cc server_process.cc
+  LIBS graindem_proto graindem_service_test_support graindem_engine gRPC::grpc++)
+add_dependencies(templates_cli_e2e_tests graindem graindemd)
