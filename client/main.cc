@@ -65,7 +65,13 @@ int main(int argc, char** argv) {
   graindem::client::ServiceCommands service(app);
   graindem::client::ReportCommand report(app);
   graindem::client::XdmfCommand xdmf(app);
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help prints and exits 0; any other bad flag is an invalid argument: exit 2, as the
+    // service commands' table says (client/service_commands.h). CLI11 names the flag.
+    return app.exit(e) == 0 ? 0 : 2;
+  }
   if (report.Selected()) return report.Run();
   if (xdmf.Selected()) return xdmf.Run();
   if (templates.Selected()) return templates.Run();
