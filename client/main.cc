@@ -1,7 +1,9 @@
-// graindem: command-line client. `run --local` runs a scene in-process (no server) through the
-// same job runner the server uses (server/jobs/scene_job_runner.h), so a local run and a
-// server run of one scene give the same datasets; `demo` runs the built-in settling sphere bed
-// the same way;
+// graindem: command-line client. `run --local` runs a scene, or a laboratory job spec
+// (specimen, shear test, campaign: graindem.v1.JobSpec JSON), in-process (no server) through the
+// same validation and job runners the server uses (server/job_validation.h,
+// server/jobs/scene_job_runner.h, server/jobs/lab_job_runner.h) and the same built-in template
+// library, so a local run and a server run of one job give the same datasets; `demo` runs the
+// built-in settling sphere bed the same way;
 // `submit | status | list | watch | cancel | fetch` talk to graindemd (client/service_commands.h).
 #include <spdlog/spdlog.h>
 
@@ -9,12 +11,17 @@
 #include <cstdio>
 #include <string>
 
+#include "client/lab_submit.h"
 #include "client/report_command.h"
 #include "client/service_commands.h"
 #include "client/templates_command.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/scene_from_proto.h"
+#include "server/job_validation.h"
+#include "server/jobs/lab_job_runner.h"
 #include "server/jobs/scene_job_runner.h"
+#include "server/store/atomic_file.h"
+#include "server/template_catalog.h"
 
 namespace {
 
@@ -40,6 +47,67 @@ void PrintSummary(const char* what, const graindem::RunSummary& s, const std::st
       out.c_str());
 }
 
+// `run --local` of a laboratory job spec, with the built-in templates and `libraries`.
+int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::string>& libraries,
+                  int threads, const std::string& output) {
+  using graindem::server::TemplateCatalog;
+  std::vector<TemplateCatalog::LibraryFile> files;
+  for (const std::string& f : graindem::server::LibraryFilesIn(graindem::server::DefaultBuiltinTemplatesDir())) {
+    files.push_back({f, TemplateCatalog::Origin::kBuiltin});
+  }
+  for (const std::string& f : libraries) files.push_back({f, TemplateCatalog::Origin::kServerLibrary});
+  std::vector<std::string> log;
+  const TemplateCatalog catalog(files, &log);
+  graindem::server::ValidatedJob job;
+  if (grpc::Status s = graindem::server::JobOfSpec(spec, &catalog, &job); !s.ok()) {
+    spdlog::error("{}", s.error_message());
+    return s.error_code() == grpc::StatusCode::NOT_FOUND ? 3 : 2;
+  }
+  if (job.kind == graindem::v1::JOB_KIND_TEMPLATE) {
+    spdlog::error("spec.template_build: template jobs run on graindemd (graindem templates create)");
+    return 2;
+  }
+  if (!job.specimen_job_id.empty()) {
+    spdlog::error("spec.shear_test.specimen_job: a local run has no job store; give the specimen "
+                  "inline (spec.shear_test.specimen)");
+    return 2;
+  }
+  graindem::jobs::LabJobOptions o;
+  o.output_path = output;
+  o.threads = threads;
+  o.progress_interval_s = 2.0;
+  o.progress = [](const graindem::World&, const graindem::jobs::LabJobProgress& p) {
+    graindem::v1::Job j;
+    graindem::v1::Progress* pr = j.mutable_progress();
+    pr->set_stage(p.stage);
+    pr->set_test_index(p.test_index);
+    pr->set_test_count(p.test_count);
+    pr->set_shear_ratio(p.figures.shear_ratio);
+    pr->set_shear_stress_pa(p.figures.shear_stress_pa);
+    pr->set_normal_stress_pa(p.figures.normal_stress_pa);
+    pr->set_void_ratio(p.figures.void_ratio);
+    std::fprintf(stderr, "%5.1f %%  %s\n", 100.0 * p.fraction,
+                 graindem::client::LabProgressText(j).c_str());
+  };
+  auto r = graindem::jobs::RunLabJob(job.lab, o);
+  if (!r.ok()) {
+    spdlog::error("{}", r.status().message());
+    return ExitCodeFor(r.status());
+  }
+  graindem::v1::Job done;
+  done.set_kind(job.kind);
+  graindem::v1::ResultInfo* info = done.mutable_result();
+  info->set_void_ratio(r->void_ratio);
+  info->set_bodies(r->bodies);
+  info->set_peak_friction_angle_deg(r->peak_friction_angle_deg);
+  info->set_residual_friction_angle_deg(r->residual_friction_angle_deg);
+  std::printf("%s: %s; %lld steps, %.4g s simulated, %.1f s wall -> %s\n",
+              graindem::v1::JobKind_Name(job.kind).c_str(),
+              graindem::client::LabResultText(done).c_str(), static_cast<long long>(r->steps),
+              r->simulated_time_s, r->wall_seconds, output.c_str());
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -48,12 +116,17 @@ int main(int argc, char** argv) {
   int threads = 0;
   app.add_option("--threads", threads, "engine threads (0 = all cores)")->check(CLI::NonNegativeNumber);
 
-  CLI::App* run = app.add_subcommand("run", "run a scene (JSON, graindem.v1.Scene)");
+  CLI::App* run = app.add_subcommand(
+      "run", "run a scene (graindem.v1.Scene JSON) or a laboratory job spec (graindem.v1.JobSpec JSON)");
   std::string scene_path, out_path;
   bool local = false;
-  run->add_option("scene", scene_path, "scene JSON file")->required();
+  run->add_option("scene", scene_path, "scene or job spec JSON file")->required();
   run->add_option("-o,--output", out_path, "HDF5 result file")->required();
   run->add_flag("--local", local, "run in-process, without a server");
+  std::vector<std::string> run_libraries;
+  run->add_option("--templates", run_libraries,
+                  "template library files for a laboratory job spec (besides the built-in one)")
+      ->check(CLI::ExistingFile);
 
   CLI::App* demo = app.add_subcommand("demo", "run the built-in demo: a sphere bed settling under gravity");
   std::string demo_out = "demo.h5";
@@ -96,6 +169,12 @@ int main(int argc, char** argv) {
     if (!local) {
       spdlog::error("run: add --local to run in-process, or use `graindem submit` for graindemd");
       return 2;
+    }
+    if (auto text = graindem::store::ReadWholeFile(scene_path); text.ok()) {
+      graindem::v1::JobSpec spec;
+      if (graindem::client::ParseLabJobSpec(text.value(), &spec)) {
+        return RunLabLocally(spec, run_libraries, threads, out_path);
+      }
     }
     std::string json;
     auto scene = graindem::jobs::LoadSceneFile(scene_path, &json);

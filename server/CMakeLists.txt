@@ -13,8 +13,9 @@ add_library(graindem_jobs
 target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_shape graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 
-# Pieces the server and the client share: digests and the engine → gRPC status mapping.
-add_library(graindem_service_common sha256.cc service_status.cc)
+# Pieces the server and the client share: digests, the engine → gRPC status mapping, the
+# template catalog and job-spec validation (`graindem run --local` runs job specs as graindemd does).
+add_library(graindem_service_common sha256.cc service_status.cc template_catalog.cc job_validation.cc)
 target_link_libraries(graindem_service_common PUBLIC graindem_jobs gRPC::grpc++
   PRIVATE OpenSSL::Crypto graindem_warnings)
 
@@ -23,11 +24,9 @@ add_library(graindem_server
   auth.cc
   blocking_pool.cc
   job_manager.cc
-  job_validation.cc
   jobs_service.cc
   page_token.cc
   store/job_store.cc
-  template_catalog.cc
   templates_service.cc)
 target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_jobs graindem_shape
   gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)

@@ -31,29 +31,6 @@ namespace {
 volatile std::sig_atomic_t g_stop = 0;
 void OnSignal(int) { g_stop = 1; }
 
-std::vector<std::string> LibrariesIn(const std::string& dir) {
-  std::vector<std::string> files;
-  std::error_code ec;
-  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
-    if (e.is_regular_file() && e.path().extension() == ".h5") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  return files;
-}
-
-// The library the server ships (built from the bundled NIST sand with the server): next to the
-// executable in a build tree (build/share/...), or in ../share of an installed bin/.
-std::string DefaultBuiltinTemplates() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (ec) return "";
-  for (const char* rel : {"share/graindem/templates", "../share/graindem/templates"}) {
-    const std::filesystem::path dir = exe.parent_path() / rel;
-    if (std::filesystem::is_directory(dir, ec)) return dir.lexically_normal().string();
-  }
-  return "";
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -88,7 +65,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--templates", libraries, "template library files (graindem templates build)")
       ->check(CLI::ExistingFile);
-  std::string builtin_templates = DefaultBuiltinTemplates();
+  std::string builtin_templates = graindem::server::DefaultBuiltinTemplatesDir();
   app.add_option("--builtin-templates", builtin_templates,
                  "folder of the built-in template libraries (*.h5, the bundled NIST sand); "
                  "empty: plain spheres only")
@@ -146,11 +123,11 @@ int main(int argc, char** argv) {
     spdlog::error("--builtin-templates: '{}' is not a folder", builtin_templates);
     return 2;
   }
-  for (const std::string& f : LibrariesIn(builtin_templates)) library_files.push_back({f, Origin::kBuiltin});
+  for (const std::string& f : graindem::server::LibraryFilesIn(builtin_templates)) library_files.push_back({f, Origin::kBuiltin});
   for (const std::string& f : libraries) library_files.push_back({f, Origin::kServerLibrary});
   jobs.created_templates_dir = data_dir + "/templates";
   std::filesystem::create_directories(jobs.created_templates_dir);
-  for (const std::string& f : LibrariesIn(jobs.created_templates_dir)) {
+  for (const std::string& f : graindem::server::LibraryFilesIn(jobs.created_templates_dir)) {
     library_files.push_back({f, Origin::kCreated});
   }
   graindem::server::TemplateCatalog catalog(library_files, &log);

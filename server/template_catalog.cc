@@ -25,6 +25,27 @@ std::string TemplateIdOf(const std::string& name) {
   return id;
 }
 
+std::string DefaultBuiltinTemplatesDir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return "";
+  for (const char* rel : {"share/graindem/templates", "../share/graindem/templates"}) {
+    const std::filesystem::path dir = exe.parent_path() / rel;
+    if (std::filesystem::is_directory(dir, ec)) return dir.lexically_normal().string();
+  }
+  return "";
+}
+
+std::vector<std::string> LibraryFilesIn(const std::string& dir) {
+  std::vector<std::string> files;
+  std::error_code ec;
+  for (const auto& e : std::filesystem::directory_iterator(dir, ec)) {
+    if (e.is_regular_file() && e.path().extension() == ".h5") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 namespace {
 
 v1::ShapeTemplate PlainSphere() {

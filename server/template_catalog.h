@@ -24,6 +24,12 @@ bool IsValidTemplateId(const std::string& id);
 // A library template's name mapped onto that alphabet (lower case, other characters → '-').
 std::string TemplateIdOf(const std::string& name);
 
+// The folder of the built-in libraries: share/graindem/templates next to the executable (a
+// build tree) or in ../share (an installed bin/); empty when neither exists.
+std::string DefaultBuiltinTemplatesDir();
+// The *.h5 files of a folder, sorted; none when it does not exist.
+std::vector<std::string> LibraryFilesIn(const std::string& dir);
+
 class TemplateCatalog {
  public:
   enum class Origin { kBuiltin, kServerLibrary, kCreated };

@@ -1,6 +1,7 @@
 // End to end: a real graindemd on a free loopback port, driven by the real graindem client
 // and by gRPC stubs. Scenes are tens to hundreds of spheres over short simulated times.
 #include <gtest/gtest.h>
+#include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
 
 #include <atomic>
@@ -426,6 +427,61 @@ v1::ShearOptions FastShear() {
   o.add_snapshot_ratios(0.0);
   o.add_snapshot_ratios(0.04);
   return o;
+}
+
+// The README's promise for laboratory jobs: a shear test of clumps run by graindemd and by
+// `graindem run --local` (same job spec JSON, other thread count) gives the same datasets bit
+// for bit. The clump template is made on the server first (a coarse one: 6 spheres), and the
+// local run reads the server's template file.
+TEST_F(ServiceE2E, ClumpShearTestOnTheServerGivesTheDatasetsOfALocalRun) {
+  StartServer({"--engine-threads", "2"});
+  {
+    grpc::ClientContext ctx;
+    v1::CreateTemplateRequest create;
+    v1::TemplateBuildSpec* b = create.mutable_spec();
+    b->set_template_id("coarse");
+    b->mutable_virtual_sand()->set_count(1);
+    b->mutable_clump()->set_max_spheres(6);
+    b->mutable_clump()->set_mesh_level(3);
+    v1::Job made;
+    ASSERT_TRUE(server_->Templates()->CreateTemplate(&ctx, create, &made).ok());
+    ASSERT_EQ(WaitFor(made.name(), IsDone, 60.0).state(), v1::SUCCEEDED);
+  }
+  v1::SubmitJobRequest req;
+  v1::SpecimenSpec specimen = SmallSpecimen();
+  specimen.set_particle_count(30);
+  specimen.mutable_box_size_m()->set_x(8e-3);
+  specimen.mutable_box_size_m()->set_y(8e-3);
+  specimen.mutable_box_size_m()->set_z(30e-3);
+  specimen.add_template_names("templates/coarse-001");
+  *req.mutable_spec()->mutable_shear_test()->mutable_specimen() = specimen;
+  *req.mutable_spec()->mutable_shear_test()->mutable_shear() = FastShear();
+  req.mutable_spec()->mutable_shear_test()->mutable_shear()->set_max_shear_ratio(0.04);
+  grpc::ClientContext ctx;
+  v1::Job job;
+  const grpc::Status submitted = server_->Jobs()->SubmitJob(&ctx, req, &job);
+  ASSERT_TRUE(submitted.ok()) << submitted.error_message();
+  job = WaitFor(job.name(), IsDone, 300.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << job.error().message() << server_->log();
+  ASSERT_EQ(RunClient("fetch " + job.name() + " -o " + Path("server.h5") + Server()).exit_code, 0);
+
+  std::string json;
+  ASSERT_TRUE(google::protobuf::util::MessageToJsonString(req.spec(), &json).ok());
+  std::ofstream(Path("job.json")) << json;
+  const CliResult local =
+      RunClient("--threads 1 run --local " + Path("job.json") + " -o " + Path("local.h5") +
+                " --templates " + Path("data/templates/coarse-001.h5"));
+  ASSERT_EQ(local.exit_code, 0) << local.output;
+  EXPECT_NE(local.output.find("peak friction angle"), std::string::npos) << local.output;
+  EXPECT_EQ(CompareResultFiles(Path("local.h5"), Path("server.h5")), "");
+  // The job spec errors of a local run name the field as the server's do.
+  std::ofstream(Path("bad.json"))
+      << R"({"shear_test": {"specimen": {"template_names": ["templates/no-such-grain"]}}})";
+  const CliResult bad = RunClient("run --local " + Path("bad.json") + " -o " + Path("bad.h5"));
+  EXPECT_EQ(bad.exit_code, 3) << bad.output;
+  EXPECT_NE(bad.output.find("spec.shear_test.specimen.template_names[0]"), std::string::npos)
+      << bad.output;
+  EXPECT_FALSE(fs::exists(Path("bad.h5")));
 }
 
 TEST_F(ServiceE2E, ShearTestJobMakesItsSpecimenShearsItAndReportsFrictionAngles) {
