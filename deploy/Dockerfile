@@ -24,6 +24,7 @@ RUN cmake -S . -B /build -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DGRAINDEM_BUILD_TESTS=OFF -DGRAINDEM_BUILD_BENCH=OFF \
     && cmake --build /build -j "$(nproc)" --target graindemd graindem graindem-health \
     && install -D -m 0755 -t /out/usr/local/bin /build/graindemd /build/graindem /build/graindem-health \
+    && install -D -m 0644 -t /out/usr/local/share/graindem/templates /build/share/graindem/templates/*.h5 \
     && install -D -m 0644 deploy/graindemd.conf /out/etc/graindemd/graindemd.conf
 
 FROM debian:12-slim AS runtime

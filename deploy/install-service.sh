@@ -9,6 +9,7 @@
 #   /etc/systemd/system/graindemd.service              the unit (deploy/graindemd.service)
 #   /etc/graindemd/graindemd.conf                      the configuration; an existing one is kept
 #                                                      (the new one goes next to it as .new)
+#   $PREFIX/share/graindem/templates/*.h5              the built-in template library (NIST sand)
 #   $PREFIX/share/doc/graindem/operations.md           the operations guide
 #   system user and group "graindem"; /var/lib/graindemd comes from the unit's StateDirectory
 # Options (environment): BUILD_DIR (default build), PREFIX (default /usr/local), DESTDIR (stage
@@ -30,8 +31,12 @@ if [ -z "$DESTDIR" ] && [ "$(id -u)" -ne 0 ]; then
   exit 1
 fi
 
+if ! ls "$BUILD_DIR"/share/graindem/templates/*.h5 > /dev/null 2>&1; then
+  echo "install-service: $BUILD_DIR/share/graindem/templates/*.h5 not found; build graindemd first" >&2
+  exit 3
+fi
 install -d "$DESTDIR$PREFIX/bin" "$DESTDIR/etc/systemd/system" "$DESTDIR/etc/graindemd" \
-  "$DESTDIR$PREFIX/share/doc/graindem"
+  "$DESTDIR$PREFIX/share/doc/graindem" "$DESTDIR$PREFIX/share/graindem/templates"
 install -m 0755 "$BUILD_DIR/graindemd" "$BUILD_DIR/graindem" "$BUILD_DIR/graindem-health" \
   "$DESTDIR$PREFIX/bin/"
 sed "s|/usr/local/|$PREFIX/|g" deploy/graindemd.service > "$DESTDIR/etc/systemd/system/graindemd.service.tmp"
@@ -43,6 +48,7 @@ if [ -e "$DESTDIR/etc/graindemd/graindemd.conf" ]; then
 else
   install -m 0644 deploy/graindemd.conf "$DESTDIR/etc/graindemd/graindemd.conf"
 fi
+install -m 0644 "$BUILD_DIR"/share/graindem/templates/*.h5 "$DESTDIR$PREFIX/share/graindem/templates/"
 install -m 0644 docs/operations.md "$DESTDIR$PREFIX/share/doc/graindem/operations.md"
 
 if [ -n "$DESTDIR" ]; then

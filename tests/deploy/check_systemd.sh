@@ -20,6 +20,8 @@ done
 [ -f "$unit" ] || fail "unit not installed"
 [ -f "$conf" ] || fail "config not installed"
 [ -f "$root/usr/local/share/doc/graindem/operations.md" ] || fail "operations.md not installed"
+# The built-in template library, where an installed graindemd looks for it (../share of bin/).
+[ -f "$root/usr/local/share/graindem/templates/nist-sand.h5" ] || fail "built-in template library not installed"
 [ "$(stat -c %a "$unit")" = 644 ] || fail "unit mode $(stat -c %a "$unit"), want 644"
 
 # Static checks: the keys the service relies on.
