@@ -14,7 +14,7 @@
 // threads are measured side by side.
 // The one-thread cost is also given as the thread's CPU time, which a machine shared with
 // other work does not inflate; the load average at the start is printed.
-//   bench_scaling [--max-spheres N] [--repeats R] [--steps S] [--steps-budget SPHERE_STEPS]
+//   bench_scaling [--min-spheres N] [--max-spheres N] [--kinds spheres|rods|both] [--repeats R] [--steps S] [--steps-budget SPHERE_STEPS]
 #include <malloc.h>
 #include <omp.h>
 
@@ -136,13 +136,16 @@ double Median(std::vector<double> v) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::int64_t max_spheres = 1000000;
+  std::int64_t min_spheres = 1000, max_spheres = 1000000;
+  std::string kinds = "both";
   int repeats = 3;
   std::int64_t steps = 100;  // per world
   double budget = 3e7;       // sphere-steps per timing
   for (int a = 1; a + 1 < argc; ++a) {
     const std::string arg = argv[a];
     if (arg == "--max-spheres") max_spheres = std::atoll(argv[++a]);
+    else if (arg == "--min-spheres") min_spheres = std::atoll(argv[++a]);
+    else if (arg == "--kinds") kinds = argv[++a];
     else if (arg == "--repeats") repeats = std::atoi(argv[++a]);
     else if (arg == "--steps") steps = std::atoll(argv[++a]);
     else if (arg == "--steps-budget") budget = std::atof(argv[++a]);
@@ -156,7 +159,8 @@ int main(int argc, char** argv) {
               "CPU | 1 thread, wall | 2 threads, wall | speed-up 1→2 (wall) | bytes / sphere "
               "|\n|---|---|---|---|---|---|---|---|---|\n");
   for (int clumps = 0; clumps < 2; ++clumps) {
-    for (std::int64_t n = 1000; n <= max_spheres; n *= 10) {
+    if (kinds != "both" && (kinds == "rods") != (clumps == 1)) continue;
+    for (std::int64_t n = min_spheres; n <= max_spheres; n *= 10) {
       const double bodies = clumps ? static_cast<double>(n) / 3.0 : static_cast<double>(n);
       const Scene scene = Lattice(static_cast<int>(std::lround(std::cbrt(bodies))), clumps != 0);
       const double spheres = static_cast<double>(scene.members.size());

@@ -15,6 +15,7 @@
 #include "client/report_command.h"
 #include "client/service_commands.h"
 #include "client/templates_command.h"
+#include "client/templates_service_commands.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/scene_from_proto.h"
 #include "server/job_validation.h"
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
   demo->add_option("--spheres", bed.count, "number of spheres")->check(CLI::Range(1, 1000000));
   demo->add_option("--duration", bed.duration, "simulated time [s]")->check(CLI::PositiveNumber);
   graindem::client::TemplatesCommand templates(app);
+  graindem::client::TemplateServiceCommands template_service(templates.subcommand());
   graindem::client::ServiceCommands service(app);
   graindem::client::ReportCommand report(app);
   graindem::client::XdmfCommand xdmf(app);
@@ -147,6 +149,7 @@ int main(int argc, char** argv) {
   }
   if (report.Selected()) return report.Run();
   if (xdmf.Selected()) return xdmf.Run();
+  if (template_service.Selected()) return template_service.Run();
   if (templates.Selected()) return templates.Run();
   if (service.Selected()) return service.Run();
 

@@ -32,7 +32,7 @@ void AddConnectionOptions(CLI::App* cmd, ConnectionOptions& c);
 ConnectionOptions ConnectionFromEnvironment();
 
 // The pieces every service command shares (also used by `graindem templates list | get | create
-// | delete`, client/templates_command.h).
+// | delete`, client/templates_service_commands.h).
 // A channel to c.server (TLS when c.tls_ca is set).
 std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c);
 // The bearer token and, with `deadline`, the per-call deadline c.timeout_s.

@@ -4,15 +4,8 @@
 //   graindem templates show library.h5
 // Inputs are NIST/VCCTL coefficient files (*.dat, `n m Re Im`) or point clouds (*.xyz,
 // `x y z` per line, fitted by least squares); folders are searched for both, in name order.
-// And the template library of graindemd (the Templates service,
-// proto/graindem/v1/templates.proto), with the connection flags and exit codes of the other
-// service commands (client/service_commands.h):
-//   graindem templates list [--full] [--page-size N]
-//   graindem templates get NAME
-//   graindem templates create --id ID (--sh FILE.dat | --points FILE.xyz | --virtual-sand N) …
-//       [--watch]
-//   graindem templates delete NAME
-// `create` reads the files here and sends the coefficients or points in the request.
+// (No gRPC here: the engine-only build tests these. The server's library — templates list, get,
+// create, delete — is client/templates_service_commands.h.)
 #pragma once
 
 #include <CLI/CLI.hpp>
@@ -23,7 +16,6 @@
 #include <vector>
 
 #include "client/ct_command.h"
-#include "client/service_commands.h"
 #include "engine/shape/shape_template.h"
 
 namespace graindem::client {
@@ -46,27 +38,8 @@ int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out);
 // Prints the table of an existing library. Exit code as above.
 int ShowTemplateLibrary(const std::string& path, std::FILE* out);
 
-// The flags of `templates create`. Zero / empty values leave the server's defaults
-// (CreateTemplateRequest, proto/graindem/v1/jobs.proto).
-struct TemplatesCreateFlags {
-  std::string id;
-  std::string sh_file;      // --sh: NIST/VCCTL coefficient file
-  std::string points_file;  // --points: `x y z` per line
-  int virtual_sand = 0;     // --virtual-sand N
-  std::vector<std::string> from;  // source templates of virtual sand
-  std::uint64_t seed = 0;         // of the virtual sand
-  double metres_per_unit = 1e-3;  // --length-unit of the files
-  int degree = 0;                 // 0: 15
-  double d_min = 0, r_min = 0, p_max = 0;
-  int max_spheres = 0;
-  std::uint64_t filling_seed = 0;
-  int mesh_level = 0;
-  std::string request_id, job_id, display_name;
-  bool watch = false;
-};
-
-// "templates/{id}" from "{id}" or "templates/{id}".
-std::string TemplateName(const std::string& given);
+// `x y z` per line (blank lines and `#` comments skipped), scaled to metres.
+StatusOr<std::vector<Vec3>> ReadPointFile(const std::string& path, double metres_per_unit);
 
 // Registers the `templates` subcommand on `app`. After parsing, if `Selected()`, `Run()`
 // executes it and returns the exit code.
@@ -78,6 +51,8 @@ class TemplatesCommand {
 
   bool Selected() const;
   int Run() const;
+  // The `templates` subcommand, for TemplateServiceCommands to add its commands to.
+  CLI::App* subcommand() const { return templates_; }
 
  private:
   CLI::App* templates_ = nullptr;
@@ -88,21 +63,6 @@ class TemplatesCommand {
   std::string show_path_;
   std::unique_ptr<CtCommand> from_ct_;  // templates from-ct
 
-  int List() const;
-  int Get() const;
-  int Create() const;
-  int Delete() const;
-  ConnectionOptions connection_;
-  CLI::App* list_ = nullptr;
-  CLI::App* get_ = nullptr;
-  CLI::App* create_ = nullptr;
-  CLI::App* delete_ = nullptr;
-  bool list_full_ = false;
-  int list_page_size_ = 100;
-  std::string name_;
-  TemplatesCreateFlags create_flags_;
-  CLI::Option* length_unit_option_ = nullptr;
-  CLI::Option* degree_option_ = nullptr;
 };
 
 }  // namespace graindem::client

@@ -167,11 +167,15 @@ std::optional<v1::ShapeTemplate> TemplateCatalog::Find(const std::string& name) 
   return it->second.proto;
 }
 
-std::optional<ShSurface> TemplateCatalog::Surface(const std::string& name) const {
+StatusOr<ShSurface> TemplateCatalog::Surface(const std::string& name) const {
   std::shared_lock lock(mu_);
   auto it = items_.find(name);
-  if (it == items_.end()) return std::nullopt;
-  return it->second.surface;
+  if (it == items_.end()) return NotFound("no template '" + name + "' on this server");
+  if (!it->second.surface) {
+    return FailedPrecondition("'" + name + "' has no spherical-harmonic surface (a " +
+                              v1::TemplateKind_Name(it->second.proto.kind()) + " template)");
+  }
+  return *it->second.surface;
 }
 
 int TemplateCatalog::size() const {

@@ -43,8 +43,9 @@ class TemplateCatalog {
   TemplateCatalog(const std::vector<LibraryFile>& files, std::vector<std::string>* log);
 
   std::optional<v1::ShapeTemplate> Find(const std::string& name) const;
-  // The SH surface a clump template was built from (for virtual sand), in metres.
-  std::optional<ShSurface> Surface(const std::string& name) const;
+  // The SH surface a clump template was built from (for virtual sand), in metres. NOT_FOUND
+  // for an unknown name, FAILED_PRECONDITION for a template without one (the plain sphere).
+  StatusOr<ShSurface> Surface(const std::string& name) const;
   int size() const;
   // Up to `page_size` templates after `after` (name order), without member spheres unless
   // `full`; `more` tells whether any follow.

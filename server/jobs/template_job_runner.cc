@@ -144,15 +144,13 @@ StatusOr<TemplateBuild> TemplateBuildFromProto(const v1::TemplateBuildSpec& spec
       const bool defaults = sources.empty();
       if (defaults) sources = default_sources;
       for (size_t k = 0; k < sources.size(); ++k) {
-        std::optional<ShSurface> s = surfaces ? surfaces(sources[k]) : std::nullopt;
+        StatusOr<ShSurface> s = surfaces ? surfaces(sources[k]) : StatusOr<ShSurface>(NotFound(
+                                                                     "no template library"));
         const std::string at =
             defaults ? g + "source_templates (default: the built-in library)"
                      : g + "source_templates[" + std::to_string(k) + "]";
-        if (!s) {
-          return NotFound(at + ": '" + sources[k] +
-                          "' is not a clump template with a spherical-harmonic surface on this server");
-        }
-        b.source_surfaces.push_back(std::move(*s));
+        if (!s.ok()) return Status(s.status().code(), at + ": " + s.status().message());
+        b.source_surfaces.push_back(std::move(s.value()));
       }
       if (b.source_surfaces.size() < 2) {
         return InvalidArgument(g + "source_templates: " + std::to_string(b.source_surfaces.size()) +

@@ -20,8 +20,8 @@
 
 namespace graindem::jobs {
 
-// The SH surface of a clump template by name ("templates/{id}"), or nothing.
-using SurfaceLookup = std::function<std::optional<ShSurface>(const std::string& name)>;
+// The SH surface of a clump template by name ("templates/{id}"); NOT_FOUND / FAILED_PRECONDITION.
+using SurfaceLookup = std::function<StatusOr<ShSurface>(const std::string& name)>;
 
 // A validated TemplateBuildSpec: what to build, with every default filled in.
 struct TemplateBuild {

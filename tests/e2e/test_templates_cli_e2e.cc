@@ -265,7 +265,10 @@ TEST_F(TemplatesCliE2E, BadFlagsExitTwoNamingTheFlag) {
       {"get", 2, "name"},
       // Checked by the server: the field path of the request.
       {"create --id Bad_Id --sh " + kShFile, 2, "spec.template_build.template_id"},
-      {"create --id x --virtual-sand 2 --from sphere," + kBuiltin, 3,
+      {"create --id x --virtual-sand 2 --from no-such-grain," + kBuiltin, 3,
+       "spec.template_build.virtual_sand.source_templates[0]"},
+      // The plain sphere exists but has no SH surface: FAILED_PRECONDITION.
+      {"create --id x --virtual-sand 2 --from sphere," + kBuiltin, 4,
        "spec.template_build.virtual_sand.source_templates[0]"},
   };
   for (const Case& c : cases) {

@@ -246,7 +246,7 @@ TEST_F(TemplatesE2E, BadRequestsGetTheirCodeAndField) {
   spec.mutable_virtual_sand()->add_source_templates(kBuiltinGrain);
   expect(spec, grpc::StatusCode::NOT_FOUND, "spec.template_build.virtual_sand.source_templates[0]");
   spec.mutable_virtual_sand()->set_source_templates(0, "templates/sphere");  // no SH surface
-  expect(spec, grpc::StatusCode::NOT_FOUND, "spec.template_build.virtual_sand.source_templates[0]");
+  expect(spec, grpc::StatusCode::FAILED_PRECONDITION, "spec.template_build.virtual_sand.source_templates[0]");
   spec.mutable_virtual_sand()->set_count(1001);
   expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.virtual_sand.count");
 
