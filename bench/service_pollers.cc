@@ -6,6 +6,7 @@
 // Progress) with the drop in %, measured side by side in one process; the order of the two runs
 // alternates between repeats so the noise of a shared machine shows. Goal: p99 < 5 ms, drop < 3%.
 #include <grpcpp/grpcpp.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <google/protobuf/util/json_util.h>
@@ -16,6 +17,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <functional>
 #include <string>
 #include <thread>
@@ -54,7 +57,33 @@ struct RunResult {
   long long steps = 0;
   double progress_steps_per_second = 0.0;  // last value seen while RUNNING
   double wall_s = 0.0;                     // submit to SUCCEEDED, as seen by the client
+  // CPU time over the job's run [s]: the whole graindemd process (engine thread + gRPC) and this
+  // bench process (the pollers and the bench's own watcher).
+  double server_cpu_s = 0.0;
+  double bench_cpu_s = 0.0;
 };
+
+// utime + stime of a process [s] (/proc/PID/stat fields 14 and 15).
+double ProcessCpuSeconds(pid_t pid) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto close = text.rfind(')');
+  if (close == std::string::npos) return 0.0;
+  std::istringstream rest(text.substr(close + 2));
+  std::string field;
+  double ticks = 0.0;
+  for (int k = 3; k <= 15 && rest >> field; ++k) {
+    if (k >= 14) ticks += std::stod(field);
+  }
+  return ticks / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+double SelfCpuSeconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  auto sec = [](const timeval& t) { return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec); };
+  return sec(u.ru_utime) + sec(u.ru_stime);
+}
 
 bool IsDone(const v1::Job& j) {
   return j.state() == v1::SUCCEEDED || j.state() == v1::FAILED || j.state() == v1::CANCELLED;
@@ -195,6 +224,7 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
     return r;
   }
 
+  const double server_cpu0 = ProcessCpuSeconds(server.pid()), bench_cpu0 = SelfCpuSeconds();
   std::atomic<bool> stop{false};
   std::vector<std::thread> busy;
   std::atomic<unsigned long long> spins{0};
@@ -217,6 +247,8 @@ RunResult RunOnce(const Options& o, bool with_pollers, const fs::path& dir) {
         }
       });
   r.wall_s = std::chrono::duration<double>(Clock::now() - submitted).count();
+  r.server_cpu_s = ProcessCpuSeconds(server.pid()) - server_cpu0;
+  r.bench_cpu_s = SelfCpuSeconds() - bench_cpu0;
   stop.store(true);
   for (std::thread& t : threads) t.join();
   for (std::thread& t : busy) t.join();
@@ -271,12 +303,13 @@ int main(int argc, char** argv) {
       "# %d spheres, %.3g s simulated, %d finished jobs in the store, engine threads %d; "
       "pollers: %d at %.3g Hz each (GetJob and ListJobs alternately)\n",
       o.spheres, o.duration_s, o.history_jobs, o.engine_threads, o.pollers, o.rate_hz);
-  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "rep",
-              "pollers", "compute_s", "steps", "steps/s", "prog_st/s", "get_n", "get_p50",
-              "get_p99", "get_max", "list_n", "list_p50", "list_p99", "list_max", "fail", "wall_s");
-  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s\n", "", "",
-              "[s]", "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]", "[ms]",
-              "", "[s]");
+  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s %10s %9s\n",
+              "rep", "pollers", "compute_s", "steps", "steps/s", "prog_st/s", "get_n", "get_p50",
+              "get_p99", "get_max", "list_n", "list_p50", "list_p99", "list_max", "fail", "wall_s",
+              "server_cpu", "bench_cpu");
+  std::printf("%-4s %-8s %10s %10s %12s %12s %7s %8s %8s %8s %7s %8s %8s %8s %5s %7s %10s %9s\n",
+              "", "", "[s]", "", "[1/s]", "[1/s]", "", "[ms]", "[ms]", "[ms]", "", "[ms]", "[ms]",
+              "[ms]", "", "[s]", "[s]", "[s]");
   std::vector<double> drops, drops_progress;
   Latencies all;
   bool ok = true;
@@ -292,11 +325,12 @@ int main(int argc, char** argv) {
       const Latencies& l = r.lat;
       std::printf(
           "%-4d %-8d %10.3f %10lld %12.1f %12.1f %7zu %8.2f %8.2f %8.2f %7zu %8.2f %8.2f "
-          "%8.2f %5d %7.2f\n",
+          "%8.2f %5d %7.2f %10.2f %9.2f\n",
           rep, with ? o.pollers : 0, r.compute_time_s, r.steps, StepsPerSecond(r),
           r.progress_steps_per_second, l.get_ms.size(), Percentile(l.get_ms, 0.5),
           Percentile(l.get_ms, 0.99), Max(l.get_ms), l.list_ms.size(), Percentile(l.list_ms, 0.5),
-          Percentile(l.list_ms, 0.99), Max(l.list_ms), l.failures, r.wall_s);
+          Percentile(l.list_ms, 0.99), Max(l.list_ms), l.failures, r.wall_s, r.server_cpu_s,
+          r.bench_cpu_s);
       std::fflush(stdout);
       (with ? loaded : base) = std::move(r);
     }

@@ -27,6 +27,7 @@ class ServerProcess {
   void Kill();            // SIGKILL, then reap
   int Terminate();        // SIGTERM, wait ≤ 10 s; returns the exit status (−1 on timeout)
   const std::string& address() const { return address_; }
+  pid_t pid() const { return pid_; }
   std::string log() const;
 
   std::unique_ptr<v1::Jobs::Stub> Jobs() const;
