@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <grpcpp/grpcpp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -210,6 +211,53 @@ TEST_F(TemplatesE2E, PointCloudAndVirtualSandMakeTemplates) {
   EXPECT_GT(a.equivalent_diameter_m(), 0.8e-3);
   EXPECT_LT(a.equivalent_diameter_m(), 2.5e-3);
   EXPECT_EQ(Names().size(), 11u + 3u);
+}
+
+// An accepted template job is never lost: killed (SIGKILL) while it builds, it runs again after
+// the restart and makes every template once, as an uninterrupted job does.
+TEST_F(TemplatesE2E, ATemplateJobKilledMidwayFinishesAfterARestart) {
+  StartServer({"--progress-interval", "0.001"});
+  v1::TemplateBuildSpec sand;
+  sand.set_template_id("lot");
+  sand.mutable_virtual_sand()->set_count(12);
+  sand.mutable_clump()->set_max_spheres(6);
+  sand.mutable_clump()->set_mesh_level(3);
+  v1::Job job;
+  ASSERT_TRUE(Create(sand, &job).ok());
+  // Wait until at least one template is built, then kill the server.
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  for (;;) {
+    grpc::ClientContext ctx;
+    v1::GetJobRequest req;
+    req.set_name(job.name());
+    v1::Job now;
+    ASSERT_TRUE(server_->Jobs()->GetJob(&ctx, req, &now).ok());
+    if (now.progress().step() >= 1 || now.state() == v1::SUCCEEDED) {
+      job = now;
+      break;
+    }
+    ASSERT_LT(Clock::now(), deadline) << "no template built within 60 s";
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  server_->Kill();
+  ASSERT_EQ(job.state(), v1::RUNNING) << "the job ended before the kill";
+  ASSERT_LT(job.progress().step(), 12);
+  StartServer();
+  job = WaitDone(job.name(), 120.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << job.error().message() << server_->log();
+  EXPECT_EQ(job.attempts(), 2);
+  ASSERT_EQ(job.result().template_names_size(), 12);
+  const std::vector<std::string> names = Names();
+  EXPECT_EQ(names.size(), 11u + 12u);
+  for (const std::string& n : job.result().template_names()) {
+    EXPECT_EQ(std::count(names.begin(), names.end(), n), 1) << n;
+  }
+  int files = 0;
+  for (const auto& e : fs::directory_iterator(fs::path(Data()) / "templates")) {
+    EXPECT_EQ(e.path().extension(), ".h5") << e.path();  // no temporary file left behind
+    ++files;
+  }
+  EXPECT_EQ(files, 12);
 }
 
 TEST_F(TemplatesE2E, BadRequestsGetTheirCodeAndField) {
