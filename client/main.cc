@@ -79,14 +79,7 @@ int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::stri
   o.progress_interval_s = 2.0;
   o.progress = [](const graindem::World&, const graindem::jobs::LabJobProgress& p) {
     graindem::v1::Job j;
-    graindem::v1::Progress* pr = j.mutable_progress();
-    pr->set_stage(p.stage);
-    pr->set_test_index(p.test_index);
-    pr->set_test_count(p.test_count);
-    pr->set_shear_ratio(p.figures.shear_ratio);
-    pr->set_shear_stress_pa(p.figures.shear_stress_pa);
-    pr->set_normal_stress_pa(p.figures.normal_stress_pa);
-    pr->set_void_ratio(p.figures.void_ratio);
+    graindem::jobs::ToProgressProto(p, j.mutable_progress());
     std::fprintf(stderr, "%5.1f %%  %s\n", 100.0 * p.fraction,
                  graindem::client::LabProgressText(j).c_str());
   };

@@ -586,20 +586,7 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   o.interrupt = &interrupt_;
   o.progress_interval_s = options_.progress_interval_s;
   o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
-    OnProgress(entry, &w, [&p](v1::Progress* pr) {
-      pr->set_stage(p.stage);
-      pr->set_step(p.figures.step);
-      pr->set_simulated_time_s(p.figures.time_s);
-      pr->set_fraction(p.fraction);
-      pr->set_eta_s(p.eta_s);
-      pr->set_steps_per_second(p.member_steps_per_second);
-      pr->set_test_index(p.test_index);
-      pr->set_test_count(p.test_count);
-      pr->set_shear_ratio(p.figures.shear_ratio);
-      pr->set_shear_stress_pa(p.figures.shear_stress_pa);
-      pr->set_normal_stress_pa(p.figures.normal_stress_pa);
-      pr->set_void_ratio(p.figures.void_ratio);
-    });
+    OnProgress(entry, &w, [&p](v1::Progress* pr) { jobs::ToProgressProto(p, pr); });
   };
   StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
   if (!r.ok()) return r.status();

@@ -191,4 +191,19 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
   return sum;
 }
 
+void ToProgressProto(const LabJobProgress& p, v1::Progress* out) {
+  out->set_stage(p.stage);
+  out->set_step(p.figures.step);
+  out->set_simulated_time_s(p.figures.time_s);
+  out->set_fraction(p.fraction);
+  out->set_eta_s(p.eta_s);
+  out->set_steps_per_second(p.member_steps_per_second);
+  out->set_test_index(p.test_index);
+  out->set_test_count(p.test_count);
+  out->set_shear_ratio(p.figures.shear_ratio);
+  out->set_shear_stress_pa(p.figures.shear_stress_pa);
+  out->set_normal_stress_pa(p.figures.normal_stress_pa);
+  out->set_void_ratio(p.figures.void_ratio);
+}
+
 }  // namespace graindem::jobs

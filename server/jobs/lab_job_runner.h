@@ -63,4 +63,7 @@ struct LabJobSummary {
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);
 
+// The progress fields of a laboratory job (graindem.v1.Progress), as graindemd publishes them.
+void ToProgressProto(const LabJobProgress& p, v1::Progress* out);
+
 }  // namespace graindem::jobs
