@@ -5,6 +5,7 @@
 #include <H5Cpp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -38,6 +39,29 @@ class Cli : public ::testing::Test {
   }
   fs::path dir_;
 };
+
+// The README's `run --local` of a laboratory job spec: the shipped example (400 spheres, fast
+// preset) runs and writes a direct-shear result whose angles and rate are what it prints.
+TEST_F(Cli, RunLocalOfTheShearTestExampleWritesADirectShearResult) {
+  const std::string out = (dir_ / "shear.h5").string();
+  const Result r = RunCli("run --local " + std::string(GRAINDEM_SOURCE_DIR) +
+                          "/docs/examples/shear_test_job.json -o " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("JOB_KIND_SHEAR_TEST: peak friction angle"), std::string::npos) << r.output;
+  H5::H5File file(out, H5F_ACC_RDONLY);
+  const H5::Group root = file.openGroup("/");
+  EXPECT_EQ(graindem::h5::ReadStringAttribute(root, "format"), "graindem.direct_shear");
+  EXPECT_EQ(graindem::h5::ReadStringAttribute(root, "accuracy"), "fast");
+  // ACCURACY_FAST: the shear velocity puts the sample at the preset's ceiling I = 1e-3.
+  EXPECT_NEAR(graindem::h5::ReadDoubleAttribute(root, "start_inertial_number"), 1e-3, 1e-9);
+  const double peak = graindem::h5::ReadDoubleAttribute(root, "peak_friction_angle_deg");
+  char printed[32];
+  std::snprintf(printed, sizeof printed, "peak friction angle %.2f deg", peak);
+  EXPECT_NE(r.output.find(printed), std::string::npos) << r.output;
+  // A dense frictional sphere sample: the paper's spheres peak at 40°.
+  EXPECT_GT(peak, 30.0);
+  EXPECT_LT(peak, 50.0);
+}
 
 TEST_F(Cli, RunLocalWritesTheDocumentedHdf5Layout) {
   const std::string out = (dir_ / "out.h5").string();
