@@ -12,6 +12,7 @@
 
 #include "engine/io/h5.h"
 #include "tests/support/run_command.h"
+#include "tests/support/test_dir.h"
 
 namespace {
 
@@ -26,10 +27,7 @@ Result RunCli(const std::string& args) { return graindem::testing::RunCommand(kC
 class Cli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_cli_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = graindem::testing::FreshTestDir("graindem_cli_");
   }
   void TearDown() override { fs::remove_all(dir_); }
   std::string Write(const std::string& name, const std::string& text) {

@@ -16,6 +16,7 @@
 
 #include "tests/e2e/server_process.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
 
 namespace graindem::testing {
 namespace {
@@ -44,11 +45,7 @@ std::map<std::string, double> ParseSamples(const std::string& text) {
 class OpsE2E : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_ops_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = FreshTestDir("graindem_ops_");
   }
   void TearDown() override {
     server_.reset();

@@ -14,6 +14,7 @@
 #include "tests/e2e/server_process.h"
 #include "tests/server/hdf5_compare.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
 
 namespace graindem::testing {
 namespace {
@@ -28,11 +29,7 @@ bool IsDone(const v1::Job& j) {
 class ServiceE2E : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_e2e_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = FreshTestDir("graindem_e2e_");
   }
   void TearDown() override {
     server_.reset();

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "tests/e2e/server_process.h"
+#include "tests/support/test_dir.h"
 
 namespace graindem::testing {
 namespace {
@@ -51,11 +52,7 @@ Message FromJson(const std::string& output) {
 class TemplatesCliE2E : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_tcli_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = FreshTestDir("graindem_tcli_");
     server_ = std::make_unique<ServerProcess>((dir_ / "data").string(), std::vector<std::string>{});
     ASSERT_TRUE(server_->Start()) << server_->log();
   }

@@ -16,6 +16,7 @@
 #include "engine/shape/nist_sh_file.h"
 #include "tests/e2e/server_process.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
 
 namespace graindem::testing {
 namespace {
@@ -36,11 +37,7 @@ ShSurface NistGrain() {
 class TemplatesE2E : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_templates_e2e_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = FreshTestDir("graindem_templates_e2e_");
   }
   void TearDown() override {
     server_.reset();

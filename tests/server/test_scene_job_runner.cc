@@ -14,6 +14,7 @@
 #include "server/jobs/scene_job_runner.h"
 #include "tests/server/hdf5_compare.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
 
 namespace graindem::jobs {
 namespace {
@@ -23,11 +24,7 @@ namespace fs = std::filesystem;
 class SceneJobRunner : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("graindem_runner_" +
-            std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+    dir_ = graindem::testing::FreshTestDir("graindem_runner_");
     testing::SphereDropOptions o;
     o.spheres = 60;
     o.duration_s = 0.03;

@@ -1,0 +1,21 @@
+// A fresh, empty folder for the running GoogleTest test: <tmp>/<prefix><test name>, emptied if a
+// previous run left it. Fixtures remove it again in TearDown unless the test failed.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <string>
+
+namespace graindem::testing {
+
+inline std::filesystem::path FreshTestDir(const std::string& prefix) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() /
+      (prefix + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace graindem::testing
