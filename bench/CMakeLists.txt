@@ -58,3 +58,7 @@ if(TARGET graindem_proto)
   target_compile_definitions(service_pollers_bench PRIVATE GRAINDEM_BINARY_DIR="${PROJECT_BINARY_DIR}")
   add_dependencies(service_pollers_bench graindemd)
 endif()
+
+# Bitwise fingerprints of short runs: the same lines at two commits = the same physics.
+add_executable(bench_trajectory_digest trajectory_digest.cc)
+target_link_libraries(bench_trajectory_digest PRIVATE graindem_engine graindem_warnings)

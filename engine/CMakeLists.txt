@@ -3,7 +3,14 @@ add_library(graindem_engine
   physics/material.cc
   physics/bodies.cc
   physics/neighbor_list.cc
+  physics/integrator.cc
+  physics/clump_members.cc
+  physics/wall_contacts.cc
+  physics/contact_kernels.cc
+  physics/stability_guards.cc
   physics/world.cc
+  physics/world_state.cc
+  physics/time_step.cc
   scenes/scene.cc
   scenes/stage.cc
   scenes/scene_runner.cc

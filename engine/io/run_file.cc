@@ -84,6 +84,7 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         h5::WriteAttribute(root, "time_step_s", world.time_step());
         h5::WriteAttribute(root, "rayleigh_time_s", meta.rayleigh_time);
         h5::WriteAttribute(root, "rayleigh_fraction", meta.rayleigh_fraction);
+        h5::WriteAttribute(root, "time_step_rule", meta.time_step_rule);
         h5::WriteAttribute(root, "neighbor_skin_m", world.settings().neighbor_skin);
         h5::WriteAttribute(root, "kernel", world.kernel_name());
         h5::WriteAttribute(root, "scene_json", meta.scene_json);

@@ -17,6 +17,7 @@ struct RunFileMetadata {
   std::string scene_json;  // the input, verbatim
   double rayleigh_time = 0.0;
   double rayleigh_fraction = 0.0;
+  std::string time_step_rule;  // TimeStepChoice::Describe(): the step and what limits it
   std::vector<std::int64_t> body_clump_type;  // per body: clump type index, −1 plain sphere
   std::vector<std::string> clump_type_names;
 };

@@ -136,6 +136,7 @@ void WriteShear(H5::Group& root, const ShearResult& r) {
   h5::WriteAttribute(root, "escaped_bodies", static_cast<std::int64_t>(r.escaped_bodies));
   h5::WriteAttribute(root, "time_step_s", r.time_step_s);
   h5::WriteAttribute(root, "rayleigh_fraction", r.rayleigh_fraction);
+  h5::WriteAttribute(root, "time_step_rule", r.time_step_rule);
   h5::WriteAttribute(root, "steps", r.steps);
   h5::WriteAttribute(root, "wall_time_s", r.wall_seconds);
   const DirectShearOptions& o = r.options;

@@ -84,6 +84,7 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     }
     h5::WriteAttribute(root, "time_step_s", sp.run.time_step_s);
     h5::WriteAttribute(root, "rayleigh_time_s", sp.run.rayleigh_time_s);
+    h5::WriteAttribute(root, "time_step_rule", sp.run.time_step_rule);
     h5::WriteAttribute(root, "approach_time_s", sp.run.approach_time_s);
     h5::WriteAttribute(root, "servo_time_s", sp.run.servo_time_s);
     h5::WriteAttribute(root, "steps", sp.run.steps);
@@ -254,6 +255,9 @@ StatusOr<Specimen> ReadSpecimenFile(const std::string& path) {
     }
     sp.run.time_step_s = h5::ReadDoubleAttribute(root, "time_step_s");
     sp.run.rayleigh_time_s = h5::ReadDoubleAttribute(root, "rayleigh_time_s");
+    if (root.attrExists("time_step_rule")) {
+      sp.run.time_step_rule = h5::ReadStringAttribute(root, "time_step_rule");
+    }
     sp.run.approach_time_s = h5::ReadDoubleAttribute(root, "approach_time_s");
     sp.run.servo_time_s = h5::ReadDoubleAttribute(root, "servo_time_s");
     sp.run.steps = h5::ReadInt64Attribute(root, "steps");

@@ -442,9 +442,8 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   g.z_top = sp.walls[kSpecimenTop].point.z();
   g.z_mid = 0.5 * (g.z_bottom + g.z_top);
   // r_max: the largest body's bounding radius (a clump reaches beyond its largest member).
-  double r_min = std::numeric_limits<double>::max(), r_max = 0.0;
+  double r_max = 0.0;
   for (size_t m = 0; m < sp.members.radius.size(); ++m) {
-    r_min = std::min(r_min, sp.members.radius[m]);
     r_max = std::max(r_max, sp.members.offset[m].norm() + sp.members.radius[m]);
   }
   g.margin = 2.0 * r_max;
@@ -460,11 +459,13 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   if (Status st = table.SetPairFriction(0, 1, o.wall_friction); !st.ok()) return st;
   std::vector<Wall> walls = BuildShearBox(g, 1);
 
-  const double t_r = RayleighTime(r_min, sp.density_kg_m3, sp.material.youngs_modulus_pa,
-                                  sp.material.poisson_ratio);
+  TimeStepRequest step_request;
+  step_request.rayleigh_fraction = o.rayleigh_fraction;
+  const TimeStepChoice step = ChooseTimeStep(
+      RayleighSpheresOf(sp.bodies, sp.members, table, sp.density_kg_m3), step_request);
   WorldSettings settings;
   settings.gravity = sp.gravity;
-  settings.time_step = o.rayleigh_fraction * t_r;
+  settings.time_step = step.time_step;
   // Blow-up guard. Particles straddling the shear plane are dragged against the edge of the
   // fixed half's side wall and can be flung off it at speeds well above the box's (seen: 2 m/s
   // at 50 mm/s in a frictionless sample), so the guard sits far above any such event.
@@ -477,6 +478,7 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   result.bodies = world.bodies().size();
   result.time_step_s = settings.time_step;
   result.rayleigh_fraction = o.rayleigh_fraction;
+  result.time_step_rule = step.Describe();
   result.rate = rate.value();
   result.initial_void_ratio = sp.state.void_ratio;
 

@@ -171,6 +171,7 @@ struct ShearResult {
   Index escaped_bodies = 0;  // centres outside both box halves at the end
   double time_step_s = 0.0;
   double rayleigh_fraction = 0.0;
+  std::string time_step_rule;  // TimeStepChoice::Describe(): the step and what limits it
   ShearRate rate;  // the velocity used (options.shear_velocity_m_s is set to it) and I at start
   std::int64_t steps = 0;
   double wall_seconds = 0.0;

@@ -148,42 +148,36 @@ Status ValidateScene(const SceneDescription& scene) {
 }
 
 StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
-  TimeStepChoice c;
-  c.rayleigh_time = std::numeric_limits<double>::infinity();
+  // Bodies in scene order (spheres, then clumps), members in body order, as BuildWorld adds them.
+  std::vector<RayleighSphere> spheres;
+  Index body = 0, member = 0;
   for (const SphereSpec& b : scene.spheres) {
     const Material& m = scene.materials[static_cast<size_t>(b.material)];
-    c.rayleigh_time = std::min(
-        c.rayleigh_time, RayleighTime(b.radius, b.density, m.youngs_modulus_pa, m.poisson_ratio));
+    spheres.push_back({b.radius, b.density, m.youngs_modulus_pa, m.poisson_ratio, body++, member++});
   }
   for (const ClumpSpec& k : scene.clumps) {
     const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
     const Material& m = scene.materials[static_cast<size_t>(k.material)];
     const double density = t.mass / t.volume;
     for (double r : t.member_radii) {
-      c.rayleigh_time =
-          std::min(c.rayleigh_time, RayleighTime(r, density, m.youngs_modulus_pa, m.poisson_ratio));
+      spheres.push_back({r, density, m.youngs_modulus_pa, m.poisson_ratio, body, member++});
     }
+    ++body;
   }
-  if (!std::isfinite(c.rayleigh_time)) {
-    // No spheres: nothing constrains the step; use the given one or 1/1000 of the duration.
-    c.time_step = scene.time_step > 0.0 ? scene.time_step : scene.duration / 1000.0;
-    c.fraction = 0.0;
-    return c;
+  TimeStepRequest request;
+  request.time_step = scene.time_step;
+  request.rayleigh_fraction = scene.rayleigh_fraction;
+  // No spheres: nothing constrains the step; use the given one or 1/1000 of the duration.
+  request.fallback_step = scene.duration / 1000.0;
+  const TimeStepChoice c = ChooseTimeStep(spheres, request);
+  if (c.given && c.limiting_member >= 0 && c.fraction > kMaxRayleighFraction &&
+      !scene.force_time_step) {
+    return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
+                           " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
+                           " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
+                           " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+                           "] s. Set time_step.force = true to run anyway");
   }
-  if (scene.time_step > 0.0) {
-    c.time_step = scene.time_step;
-    c.fraction = c.time_step / c.rayleigh_time;
-    if (c.fraction > kMaxRayleighFraction && !scene.force_time_step) {
-      return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
-                             " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
-                             " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
-                             " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
-                             "] s. Set time_step.force = true to run anyway");
-    }
-    return c;
-  }
-  c.fraction = scene.rayleigh_fraction > 0.0 ? scene.rayleigh_fraction : kDefaultRayleighFraction;
-  c.time_step = c.fraction * c.rayleigh_time;
   return c;
 }
 

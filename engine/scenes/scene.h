@@ -8,6 +8,7 @@
 #include "engine/core/status.h"
 #include "engine/geometry/vec.h"
 #include "engine/physics/material.h"
+#include "engine/physics/time_step.h"
 #include "engine/physics/walls.h"
 #include "engine/physics/world.h"
 
@@ -67,15 +68,10 @@ struct SceneDescription {
   double max_speed = 0.0;      // [m/s]; 0 → automatic (see ChooseSpeedLimit)
 };
 
-struct TimeStepChoice {
-  double time_step = 0.0;      // [s]
-  double rayleigh_time = 0.0;  // smallest in the scene [s]
-  double fraction = 0.0;       // time_step / rayleigh_time
-};
-
 // Checks every field; the message names the field and the allowed range.
 Status ValidateScene(const SceneDescription& scene);
-// The step to use, or an error if a given step exceeds the stable limit without force.
+// The step to use (physics/time_step.h: the one rule of every World), or an error if a given
+// step exceeds the stable limit without force.
 StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene);
 // Speed above which the run is declared blown up: 10 × the largest speed the scene can
 // produce from its initial velocities, wall motion and a free fall across its extent.

@@ -412,18 +412,19 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   Material frictionless = o.material;
   frictionless.friction = o.consolidation.friction;
   frictionless.rolling_friction = 0.0;
-  double r_min = std::numeric_limits<double>::max();
-  for (double r : sample.members.radius) r_min = std::min(r_min, r);
-  const double t_r = RayleighTime(r_min, o.density_kg_m3, o.material.youngs_modulus_pa,
-                                  o.material.poisson_ratio);
+  MaterialTable materials({frictionless});
+  TimeStepRequest step_request;
+  step_request.rayleigh_fraction = o.rayleigh_fraction;
+  const TimeStepChoice step = ChooseTimeStep(
+      RayleighSpheresOf(sample.bodies, sample.members, materials, o.density_kg_m3), step_request);
   WorldSettings settings;
   settings.gravity = o.gravity;
-  settings.time_step = o.rayleigh_fraction * t_r;
+  settings.time_step = step.time_step;
   const ConsolidationOptions& c = o.consolidation;
   settings.max_speed =
       10.0 * (c.wall_speed_m_s + c.servo.max_speed_m_s + std::sqrt(2.0 * o.gravity.norm() * h)) +
       1.0;
-  World world(MaterialTable({frictionless}), sample.bodies, sample.members, walls, settings);
+  World world(std::move(materials), sample.bodies, sample.members, walls, settings);
 
   const double area = lx * ly;
   auto control = std::make_unique<ConsolidationControl>(c, area);
@@ -482,7 +483,8 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   sp.body_volume_m3 = sample.body_volume_m3;
   sp.walls = world.walls();
   sp.run.time_step_s = settings.time_step;
-  sp.run.rayleigh_time_s = t_r;
+  sp.run.rayleigh_time_s = step.rayleigh_time;
+  sp.run.time_step_rule = step.Describe();
   sp.run.approach_time_s = ctrl->approach_time();
   sp.run.servo_time_s = world.time() - ctrl->approach_time();
   sp.run.steps = world.step_count();

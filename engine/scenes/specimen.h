@@ -140,6 +140,7 @@ struct SpecimenState {
 struct SpecimenRun {
   double time_step_s = 0.0;
   double rayleigh_time_s = 0.0;
+  std::string time_step_rule;     // TimeStepChoice::Describe(); empty in files written before it
   double approach_time_s = 0.0;   // constant-speed phase
   double servo_time_s = 0.0;      // until equilibrium
   std::int64_t steps = 0;

@@ -1,0 +1,196 @@
+#include "engine/physics/contact_kernels.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <utility>
+
+#include "engine/physics/parallel.h"
+
+namespace graindem {
+
+void PairContacts::Resize(Index pairs) {
+  const size_t p = static_cast<size_t>(pairs);
+  force.resize(p);
+  torque_j.resize(p);
+  touching.assign(p, 1);
+}
+
+namespace {
+
+template <ContactTerms kTerms, bool kGravity>
+bool ComputeContactForces(const ContactKernelArgs& a) {
+  constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
+                 kLimitForce = kTerms.limit_force;
+  const double dt = a.dt;
+  const bool update_shear = a.update_shear;
+  const Index n = a.spheres;
+  NeighborList& neighbors = *a.neighbors;
+  const Index n_pairs = neighbors.pair_count();
+  const Vec3* x = a.position;
+  const Vec3* v = a.velocity;
+  const Vec3* w = a.angular_velocity;
+  const double* m = a.mass;
+  const double* rad = a.radius;
+  const double* limit = a.overlap_limit;
+  const Index* mat = a.material;
+  const MaterialTable& materials = *a.materials;
+  const std::vector<Wall>& walls = *a.walls;
+  const Index* row_start = neighbors.row_start().data();
+  const Index* partner = neighbors.partner().data();
+  const Index* col_start = neighbors.col_start().data();
+  const Index* col_pair = neighbors.col_pair().data();
+  Vec3* shear = neighbors.shear().data();
+  std::uint8_t* touching = a.pairs->touching.data();
+  Vec3* pair_force = a.pairs->force.data();
+  Vec3* pair_torque_j = a.pairs->torque_j.data();
+  WallContacts& wc = *a.wall_contacts;
+  const Index* cand_start = wc.candidate_start();
+  const Index* cand = wc.candidates();
+  Vec3* wall_shear = wc.shear();
+  Vec3* wall_contact_force = wc.contact_force();
+  std::uint8_t* wall_touching = wc.touching();
+  Vec3* force = a.force;
+  Vec3* torque = a.torque;
+  const Vec3 gravity = a.gravity;
+  const Vec3 zero = Vec3::Zero();
+  const Index nw = wc.walls();
+  const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
+  Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
+  int deep = 0;
+
+#pragma omp parallel if (n_pairs + n > kParallelThreshold)
+  {
+    // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
+    //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
+#pragma omp for schedule(static) reduction(| : deep)
+    for (Index blk = 0; blk < n_blocks; ++blk) {
+      const Index s_end = std::min(n, (blk + 1) * kContactBlock);
+      for (Index i = blk * kContactBlock; i < s_end; ++i) {
+        Vec3 f = zero, t = zero;
+        const Vec3 xi = x[i];
+        const double ri = rad[i];
+        const double limit_i = limit[i];
+        for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const Index j = partner[k];
+          const Vec3 delta = xi - x[j];
+          const double rsq = delta.squaredNorm();
+          const double radsum = ri + rad[j];
+          if (rsq >= radsum * radsum) {
+            // Separated: clear the history once (most listed pairs stay apart for many steps;
+            // the flag saves rewriting their buffers every step).
+            if (touching[k]) {
+              pair_force[k].setZero();
+              pair_torque_j[k].setZero();
+              if constexpr (kFriction) shear[k].setZero();
+              touching[k] = 0;
+            }
+            continue;
+          }
+          const double r = std::sqrt(rsq);
+          const double overlap = radsum - r;
+          if (overlap >= std::min(limit_i, limit[j])) deep = 1;
+          ContactGeometry g;
+          g.normal = delta / r;
+          g.overlap = overlap;
+          g.r_eff = ri * rad[j] / radsum;
+          g.m_eff = m[i] * m[j] / (m[i] + m[j]);
+          g.arm_i = ri - 0.5 * overlap;
+          g.arm_j = rad[j] - 0.5 * overlap;
+          const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
+          f += cf.force_i;
+          t += cf.torque_i;
+          pair_force[k] = cf.force_i;
+          pair_torque_j[k] = cf.torque_j;
+          touching[k] = 1;
+        }
+        for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
+          const Index wi = cand[c];
+          const Wall& wall = walls[static_cast<size_t>(wi)];
+          const size_t slot = wc.slot(i, wi);
+          const auto touch = TouchWall(wall, xi, ri);
+          if (!touch) {
+            if (wall_touching[slot]) {
+              if constexpr (kFriction) wall_shear[slot].setZero();
+              wall_contact_force[slot].setZero();
+              wall_touching[slot] = 0;
+            }
+            continue;
+          }
+          wall_touching[slot] = 1;
+          ContactGeometry g;
+          g.normal = touch->normal;
+          g.overlap = ri - touch->distance;
+          if (g.overlap >= limit_i) deep = 1;
+          g.r_eff = ri;
+          g.m_eff = m[i];
+          g.arm_i = ri - 0.5 * g.overlap;
+          g.arm_j = 0.0;
+          const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
+          wall_contact_force[slot] = cf.force_i;
+          block_wall_force[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
+          f += cf.force_i;
+          t += cf.torque_i;
+        }
+        force[i] = f;
+        torque[i] = t;
+      }
+    }
+
+    // 2. The j side of every pair, gathered per sphere in pair order; gravity.
+#pragma omp for schedule(static)
+    for (Index s = 0; s < n; ++s) {
+      Vec3 f = force[s], t = torque[s];
+      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
+        const Index k = col_pair[c];
+        if (!touching[k]) continue;
+        f -= pair_force[k];
+        t += pair_torque_j[k];
+      }
+      if constexpr (kGravity) f += m[s] * gravity;
+      force[s] = f;
+      torque[s] = t;
+    }
+  }
+  wc.FinishWallForces(n_blocks);
+  return deep != 0;
+}
+
+// Bits of a table index: friction, rolling, limit_force, gravity.
+constexpr ContactTerms TermsOf(unsigned bits) {
+  return ContactTerms{(bits & 1u) != 0, (bits & 2u) != 0, (bits & 4u) != 0};
+}
+
+constexpr unsigned TableIndex(ContactTerms t, bool gravity) {
+  return (t.friction ? 1u : 0u) | (t.rolling ? 2u : 0u) | (t.limit_force ? 4u : 0u) |
+         (gravity ? 8u : 0u);
+}
+
+template <unsigned... kBits>
+constexpr std::array<ContactKernel, sizeof...(kBits)> MakeKernelTable(
+    std::integer_sequence<unsigned, kBits...>) {
+  return {&ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0>...};
+}
+
+// Every combination of ContactTerms × gravity, instantiated once.
+constexpr auto kKernelTable = MakeKernelTable(std::make_integer_sequence<unsigned, 16>{});
+
+}  // namespace
+
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity) {
+  return kKernelTable[TableIndex(terms, gravity)];
+}
+
+std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity) {
+  return std::string(clumps ? "clumps" : "spheres") + (terms.friction ? "+friction" : "") +
+         (terms.rolling ? "+rolling" : "") + (terms.limit_force ? "+limit_force" : "") +
+         (gravity ? "+gravity" : "");
+}
+
+}  // namespace graindem

@@ -1,0 +1,76 @@
+// The force kernels: every pair and wall contact of the member spheres in one pass, with the
+// Hertz–Mindlin law of hertz_mindlin.h compiled for the terms a stage needs (ContactTerms) and,
+// for plain-sphere worlds, the weight. The table of specialisations is generated from
+// ContactTerms × gravity (contact_kernels.cc); each must give the numbers of the general kernel
+// wherever the terms it drops are zero (tests/engine/test_world.cc, Kernels.*).
+//
+// Order of summation, fixed so results are bitwise independent of the thread count:
+//   1. per sphere i, in blocks of kContactBlock: its row of listed pairs (i < j) and its
+//      candidate walls; the i side is summed at once, the j side (force on i, torque on j) goes
+//      to a per-pair buffer; each wall's force is summed per block;
+//   2. per sphere s: the j side of every pair in which s is second, in pair order; its weight.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "engine/geometry/vec.h"
+#include "engine/physics/bodies.h"
+#include "engine/physics/hertz_mindlin.h"
+#include "engine/physics/material.h"
+#include "engine/physics/neighbor_list.h"
+#include "engine/physics/wall_contacts.h"
+#include "engine/physics/walls.h"
+
+namespace graindem {
+
+// Spheres per block of the first pass (see the order of summation above).
+inline constexpr Index kContactBlock = 256;
+
+// Per listed pair: the j side of its force (force on i, torque on j), valid where touching.
+struct PairContacts {
+  std::vector<Vec3> force;
+  std::vector<Vec3> torque_j;
+  std::vector<std::uint8_t> touching;
+  // After a neighbour rebuild every slot may hold history or force from before: the next force
+  // computation clears those that are not in contact.
+  void Resize(Index pairs);
+};
+
+// What one force computation reads and writes. Per member sphere: a plain sphere is its body;
+// a clump member has the kinematics of its place on the body (clump_members.h).
+struct ContactKernelArgs {
+  Index spheres = 0;
+  const Vec3* position = nullptr;
+  const Vec3* velocity = nullptr;
+  const Vec3* angular_velocity = nullptr;
+  const double* mass = nullptr;           // the mass a contact on the sphere moves [kg]
+  const double* radius = nullptr;         // [m]
+  const double* overlap_limit = nullptr;  // overlap at which a contact is not resolved [m]
+  const Index* material = nullptr;
+  const MaterialTable* materials = nullptr;
+  const std::vector<Wall>* walls = nullptr;
+  NeighborList* neighbors = nullptr;  // pairs and their tangential history
+  PairContacts* pairs = nullptr;
+  WallContacts* wall_contacts = nullptr;
+  Vec3* force = nullptr;   // out, per sphere [N]
+  Vec3* torque = nullptr;  // out, per sphere [N m]
+  Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
+  double dt = 0.0;
+  // False for the set-up computation at the start of a run (LIGGGHTS shearupdate).
+  bool update_shear = true;
+};
+
+// Returns true when some contact overlapped by at least the smaller overlap limit of its two
+// spheres (a wall: the sphere's): the Hertz contact is then no longer resolved.
+using ContactKernel = bool (*)(const ContactKernelArgs&);
+
+// The specialisation for these terms; `gravity` adds the weight in the kernel (plain-sphere
+// worlds; clump worlds add it per body when member forces are summed).
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity);
+// How run files and summaries name it: "spheres" or "clumps", then each term it computes, e.g.
+// "spheres+friction+gravity".
+std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity);
+
+}  // namespace graindem
