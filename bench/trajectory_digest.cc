@@ -107,7 +107,8 @@ World ClumpBed(const SceneDescription& scene) {
     const double mass = s.density * volume;
     const double ix = 0.4 * mass * r * r;
     const double iyz = ix + 2.0 / 3.0 * mass * r * r;
-    const Quat q(Eigen::AngleAxisd(0.3 + 0.1 * static_cast<double>(k % 7), Vec3(0, 1, 1).normalized()));
+    const Quat q(
+        Eigen::AngleAxisd(0.3 + 0.1 * static_cast<double>(k % 7), Vec3(0, 1, 1).normalized()));
     AddClumpBody(bodies, members, s.position, s.velocity, s.angular_velocity, q, mass, volume,
                  Vec3(ix, iyz, iyz), offsets, radii, s.material);
   }

@@ -54,8 +54,8 @@ struct ContactKernelArgs {
   NeighborList* neighbors = nullptr;  // pairs and their tangential history
   PairContacts* pairs = nullptr;
   WallContacts* wall_contacts = nullptr;
-  Vec3* force = nullptr;   // out, per sphere [N]
-  Vec3* torque = nullptr;  // out, per sphere [N m]
+  Vec3* force = nullptr;        // out, per sphere [N]
+  Vec3* torque = nullptr;       // out, per sphere [N m]
   Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
   double dt = 0.0;
   // False for the set-up computation at the start of a run (LIGGGHTS shearupdate).

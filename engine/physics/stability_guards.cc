@@ -22,8 +22,7 @@ Status ReportBlowUp(const Bodies& bodies, const StepGuards& guards, StepClock cl
     const bool too_far = finite && speed * dt > guards.max_step_travel;
     if (finite && !too_far && (limit <= 0.0 || speed <= limit)) continue;
     std::ostringstream os;
-    os << "numerical blow-up at step " << clock.step << " (t = " << clock.time << " s): body "
-       << b;
+    os << "numerical blow-up at step " << clock.step << " (t = " << clock.time << " s): body " << b;
     if (!finite) {
       os << " has a non-finite position or velocity";
     } else if (too_far && (limit <= 0.0 || speed <= limit)) {
@@ -33,8 +32,7 @@ Status ReportBlowUp(const Bodies& bodies, const StepGuards& guards, StepClock cl
     } else {
       os << " reached speed " << speed << " m/s, above the limit " << limit << " m/s";
     }
-    os << "; reduce the time step (now " << dt
-       << " s) or check for overlapping initial positions";
+    os << "; reduce the time step (now " << dt << " s) or check for overlapping initial positions";
     return {StatusCode::kFailedPrecondition, os.str()};
   }
   return Internal("blow-up flagged but no offending body found");
@@ -55,8 +53,8 @@ Status ReportDeepOverlap(const OverlapView& view, const NeighborList& neighbors,
     const double lim = std::min(limit[i], limit[j]);
     if (!(overlap < lim)) {
       os << "spheres " << i << " and " << j << " (bodies " << view.body[i] << " and "
-         << view.body[j] << ") overlap by " << overlap << " m, at least the smaller radius "
-         << lim << " m";
+         << view.body[j] << ") overlap by " << overlap << " m, at least the smaller radius " << lim
+         << " m";
       found = true;
     }
   }
@@ -85,8 +83,8 @@ Status CheckWallSpeeds(const std::vector<Wall>& walls, const StepGuards& guards,
     if (!(wall.velocity.norm() <= travel_speed)) {
       std::ostringstream os;
       os << "wall '" << wall.name << "' moves " << wall.velocity.norm() * guards.time_step
-         << " m per step at step " << clock.step
-         << ", more than half the smallest sphere radius (" << guards.max_step_travel
+         << " m per step at step " << clock.step << ", more than half the smallest sphere radius ("
+         << guards.max_step_travel
          << " m): spheres could pass through it between two force computations; lower its "
             "speed or the time step";
       return {StatusCode::kFailedPrecondition, os.str()};

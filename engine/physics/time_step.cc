@@ -54,8 +54,7 @@ std::string TimeStepChoice::Describe() const {
 }
 
 std::vector<RayleighSphere> RayleighSpheresOf(const Bodies& bodies, const MemberSpheres& members,
-                                              const MaterialTable& materials,
-                                              double density) {
+                                              const MaterialTable& materials, double density) {
   std::vector<RayleighSphere> out;
   out.reserve(static_cast<size_t>(members.size()));
   for (Index m = 0; m < members.size(); ++m) {

@@ -78,7 +78,6 @@ TimeStepChoice ChooseTimeStep(const std::vector<RayleighSphere>& spheres,
 // it is > 0 (lab stages: the specimen's grain density), and the elastic constants of the
 // member's material.
 std::vector<RayleighSphere> RayleighSpheresOf(const Bodies& bodies, const MemberSpheres& members,
-                                              const MaterialTable& materials,
-                                              double density = 0.0);
+                                              const MaterialTable& materials, double density = 0.0);
 
 }  // namespace graindem

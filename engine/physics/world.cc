@@ -9,8 +9,8 @@
 
 namespace graindem {
 
-World::World(MaterialTable materials, Bodies bodies, MemberSpheres members,
-             std::vector<Wall> walls, const WorldSettings& settings)
+World::World(MaterialTable materials, Bodies bodies, MemberSpheres members, std::vector<Wall> walls,
+             const WorldSettings& settings)
     : materials_(std::move(materials)),
       bodies_(std::move(bodies)),
       members_(std::move(members)),

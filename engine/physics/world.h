@@ -29,12 +29,12 @@
 namespace graindem {
 
 struct WorldSettings {
-  Vec3 gravity = Vec3::Zero();   // [m/s²]
-  double time_step = 0.0;        // [s]
-  double neighbor_skin = 0.0;    // [m]; 0 → 0.5 × smallest member radius
-  bool limit_force = false;      // clamp Fn ≥ 0 (LIGGGHTS limitForce on)
+  Vec3 gravity = Vec3::Zero();  // [m/s²]
+  double time_step = 0.0;       // [s]
+  double neighbor_skin = 0.0;   // [m]; 0 → 0.5 × smallest member radius
+  bool limit_force = false;     // clamp Fn ≥ 0 (LIGGGHTS limitForce on)
   bool rolling_resistance = false;
-  double max_speed = 0.0;        // blow-up guard [m/s]; 0 → no speed guard (NaN still caught)
+  double max_speed = 0.0;  // blow-up guard [m/s]; 0 → no speed guard (NaN still caught)
 };
 
 class World {

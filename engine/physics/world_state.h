@@ -12,13 +12,13 @@ namespace graindem {
 
 // One contact, for snapshots and analysis. `j` is −1 − wall index for a wall contact.
 struct ContactRecord {
-  Index i = 0;            // member sphere
-  Index j = 0;            // member sphere, or −1 − wall index
+  Index i = 0;  // member sphere
+  Index j = 0;  // member sphere, or −1 − wall index
   Index body_i = 0;
-  Index body_j = -1;      // −1 for walls
-  Vec3 point;             // contact point [m]
-  Vec3 normal;            // unit, from j to i
-  double overlap = 0.0;   // [m]
+  Index body_j = -1;          // −1 for walls
+  Vec3 point;                 // contact point [m]
+  Vec3 normal;                // unit, from j to i
+  double overlap = 0.0;       // [m]
   double normal_force = 0.0;  // [N], signed
   Vec3 tangential_force;      // [N], on i
 };
