@@ -86,6 +86,26 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
   for (v1::Job& job : stored) {
     const std::string id = job.name().substr(5);
     if (!job.request_id().empty()) by_request_id_[job.request_id()] = id;
+    if (job.state() == v1::RUNNING && job.attempts() >= options_.max_attempts) {
+      // Every attempt ended with the server gone (a crash, not a drain: a drained job is
+      // RUNNING with stage "interrupted"): running it again would take the server down again.
+      if (job.progress().stage() != "interrupted") {
+        job.set_state(v1::FAILED);
+        job.set_end_time_unix_ms(NowUnixMs());
+        job.mutable_progress()->set_stage("failed");
+        *job.mutable_error() = ToErrorStatus(
+            {grpc::StatusCode::INTERNAL,
+             "quarantined: the server stopped unexpectedly during each of its " +
+                 std::to_string(job.attempts()) + " attempts (--max-attempts " +
+                 std::to_string(options_.max_attempts) + "); it is not run again"});
+        if (Status s = store_.Save(job); !s.ok()) {
+          spdlog::error("{}: cannot record the quarantine: {}", job.name(), s.message());
+        }
+        spdlog::error("{}: quarantined after {} attempts that each ended with the server down",
+                      job.name(), job.attempts());
+        if (log != nullptr) log->push_back(job.name() + ": quarantined (FAILED)");
+      }
+    }
     if (job.state() == v1::QUEUED || job.state() == v1::RUNNING) {
       const bool was_running = job.state() == v1::RUNNING;
       job.set_state(v1::QUEUED);
@@ -468,11 +488,20 @@ void JobManager::RunJob(Entry& entry) {
   v1::ResultInfo info;
   if (status.ok()) {
     spdlog::info("{}: running (attempt {})", entry.job.name(), entry.job.attempts());
-    StatusOr<v1::ResultInfo> r = spec.kind == v1::JOB_KIND_SCENE      ? RunScene(entry, spec)
-                                 : spec.kind == v1::JOB_KIND_TEMPLATE ? RunTemplate(entry, spec)
-                                                                      : RunLab(entry, spec);
-    status = ToGrpcStatus(r.status());
-    if (r.ok()) info = std::move(r.value());
+    // A job that throws fails alone, with the reason; the server keeps serving.
+    try {
+      StatusOr<v1::ResultInfo> r = spec.kind == v1::JOB_KIND_SCENE ? RunScene(entry, spec)
+                                   : spec.kind == v1::JOB_KIND_TEMPLATE
+                                       ? RunTemplate(entry, spec)
+                                       : RunLab(entry, spec);
+      status = ToGrpcStatus(r.status());
+      if (r.ok()) info = std::move(r.value());
+    } catch (const std::bad_alloc&) {
+      status = {grpc::StatusCode::RESOURCE_EXHAUSTED,
+                "the job needs more memory than this server has (std::bad_alloc)"};
+    } catch (const std::exception& e) {
+      status = {grpc::StatusCode::INTERNAL, std::string("the job stopped on an error: ") + e.what()};
+    }
   }
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE && interrupt_) {
     // Drained: stays RUNNING on disk with its checkpoint, and resumes after the restart.

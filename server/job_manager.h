@@ -36,6 +36,9 @@ struct JobManagerOptions {
   double checkpoint_interval_s = 30.0;  // wall clock [s]
   double progress_interval_s = 0.05;    // wall clock between live updates [s]
   int max_strong_contacts = 5000;       // per force-chain snapshot
+  // A job found RUNNING at start-up after this many attempts crashed the server each time: it
+  // is marked FAILED (quarantined) instead of being run again.
+  int max_attempts = 3;
   ProblemLimits limits;
   // Specimen templates and template jobs; null → plain spheres only, no template jobs.
   TemplateCatalog* catalog = nullptr;

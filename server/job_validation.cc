@@ -3,6 +3,8 @@
 #include <google/protobuf/util/json_util.h>
 
 #include <cmath>
+#include <iomanip>
+#include <sstream>
 
 #include "server/jobs/scene_from_proto.h"
 #include "server/service_status.h"
@@ -184,19 +186,32 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
   }
   const char* field =
       request.spec().kind_case() == v1::JobSpec::kScene ? "spec.scene" : "spec.scene_json";
-  const auto bodies = static_cast<std::int64_t>(out->scene.spheres.size());
+  const SceneDescription& scene = out->scene;
+  const auto bodies = static_cast<std::int64_t>(scene.spheres.size() + scene.clumps.size());
   if (bodies > limits.max_bodies) {
     return InvalidArgumentError(std::string(field) + ".bodies: " + std::to_string(bodies) +
-                                " bodies exceed this server's limit of " +
+                                " bodies (spheres + clumps) exceed this server's limit of " +
                                 std::to_string(limits.max_bodies));
   }
-  StatusOr<TimeStepChoice> dt = ChooseTimeStep(out->scene);
+  auto spheres = static_cast<std::int64_t>(scene.spheres.size());
+  for (const ClumpSpec& c : scene.clumps) {
+    spheres += static_cast<std::int64_t>(
+        scene.clump_types[static_cast<size_t>(c.type)].member_radii.size());
+  }
+  if (spheres > limits.max_spheres) {
+    return InvalidArgumentError(std::string(field) + ".clumps: " + std::to_string(spheres) +
+                                " member spheres (spheres + every clump's members) exceed this "
+                                "server's limit of " + std::to_string(limits.max_spheres));
+  }
+  StatusOr<TimeStepChoice> dt = ChooseTimeStep(scene);
   if (!dt.ok()) return ToGrpcStatus(dt.status(), std::string(field) + ": ");
-  const double steps = std::round(out->scene.duration / dt->time_step);
-  if (steps > static_cast<double>(limits.max_steps)) {
+  const double steps = std::round(scene.duration / dt->time_step);
+  // Written so that a NaN or infinite count fails too.
+  if (!(steps <= static_cast<double>(limits.max_steps))) {
+    std::ostringstream count;
+    count << std::setprecision(3) << steps;
     return InvalidArgumentError(std::string(field) + ".duration_s: " +
-                                std::to_string(out->scene.duration) + " s needs " +
-                                std::to_string(static_cast<long long>(steps)) +
+                                std::to_string(scene.duration) + " s needs " + count.str() +
                                 " steps, above this server's limit of " +
                                 std::to_string(limits.max_steps) + " steps");
   }

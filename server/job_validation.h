@@ -18,7 +18,8 @@
 namespace graindem::server {
 
 struct ProblemLimits {
-  std::int64_t max_bodies = 200000;
+  std::int64_t max_bodies = 200000;    // spheres + clumps
+  std::int64_t max_spheres = 2000000;  // member spheres: plain spheres + every clump's members
   std::int64_t max_steps = 1000000000;
 };
 

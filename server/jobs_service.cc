@@ -160,7 +160,10 @@ class ReadReactor final : public grpc::ServerWriteReactor<v1::ReadResultResponse
       return;
     }
     offset_ = request.read_offset();
-    end_ = request.read_limit() == 0 ? total_ : std::min(total_, offset_ + request.read_limit());
+    // Compared with what is left, never summed: offset + a huge limit would overflow.
+    end_ = request.read_limit() == 0 || request.read_limit() >= total_ - offset_
+               ? total_
+               : offset_ + request.read_limit();
     in_.open(path, std::ios::binary);
     if (!in_) {
       Finish(InternalError("result file of " + request.name() + " cannot be opened"));

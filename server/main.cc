@@ -49,10 +49,18 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1024));
   app.add_option("--queue-limit", jobs.queue_limit, "queued jobs beyond which SubmitJob is refused")
       ->check(CLI::Range(1, 1000000));
-  app.add_option("--max-bodies", jobs.limits.max_bodies, "largest scene accepted [bodies]")
+  app.add_option("--max-bodies", jobs.limits.max_bodies,
+                 "largest scene accepted [bodies: spheres + clumps]")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--max-spheres", jobs.limits.max_spheres,
+                 "most member spheres accepted [spheres + every clump's members]")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-steps", jobs.limits.max_steps, "longest job accepted [time steps]")
       ->check(CLI::PositiveNumber);
+  app.add_option("--max-attempts", jobs.max_attempts,
+                 "runs of a job that each ended with the server down, after which it is "
+                 "quarantined as FAILED")
+      ->check(CLI::Range(1, 1000));
   app.add_option("--max-message-bytes", max_message_bytes, "largest request message [bytes]")
       ->check(CLI::Range(4096, 1 << 30));
   app.add_option("--read-chunk-bytes", read_chunk_bytes, "ReadResult chunk size [bytes]")

@@ -23,6 +23,12 @@ Status Positive(double v, const std::string& field, const char* unit) {
   return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, inf) " + unit);
 }
 
+// A finite value in [0, inf) (NaN fails: every comparison with it is false).
+Status NonNegative(double v, const std::string& field, const char* unit) {
+  if (v >= 0.0 && std::isfinite(v)) return Status::Ok();
+  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range [0, inf) " + unit);
+}
+
 Status Finite(const Vec3& v, const std::string& field) {
   if (v.allFinite()) return Status::Ok();
   return InvalidArgument(field + " must be finite");
@@ -136,14 +142,29 @@ Status ValidateScene(const SceneDescription& scene) {
     return InvalidArgument("time_step.rayleigh_fraction = " + Num(scene.rayleigh_fraction) +
                            " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
   }
-  if (scene.output.timeseries_interval < 0.0) {
-    return InvalidArgument("output.timeseries_interval_s must be >= 0 s");
+  if (Status s = NonNegative(scene.output.timeseries_interval, "output.timeseries_interval_s", "s");
+      !s.ok()) {
+    return s;
   }
-  if (scene.output.trajectory_interval < 0.0) {
-    return InvalidArgument("output.trajectory_interval_s must be >= 0 s");
+  if (Status s = NonNegative(scene.output.trajectory_interval, "output.trajectory_interval_s", "s");
+      !s.ok()) {
+    return s;
   }
-  if (scene.neighbor_skin < 0.0) return InvalidArgument("neighbor_skin_m must be >= 0 m");
-  if (scene.max_speed < 0.0) return InvalidArgument("max_speed_m_s must be >= 0 m/s");
+  // A skin far above the sphere size lists every sphere with every other (n² pairs): the bound
+  // is 4 × the largest radius, well above any useful skin (default: half the smallest radius).
+  double r_max = 0.0;
+  for (const SphereSpec& b : scene.spheres) r_max = std::max(r_max, b.radius);
+  for (const ClumpType& t : scene.clump_types) {
+    for (double r : t.member_radii) r_max = std::max(r_max, r);
+  }
+  const double skin_max =
+      r_max > 0.0 ? 4.0 * r_max : std::numeric_limits<double>::max();  // no spheres: any finite
+  if (!(scene.neighbor_skin >= 0.0 && scene.neighbor_skin <= skin_max)) {
+    return InvalidArgument("neighbor_skin_m = " + Num(scene.neighbor_skin) +
+                           " is outside the allowed range [0, " + Num(skin_max) +
+                           "] m (4 x the largest sphere radius; 0 = half the smallest radius)");
+  }
+  if (Status s = NonNegative(scene.max_speed, "max_speed_m_s", "m/s"); !s.ok()) return s;
   return Status::Ok();
 }
 

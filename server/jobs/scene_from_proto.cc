@@ -4,6 +4,7 @@
 
 #include <fstream>
 #include <sstream>
+#include <unordered_map>
 
 namespace graindem::jobs {
 namespace {
@@ -33,7 +34,27 @@ StatusOr<v1::Scene> ParseSceneJson(const std::string& json) {
   return scene;
 }
 
+Status TooMany(const char* field, int n, int limit) {
+  return InvalidArgument(std::string(field) + ": " + std::to_string(n) +
+                         " entries are more than the allowed " + std::to_string(limit));
+}
+
 StatusOr<SceneDescription> SceneFromProto(const v1::Scene& in) {
+  // Sizes first, before anything is built from them (the material table is n², a member list
+  // per clump type): a small request must not make the server allocate without bound.
+  if (in.materials_size() > kMaxMaterials) {
+    return TooMany("materials", in.materials_size(), kMaxMaterials);
+  }
+  if (in.clump_types_size() > kMaxClumpTypes) {
+    return TooMany("clump_types", in.clump_types_size(), kMaxClumpTypes);
+  }
+  for (int i = 0; i < in.clump_types_size(); ++i) {
+    if (in.clump_types(i).members_size() > kMaxMembersPerClumpType) {
+      return TooMany((At("clump_types", i) + ".members").c_str(), in.clump_types(i).members_size(),
+                     kMaxMembersPerClumpType);
+    }
+  }
+  if (in.walls_size() > kMaxWalls) return TooMany("walls", in.walls_size(), kMaxWalls);
   SceneDescription out;
   for (int i = 0; i < in.materials_size(); ++i) {
     const v1::Material& m = in.materials(i);
@@ -68,14 +89,13 @@ StatusOr<SceneDescription> SceneFromProto(const v1::Scene& in) {
     s.material = mat.value();
     out.spheres.push_back(s);
   }
+  std::unordered_map<std::string, Index> clump_type_index;
   for (int i = 0; i < in.clump_types_size(); ++i) {
     const v1::ClumpType& t = in.clump_types(i);
     ClumpType type;
     type.name = t.name();
-    for (int k = 0; k < i; ++k) {
-      if (in.clump_types(k).name() == t.name()) {
-        return InvalidArgument(At("clump_types", i) + ".name = '" + t.name() + "' is used twice");
-      }
+    if (!clump_type_index.emplace(t.name(), static_cast<Index>(i)).second) {
+      return InvalidArgument(At("clump_types", i) + ".name = '" + t.name() + "' is used twice");
     }
     for (const v1::ClumpMember& m : t.members()) {
       type.member_offsets.push_back(ToVec(m.offset_m()));
@@ -89,10 +109,8 @@ StatusOr<SceneDescription> SceneFromProto(const v1::Scene& in) {
   for (int i = 0; i < in.clumps_size(); ++i) {
     const v1::Clump& c = in.clumps(i);
     ClumpSpec spec;
-    Index type = -1;
-    for (int k = 0; k < in.clump_types_size(); ++k) {
-      if (in.clump_types(k).name() == c.type()) type = k;
-    }
+    const auto found = clump_type_index.find(c.type());
+    const Index type = found == clump_type_index.end() ? Index{-1} : found->second;
     if (type < 0) {
       return InvalidArgument(At("clumps", i) + ".type = '" + c.type() +
                              "' is not a defined clump type name");

@@ -10,6 +10,14 @@
 
 namespace graindem::jobs {
 
+// Largest lists a scene may hold, checked before anything is built from them (docs/service.md,
+// "Limits"). Bodies, clumps and their member spheres are bounded by the server's --max-bodies
+// and --max-spheres (server/job_validation.h).
+inline constexpr int kMaxMaterials = 256;
+inline constexpr int kMaxClumpTypes = 4096;
+inline constexpr int kMaxMembersPerClumpType = 10000;
+inline constexpr int kMaxWalls = 1024;
+
 // Parses JSON (protobuf JSON mapping; unknown fields are an error) into the message.
 StatusOr<v1::Scene> ParseSceneJson(const std::string& json);
 // Converts and validates; errors name the field and its allowed range.

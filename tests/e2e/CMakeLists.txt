@@ -7,3 +7,8 @@ add_dependencies(e2e_tests graindem graindemd)
 graindem_test(templates_cli_e2e_tests SOURCES test_templates_cli_e2e.cc server_process.cc
   LIBS graindem_proto graindem_service_test_support graindem_engine gRPC::grpc++)
 add_dependencies(templates_cli_e2e_tests graindem graindemd)
+
+# Requests that used to crash, stall or mislead graindemd, against a real server process.
+graindem_test(hostile_input_e2e_tests SOURCES test_hostile_input_e2e.cc server_process.cc
+  LIBS graindem_proto graindem_service_test_support graindem_engine gRPC::grpc++)
+add_dependencies(hostile_input_e2e_tests graindem graindemd)

@@ -1,0 +1,195 @@
+// End to end, as an operator would try it: requests that used to crash, stall or mislead
+// graindemd (non-finite numbers, unbounded lists, a read limit that overflows, a job that takes
+// the server down at every attempt) against a real server process. After each, the server must
+// still answer and run an ordinary job.
+#include <gtest/gtest.h>
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <thread>
+
+#include "tests/e2e/server_process.h"
+#include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
+
+namespace graindem::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+class HostileInputE2E : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = FreshTestDir("graindem_hostile_"); }
+  void TearDown() override {
+    server_.reset();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  void StartServer(std::vector<std::string> args = {}) {
+    server_ = std::make_unique<ServerProcess>((dir_ / "data").string(), std::move(args));
+    ASSERT_TRUE(server_->Start()) << server_->log();
+  }
+  static v1::Scene DropScene(int spheres, double duration_s) {
+    SphereDropOptions o;
+    o.spheres = spheres;
+    o.duration_s = duration_s;
+    v1::Scene scene;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(SphereDropSceneJson(o), &scene).ok());
+    return scene;
+  }
+  grpc::Status Submit(const v1::Scene& scene, v1::Job* job) {
+    v1::SubmitJobRequest req;
+    *req.mutable_spec()->mutable_scene() = scene;
+    grpc::ClientContext ctx;
+    return server_->Jobs()->SubmitJob(&ctx, req, job);
+  }
+  v1::Job WaitUntil(const std::string& name, v1::JobState state, double seconds) {
+    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
+    v1::Job job;
+    do {
+      grpc::ClientContext ctx;
+      v1::GetJobRequest req;
+      req.set_name(name);
+      EXPECT_TRUE(server_->Jobs()->GetJob(&ctx, req, &job).ok());
+      if (job.state() == state) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } while (Clock::now() < deadline);
+    return job;
+  }
+  // The server still takes and finishes an ordinary job.
+  void ExpectStillServing() {
+    v1::Job job;
+    ASSERT_TRUE(Submit(DropScene(8, 0.005), &job).ok()) << server_->log();
+    EXPECT_EQ(WaitUntil(job.name(), v1::SUCCEEDED, 20.0).state(), v1::SUCCEEDED)
+        << server_->log();
+  }
+
+  fs::path dir_;
+  std::unique_ptr<ServerProcess> server_;
+};
+
+void ExpectRefused(grpc::Status s, const std::string& field) {
+  EXPECT_EQ(s.error_code(), grpc::StatusCode::INVALID_ARGUMENT) << field << ": " << s.error_message();
+  EXPECT_NE(s.error_message().find(field), std::string::npos) << s.error_message();
+}
+
+TEST_F(HostileInputE2E, NonFiniteAndOutOfRangeNumbersAreRefusedNamingTheField) {
+  StartServer();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  v1::Job job;
+  v1::Scene s = DropScene(8, 0.005);
+  s.set_neighbor_skin_m(nan);  // once aborted graindemd in the neighbour grid, at every restart
+  ExpectRefused(Submit(s, &job), "neighbor_skin_m");
+  s.set_neighbor_skin_m(1.0);  // every sphere listed with every other
+  ExpectRefused(Submit(s, &job), "neighbor_skin_m");
+  s.set_neighbor_skin_m(0.0);
+  s.set_max_speed_m_s(nan);
+  ExpectRefused(Submit(s, &job), "max_speed_m_s");
+  s.set_max_speed_m_s(inf);
+  ExpectRefused(Submit(s, &job), "max_speed_m_s");
+  s.set_max_speed_m_s(0.0);
+  s.mutable_output()->set_timeseries_interval_s(nan);  // a record every step
+  ExpectRefused(Submit(s, &job), "output.timeseries_interval_s");
+  s.mutable_output()->set_timeseries_interval_s(0.0);
+  s.mutable_output()->set_trajectory_interval_s(-inf);
+  ExpectRefused(Submit(s, &job), "output.trajectory_interval_s");
+  s.mutable_output()->set_trajectory_interval_s(0.0);
+  s.set_duration_s(1e300);  // the refusal prints the step count, not −2^63
+  grpc::Status st = Submit(s, &job);
+  ExpectRefused(st, "duration_s");
+  EXPECT_EQ(st.error_message().find("-9223372036854775808"), std::string::npos);
+  ExpectStillServing();
+}
+
+TEST_F(HostileInputE2E, ListSizesAndMemberSpheresAreBoundedBeforeAnythingIsBuilt) {
+  StartServer({"--max-bodies", "1000", "--max-spheres", "2000"});
+  v1::Job job;
+  v1::Scene s = DropScene(8, 0.005);
+  const v1::Material material = s.materials(0);
+  for (int i = 0; i < 300; ++i) {  // 40 000 of these once asked for a 77 GB pair table
+    v1::Material* m = s.add_materials();
+    *m = material;
+    m->set_name(std::to_string(i) + "m");
+  }
+  ExpectRefused(Submit(s, &job), "materials");
+
+  // 100 clumps of 30 members: 100 bodies (within 1000), 3008 member spheres (above 2000).
+  s = DropScene(8, 0.005);
+  v1::ClumpType* type = s.add_clump_types();
+  type->set_name("rod");
+  for (int k = 0; k < 30; ++k) {
+    v1::ClumpMember* m = type->add_members();
+    m->mutable_offset_m()->set_x(1e-5 * (k - 15));
+    m->set_radius_m(1e-4);
+  }
+  type->set_mass_kg(1e-6);
+  type->set_volume_m3(4e-10);
+  type->mutable_principal_inertia_kg_m2()->set_x(4e-15);
+  type->mutable_principal_inertia_kg_m2()->set_y(5e-15);
+  type->mutable_principal_inertia_kg_m2()->set_z(5e-15);
+  for (int c = 0; c < 100; ++c) {
+    v1::Clump* clump = s.add_clumps();
+    clump->set_type("rod");
+    clump->mutable_position_m()->set_x(1e-3 * (c % 10));
+    clump->mutable_position_m()->set_y(1e-3 * (c / 10));
+    clump->mutable_position_m()->set_z(5e-3);
+  }
+  ExpectRefused(Submit(s, &job), "member spheres");
+  ExpectStillServing();
+}
+
+TEST_F(HostileInputE2E, AHugeReadLimitReadsToTheEndOfTheFile) {
+  StartServer();
+  v1::Job job;
+  ASSERT_TRUE(Submit(DropScene(8, 0.005), &job).ok());
+  job = WaitUntil(job.name(), v1::SUCCEEDED, 20.0);
+  ASSERT_EQ(job.state(), v1::SUCCEEDED) << server_->log();
+  const std::int64_t total = job.result().size_bytes();
+  ASSERT_GT(total, 100);
+  grpc::ClientContext ctx;
+  v1::ReadResultRequest read;
+  read.set_name(job.name());
+  read.set_read_offset(100);
+  read.set_read_limit(std::numeric_limits<std::int64_t>::max());  // offset + limit overflows
+  auto reader = server_->Jobs()->ReadResult(&ctx, read);
+  v1::ReadResultResponse chunk;
+  std::int64_t received = 0;
+  while (reader->Read(&chunk)) received += static_cast<std::int64_t>(chunk.data().size());
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(received, total - 100);
+}
+
+TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
+  // Two attempts, each ended by SIGKILL while the job runs (a crash as the server sees it);
+  // at the next start the job is FAILED with the reason instead of being run a third time.
+  const std::vector<std::string> args = {"--max-attempts", "2", "--checkpoint-interval", "60"};
+  StartServer(args);
+  v1::Job job;
+  ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
+  const std::string name = job.name();
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    job = WaitUntil(name, v1::RUNNING, 20.0);
+    ASSERT_EQ(job.state(), v1::RUNNING) << server_->log();
+    ASSERT_EQ(job.attempts(), attempt);
+    server_->Kill();
+    StartServer(args);
+  }
+  job = WaitUntil(name, v1::FAILED, 5.0);
+  EXPECT_EQ(job.state(), v1::FAILED) << server_->log();
+  EXPECT_EQ(job.attempts(), 2);
+  EXPECT_NE(job.error().message().find("quarantined"), std::string::npos) << job.error().message();
+  EXPECT_NE(server_->log().find("quarantined"), std::string::npos);
+  ExpectStillServing();
+  // It stays FAILED across a further restart.
+  server_->Kill();
+  StartServer(args);
+  EXPECT_EQ(WaitUntil(name, v1::FAILED, 1.0).state(), v1::FAILED);
+}
+
+}  // namespace
+}  // namespace graindem::testing
