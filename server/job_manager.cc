@@ -79,6 +79,7 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
     : store_(std::move(store)), options_(std::move(options)) {
   std::vector<std::string> problems;
   std::vector<v1::Job> stored = store_.LoadAll(&problems);
+  for (const std::string& p : problems) spdlog::error("job store: {}", p);
   if (log != nullptr) log->insert(log->end(), problems.begin(), problems.end());
   std::sort(stored.begin(), stored.end(), [](const v1::Job& a, const v1::Job& b) {
     return NewerFirst(b, a);  // oldest first: the queue order
@@ -254,8 +255,17 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
       if (jobs_.count(id) != 0) {
         return {grpc::StatusCode::ALREADY_EXISTS, "job_id: " + request.job_id() + " exists"};
       }
+      // A folder the store could not read back nor set aside: never reuse its id (its old
+      // checkpoint would be resumed as the new job's).
+      if (store_.HasFolder(id)) {
+        return {grpc::StatusCode::ALREADY_EXISTS,
+                "job_id: " + request.job_id() +
+                    " names a stored job folder that could not be read (see the server log)"};
+      }
     } else {
-      id = NewJobId();
+      do {
+        id = NewJobId();
+      } while (jobs_.count(id) != 0 || store_.HasFolder(id));
     }
     const auto queued = static_cast<int>(queue_.size());
     if (queued >= options_.queue_limit) {

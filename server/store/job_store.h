@@ -18,8 +18,13 @@ class JobStore {
   static StatusOr<JobStore> Open(const std::string& data_dir);
 
   Status Save(const v1::Job& job) const;
-  // Every stored job; unreadable entries are reported in `problems` and skipped.
+  // Every stored job. A folder whose record cannot be read (or that has none: its first save
+  // never completed) is moved to `<data-dir>/quarantine/<job_id>.<unix ms>` so its id is free
+  // and its checkpoint can never be taken for a new job's; each is reported in `problems`.
+  // Where it cannot be moved it stays, and HasFolder keeps its id from being reused.
   std::vector<v1::Job> LoadAll(std::vector<std::string>* problems) const;
+  bool HasFolder(const std::string& job_id) const;
+  std::string QuarantineDir() const;
 
   std::string JobDir(const std::string& job_id) const;
   std::string ResultPath(const std::string& job_id) const;

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <thread>
 
@@ -172,10 +173,21 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   v1::Job job;
   ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
   const std::string name = job.name();
+  const fs::path record = dir_ / "data" / "jobs" / name.substr(5) / "job.pb";
   for (int attempt = 1; attempt <= 2; ++attempt) {
     job = WaitUntil(name, v1::RUNNING, 20.0);
     ASSERT_EQ(job.state(), v1::RUNNING) << server_->log();
     ASSERT_EQ(job.attempts(), attempt);
+    // Killed only once the attempt is on disk (before that, the server had not started it).
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    v1::Job stored;
+    do {
+      std::ifstream in(record, std::ios::binary);
+      stored.ParseFromIstream(&in);
+      if (stored.attempts() == attempt && stored.state() == v1::RUNNING) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (Clock::now() < deadline);
+    ASSERT_EQ(stored.attempts(), attempt);
     server_->Kill();
     StartServer(args);
   }
@@ -189,6 +201,43 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   server_->Kill();
   StartServer(args);
   EXPECT_EQ(WaitUntil(name, v1::FAILED, 1.0).state(), v1::FAILED);
+}
+
+
+TEST_F(HostileInputE2E, AnUnreadableJobRecordIsSetAsideAndItsIdNeverResumesItsCheckpoint) {
+  StartServer();
+  v1::Job job;
+  v1::SubmitJobRequest req;
+  *req.mutable_spec()->mutable_scene() = DropScene(8, 0.005);
+  req.set_job_id("jobs/reused-id");
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(server_->Jobs()->SubmitJob(&ctx, req, &job).ok());
+  }
+  ASSERT_EQ(WaitUntil(job.name(), v1::SUCCEEDED, 20.0).state(), v1::SUCCEEDED);
+  server_->Kill();
+  // The record is damaged on disk (a stray checkpoint stays beside it), and another folder
+  // has no record at all.
+  const fs::path jobs = dir_ / "data" / "jobs";
+  std::ofstream(jobs / "reused-id" / "job.pb", std::ios::trunc) << "not a protobuf record";
+  fs::create_directories(jobs / "reused-id" / "work");
+  std::ofstream(jobs / "reused-id" / "work" / "checkpoint.bin") << "old state";
+  fs::create_directories(jobs / "no-record" / "work");
+  StartServer();
+  EXPECT_NE(server_->log().find("jobs/reused-id"), std::string::npos) << server_->log();
+  EXPECT_TRUE(fs::exists(dir_ / "data" / "quarantine"));
+  EXPECT_FALSE(fs::exists(jobs / "reused-id"));
+  // The id is free again, and the new job runs its own scene from its start.
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(server_->Jobs()->SubmitJob(&ctx, req, &job).ok()) << server_->log();
+  }
+  job = WaitUntil(job.name(), v1::SUCCEEDED, 20.0);
+  EXPECT_EQ(job.state(), v1::SUCCEEDED);
+  EXPECT_EQ(job.attempts(), 1);
+  EXPECT_EQ(job.checkpoint_step(), 0);
+  EXPECT_FALSE(fs::exists(jobs / "no-record"));
+  ExpectStillServing();
 }
 
 }  // namespace
