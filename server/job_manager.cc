@@ -359,6 +359,7 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request,
 grpc::Status JobManager::Cancel(const std::string& name, v1::Job* out) {
   Entry* e = nullptr;
   bool save = false;
+  v1::Job queued_before;  // restored when the cancellation cannot be stored
   {
     std::lock_guard lock(mu_);
     grpc::Status s;
@@ -371,6 +372,7 @@ grpc::Status JobManager::Cancel(const std::string& name, v1::Job* out) {
     }
     e->cancel = true;
     if (job.state() == v1::QUEUED) {
+      queued_before = job;
       std::erase(queue_, job.name().substr(5));
       job.set_state(v1::CANCELLED);
       job.set_end_time_unix_ms(NowUnixMs());
@@ -381,7 +383,18 @@ grpc::Status JobManager::Cancel(const std::string& name, v1::Job* out) {
     *out = job;  // a RUNNING job turns CANCELLED within milliseconds (AIP-151: asynchronous)
   }
   if (save) {
-    if (Status s = SaveEntry(*e); !s.ok()) return ToGrpcStatus(s);
+    if (Status s = SaveEntry(*e); !s.ok()) {
+      // The store still says QUEUED: so does memory, or a restart would run a job this call
+      // reported cancelled. It keeps its turn at the head of the queue.
+      {
+        std::lock_guard lock(mu_);
+        e->job = queued_before;
+        e->cancel = false;
+        queue_.push_front(queued_before.name().substr(5));
+      }
+      cv_.notify_one();
+      return ToGrpcStatus(s);
+    }
     PublishTerminal(*e);
   }
   return grpc::Status::OK;
@@ -541,10 +554,16 @@ void JobManager::RunJob(Entry& entry) {
       *job.mutable_error() = ToErrorStatus(status);
     }
   }
-  if (Status s = SaveEntry(entry); !s.ok()) spdlog::error("{}: {}", entry.job.name(), s.message());
-  // The checkpoint and segments are no longer needed once the outcome is durable.
-  std::error_code ec;
-  std::filesystem::remove_all(store_.WorkDir(id), ec);
+  // The checkpoint and segments are no longer needed once the outcome is durable — and only
+  // then: if the record cannot be written, the store still says RUNNING and a restart resumes
+  // from them.
+  if (Status s = SaveEntry(entry); !s.ok()) {
+    spdlog::error("{}: the outcome cannot be stored ({}); its work folder is kept",
+                  entry.job.name(), s.message());
+  } else {
+    std::error_code ec;
+    std::filesystem::remove_all(store_.WorkDir(id), ec);
+  }
   spdlog::info("{}: {}{}", entry.job.name(), StateName(entry.job.state()),
                status.ok() ? "" : " (" + status.error_message() + ")");
   PublishTerminal(entry);
