@@ -13,6 +13,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -53,8 +54,18 @@ Timing TimeGraindem(const SceneDescription& scene, long long steps, int threads,
   }
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Timing t;
+  // What the force pass walks per sphere: listed pairs (half list) and those touching.
+  const double n = static_cast<double>(world->bodies().size());
+  const auto records = world->Contacts();
+  std::int64_t pair_contacts = 0;
+  for (const auto& c : records) pair_contacts += c.j >= 0 ? 1 : 0;
+  char pairs[128];
+  std::snprintf(pairs, sizeof pairs, " [%.2f listed, %.2f touching pairs, %.2f wall contacts per sphere]",
+                static_cast<double>(world->neighbors().pair_count()) / n,
+                static_cast<double>(pair_contacts) / n,
+                static_cast<double>(static_cast<std::int64_t>(records.size()) - pair_contacts) / n);
   t.what = "graindem, " + std::to_string(threads) + " thread(s), skin " +
-           std::to_string(skin * 1e3).substr(0, 4) + " mm";
+           std::to_string(skin * 1e3).substr(0, 4) + " mm" + pairs;
   t.seconds = sec;
   t.sphere_steps_per_second = static_cast<double>(steps) * world->bodies().size() / sec;
   return t;
@@ -85,7 +96,8 @@ void Report(const char* phase, const std::vector<Timing>& ours, const std::vecto
   double best_ours = 0.0, best_theirs = 0.0;
   std::printf("\n== %s ==\n", phase);
   for (const Timing& t : ours) {
-    std::printf("  %-44s %10.3e sphere-steps/s  (%.2f s)\n", t.what.c_str(), t.sphere_steps_per_second, t.seconds);
+    std::printf("  %-44s %10.3e sphere-steps/s  (%.2f s)\n", t.what.c_str(),
+                t.sphere_steps_per_second, t.seconds);
     best_ours = std::max(best_ours, t.sphere_steps_per_second);
   }
   for (const Timing& t : theirs) {
