@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/json_util.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -23,6 +24,52 @@ grpc::Status CheckParticles(const SpecimenOptions& o, const std::string& field,
                                 " particles exceed this server's limit of " +
                                 std::to_string(limits.max_bodies) +
                                 " bodies (particle_count / total_mass_kg)");
+  }
+  return grpc::Status::OK;
+}
+
+// The fewest time steps a laboratory job can take, so that a job far beyond --max-steps (a
+// shear velocity of 1e-300 m/s, a consolidation time limit of years) is refused at once instead
+// of running for ever. Each consolidation may run to its max_time_s; each shear stage covers its
+// travel max_shear_ratio · box_x at the velocity — given, or at most I · H / d_min · √(σn/ρ)
+// when it comes from the inertial-number ceiling I (H ≤ the insertion height, d ≥ d_min).
+// The step is the sphere rule's for the smallest grain (clump members are smaller still, so
+// their jobs take more steps than this bound, never fewer).
+double LabStepLowerBound(const SpecimenOptions& sp, const DirectShearOptions* shear, int tests,
+                         double max_stress_pa, double* consolidation_steps) {
+  const double t_r = RayleighTime(0.5 * sp.sizes.diameter_min_m, sp.density_kg_m3,
+                                  sp.material.youngs_modulus_pa, sp.material.poisson_ratio);
+  *consolidation_steps = sp.consolidation.max_time_s / (sp.rayleigh_fraction * t_r);
+  if (shear == nullptr) return *consolidation_steps;
+  double velocity = shear->shear_velocity_m_s;
+  if (shear->max_inertial_number > 0.0) {
+    const double stress = std::max(
+        {max_stress_pa, shear->normal_stress_pa, sp.consolidation.target_stress_pa});
+    velocity = shear->max_inertial_number * sp.height_m / sp.sizes.diameter_min_m *
+               std::sqrt(stress / sp.density_kg_m3);
+  }
+  const double shear_steps =
+      shear->max_shear_ratio * sp.box_x_m / (velocity * shear->rayleigh_fraction * t_r);
+  return static_cast<double>(tests) * shear_steps;
+}
+
+grpc::Status CheckLabSteps(const SpecimenOptions& sp, const DirectShearOptions* shear, int tests,
+                           double max_stress_pa, const std::string& field,
+                           const ProblemLimits& limits) {
+  double consolidation = 0.0;
+  const double shear_steps = LabStepLowerBound(sp, shear, tests, max_stress_pa, &consolidation);
+  const auto limit = static_cast<double>(limits.max_steps);
+  auto refuse = [&](const std::string& what, double steps) {
+    std::ostringstream os;
+    os << field << "." << what << " needs at least " << std::setprecision(3) << steps
+       << " time steps, above this server's limit of " << limits.max_steps << " steps";
+    return InvalidArgumentError(os.str());
+  };
+  // Written so that NaN and infinite counts fail too.
+  if (!(consolidation <= limit)) return refuse("consolidation.max_time_s", consolidation);
+  if (shear != nullptr && !(shear_steps <= limit)) {
+    return refuse(shear->max_inertial_number > 0.0 ? "max_inertial_number" : "shear_velocity_m_s",
+                  shear_steps);
   }
   return grpc::Status::OK;
 }
@@ -166,13 +213,30 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
   }
   if (grpc::Status s = JobOfSpec(request.spec(), catalog, out); !s.ok()) return s;
   switch (out->kind) {
-    case v1::JOB_KIND_SPECIMEN: return CheckParticles(out->lab.specimen, "spec.specimen", limits);
-    case v1::JOB_KIND_SHEAR_TEST:
-      return request.spec().shear_test().has_specimen()
-                 ? CheckParticles(out->lab.specimen, "spec.shear_test.specimen", limits)
-                 : grpc::Status::OK;
-    case v1::JOB_KIND_CAMPAIGN:
-      return CheckParticles(out->lab.campaign.specimen, "spec.campaign.specimen", limits);
+    case v1::JOB_KIND_SPECIMEN: {
+      if (grpc::Status s = CheckParticles(out->lab.specimen, "spec.specimen", limits); !s.ok()) {
+        return s;
+      }
+      return CheckLabSteps(out->lab.specimen, nullptr, 0, 0.0, "spec.specimen", limits);
+    }
+    case v1::JOB_KIND_SHEAR_TEST: {
+      // A stored specimen's steps are checked only for its shear, when it runs.
+      if (!request.spec().shear_test().has_specimen()) return grpc::Status::OK;
+      const std::string f = "spec.shear_test.specimen";
+      if (grpc::Status s = CheckParticles(out->lab.specimen, f, limits); !s.ok()) return s;
+      return CheckLabSteps(out->lab.specimen, &out->lab.shear, 1, 0.0, "spec.shear_test.shear",
+                           limits);
+    }
+    case v1::JOB_KIND_CAMPAIGN: {
+      const CampaignOptions& c = out->lab.campaign;
+      if (grpc::Status s = CheckParticles(c.specimen, "spec.campaign.specimen", limits); !s.ok()) {
+        return s;
+      }
+      double max_stress = 0.0;
+      for (double s : c.normal_stresses_pa) max_stress = std::max(max_stress, s);
+      return CheckLabSteps(c.specimen, &c.shear, static_cast<int>(c.normal_stresses_pa.size()),
+                           max_stress, "spec.campaign.shear", limits);
+    }
     case v1::JOB_KIND_TEMPLATE: {
       for (const std::string& name : out->template_build.names) {
         if (catalog->Find(name)) {

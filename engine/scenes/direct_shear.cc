@@ -369,6 +369,12 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
     return InvalidArgument("direct_shear.sample_interval_ratio = " + Num(o.sample_interval_ratio) +
                            " is outside the allowed range (0, max_shear_ratio]");
   }
+  if (o.snapshot_ratios.size() > kMaxSnapshotRatios) {
+    return InvalidArgument("direct_shear.snapshot_ratios: " +
+                           std::to_string(o.snapshot_ratios.size()) +
+                           " ratios are more than the allowed " +
+                           std::to_string(kMaxSnapshotRatios));
+  }
   for (double r : o.snapshot_ratios) {
     if (!(r >= 0.0 && r <= o.max_shear_ratio + 1e-12)) {
       return InvalidArgument("direct_shear.snapshot_ratios: " + Num(r) +

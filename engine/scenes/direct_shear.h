@@ -90,6 +90,8 @@ struct DirectShearOptions {
 // above it a shear box measures a rate effect (+8 % peak at 4.4e-3, docs/performance.md).
 inline constexpr double kMaxShearInertialNumber = 0.01;
 
+// Most force-chain snapshots one shear test may record (each holds every contact).
+inline constexpr size_t kMaxSnapshotRatios = 64;
 Status ValidateDirectShearOptions(const DirectShearOptions& options);
 
 // The shear rate a test of `specimen` runs at: the velocity (given, or from

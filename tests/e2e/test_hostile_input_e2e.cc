@@ -240,5 +240,30 @@ TEST_F(HostileInputE2E, AnUnreadableJobRecordIsSetAsideAndItsIdNeverResumesItsCh
   ExpectStillServing();
 }
 
+TEST_F(HostileInputE2E, LaboratoryJobsBeyondTheStepLimitAreRefusedAtOnce) {
+  StartServer({"--max-steps", "10000000"});
+  auto submit = [&](const v1::JobSpec& spec) {
+    v1::SubmitJobRequest req;
+    *req.mutable_spec() = spec;
+    grpc::ClientContext ctx;
+    v1::Job job;
+    return server_->Jobs()->SubmitJob(&ctx, req, &job);
+  };
+  v1::JobSpec spec;
+  v1::ShearTestSpec* test = spec.mutable_shear_test();
+  test->mutable_specimen()->set_particle_count(50);
+  test->mutable_shear()->set_shear_velocity_m_s(1e-300);  // once ran for ever
+  grpc::Status s = submit(spec);
+  ExpectRefused(s, "spec.shear_test.shear.shear_velocity_m_s");
+  EXPECT_NE(s.error_message().find("limit of 10000000"), std::string::npos) << s.error_message();
+  test->mutable_shear()->set_shear_velocity_m_s(0.0);
+  test->mutable_specimen()->set_max_time_s(1e6);
+  ExpectRefused(submit(spec), "consolidation.max_time_s");
+  test->mutable_specimen()->set_max_time_s(0.0);
+  for (int i = 0; i < 65; ++i) test->mutable_shear()->add_snapshot_ratios(0.001 * i);
+  ExpectRefused(submit(spec), "snapshot_ratios");
+  ExpectStillServing();
+}
+
 }  // namespace
 }  // namespace graindem::testing
