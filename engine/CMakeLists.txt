@@ -16,6 +16,7 @@ add_library(graindem_engine
   scenes/scene_runner.cc
   scenes/sphere_bed.cc
   io/h5.cc
+  io/durable_file.cc
   io/run_file.cc
   analysis/particle_contacts.cc
   analysis/stress.cc

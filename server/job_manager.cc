@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <random>
 
+#include "engine/io/durable_file.h"
 #include "engine/io/template_library.h"
 #include "server/page_token.h"
 #include "server/service_status.h"
@@ -718,8 +719,10 @@ Status JobManager::InstallTemplates(const std::string& job_name,
     const std::string path = options_.created_templates_dir + "/" + t->name + ".h5";
     const std::string tmp = path + ".tmp";
     if (Status s = WriteTemplateLibrary(tmp, {*t}); !s.ok()) return s;
-    std::filesystem::rename(tmp, path, ec);
-    if (ec) return Internal("cannot install " + path + ": " + ec.message());
+    if (Status moved = RenameDurably(tmp, path); !moved.ok()) {
+      std::filesystem::remove(tmp, ec);
+      return {moved.code(), "cannot install " + path + ": " + moved.message()};
+    }
     if (Status s = catalog.AddCreated(path); !s.ok()) {
       std::filesystem::remove(path, ec);
       return s;

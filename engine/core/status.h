@@ -14,6 +14,7 @@ enum class StatusCode {
   kInvalidArgument = 3,
   kNotFound = 5,
   kAlreadyExists = 6,
+  kResourceExhausted = 8,  // e.g. the disk is full
   kFailedPrecondition = 9,
   kOutOfRange = 11,
   kInternal = 13,

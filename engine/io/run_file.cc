@@ -1,3 +1,4 @@
+#include "engine/io/durable_file.h"
 #include "engine/io/run_file.h"
 
 #include <algorithm>
@@ -384,11 +385,9 @@ Status RunFileWriter::Commit(const World& world, double wall_seconds) {
     Abandon();
     return s;
   }
-  std::error_code ec;
-  std::filesystem::rename(impl_->tmp_path, impl_->path, ec);
-  if (ec) {
+  if (Status moved = RenameDurably(impl_->tmp_path, impl_->path); !moved.ok()) {
     Abandon();
-    return Internal("output: cannot rename to '" + impl_->path + "': " + ec.message());
+    return {moved.code(), "output: " + moved.message()};
   }
   impl_->tmp_path.clear();
   // The ParaView sidecar points into the finished file (docs/visualisation.md).

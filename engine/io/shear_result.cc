@@ -1,3 +1,4 @@
+#include "engine/io/durable_file.h"
 #include "engine/io/shear_result.h"
 
 #include <algorithm>
@@ -216,9 +217,11 @@ Status WriteFile(const std::string& path, const char* format, F&& body) {
     std::filesystem::remove(tmp, ec);
     return Internal("result file '" + path + "': HDF5 error: " + e.getDetailMsg());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Internal("result file: cannot rename to '" + path + "': " + ec.message());
+  if (Status moved = RenameDurably(tmp, path); !moved.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return {moved.code(), "result file: " + moved.message()};
+  }
   return Status::Ok();
 }
 

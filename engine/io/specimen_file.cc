@@ -1,3 +1,4 @@
+#include "engine/io/durable_file.h"
 #include "engine/io/specimen_file.h"
 
 #include <algorithm>
@@ -228,9 +229,11 @@ Status WriteSpecimenFile(const std::string& path, const Specimen& sp) {
     std::filesystem::remove(tmp, ec);
     return Internal("specimen file '" + path + "': HDF5 error: " + e.getDetailMsg());
   }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) return Internal("specimen file: cannot rename to '" + path + "': " + ec.message());
+  if (Status moved = RenameDurably(tmp, path); !moved.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return {moved.code(), "specimen file: " + moved.message()};
+  }
   return WriteXdmfSidecar(path);
 }
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/io/durable_file.h"
 #include "engine/io/template_library.h"
 #include "engine/shape/real_spherical_harmonics.h"
 #include "engine/shape/sh_fit.h"
@@ -242,9 +243,11 @@ StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
   if (Status s = stopped(); !s.ok()) return s;
   const std::string tmp = options.output_path + ".tmp";
   if (Status s = WriteTemplateLibrary(tmp, summary.templates); !s.ok()) return s;
-  std::error_code ec;
-  std::filesystem::rename(tmp, options.output_path, ec);
-  if (ec) return Internal("cannot move the library into place: " + ec.message());
+  if (Status moved = RenameDurably(tmp, options.output_path); !moved.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    return Status(moved.code(), "cannot move the library into place: " + moved.message());
+  }
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;

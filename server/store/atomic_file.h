@@ -6,14 +6,15 @@
 #include <string>
 
 #include "engine/core/status.h"
+#include "engine/io/durable_file.h"
 
 namespace graindem::store {
 
+// A full disk is RESOURCE_EXHAUSTED (engine/io/durable_file.h), nothing is left half-written.
 Status WriteFileAtomically(const std::string& path, const std::string& content);
-// Renames `from` to `to` and syncs the file and the folder (both in the same folder).
-Status RenameDurably(const std::string& from, const std::string& to);
-// fsync of a file or folder by path.
-Status SyncPath(const std::string& path);
+// The engine's durable rename and fsync (engine/io/durable_file.h), used by every writer.
+using graindem::RenameDurably;
+using graindem::SyncPath;
 StatusOr<std::string> ReadWholeFile(const std::string& path);
 
 }  // namespace graindem::store
