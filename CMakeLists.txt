@@ -50,6 +50,7 @@ if(NOT GRAINDEM_ENGINE_ONLY)
   add_subdirectory(proto)
   add_subdirectory(server)
   add_subdirectory(client)
+  add_subdirectory(clients/python)
 endif()
 
 if(GRAINDEM_BUILD_TESTS)

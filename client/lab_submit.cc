@@ -150,22 +150,82 @@ std::string LabAccuracyText(const v1::JobSpec& spec) {
 
 std::string LabProgressText(const v1::Job& j) {
   const v1::Progress& p = j.progress();
-  char b[200] = "";
+  char b[400] = "";
   const std::string test = p.test_count() > 0 ? "test " + std::to_string(p.test_index()) + "/" +
                                                     std::to_string(p.test_count()) + " "
                                               : "";
+  char target[64] = "";
+  if (p.target_stress_pa() > 0.0) {
+    std::snprintf(target, sizeof target, " of %.3f", p.target_stress_pa() / 1e3);
+  }
   if (p.stage() == "shear") {
-    std::snprintf(b, sizeof b, "%sshear %.2f %%  tau %.3f kPa  sigma_n %.3f kPa  e %.4f",
+    std::snprintf(b, sizeof b, "%sshear %.2f %%  tau %.3f kPa  sigma_n %.3f%s kPa  e %.4f",
                   test.c_str(), 100.0 * p.shear_ratio(), p.shear_stress_pa() / 1e3,
-                  p.normal_stress_pa() / 1e3, p.void_ratio());
+                  p.normal_stress_pa() / 1e3, target, p.void_ratio());
+  } else if (p.stage() == "consolidation" && p.phase() == "servo") {
+    const v1::EquilibriumProgress& q = p.equilibrium();
+    std::snprintf(b, sizeof b,
+                  "%sconsolidation, servo to equilibrium: sigma_v %.3f%s kPa (within %g %%)  "
+                  "UFR %.1e (<= %.0e)  Ek/Ec %.1e (<= %.0e)  checks passed %d/%d in a row  "
+                  "e %.4f",
+                  test.c_str(), q.stress_pa() / 1e3, target, 100.0 * q.stress_tolerance(),
+                  q.unbalanced_force_ratio(), q.max_unbalanced_force_ratio(),
+                  q.kinetic_energy_ratio(), q.max_kinetic_energy_ratio(), q.checks_passed(),
+                  q.checks_required(), p.void_ratio());
   } else if (p.stage() == "consolidation") {
-    std::snprintf(b, sizeof b, "%sconsolidation  sigma_v %.3f kPa  e %.4f", test.c_str(),
-                  p.normal_stress_pa() / 1e3, p.void_ratio());
+    char expect[64] = "";
+    if (p.expected_height_m() > 0.0) {
+      std::snprintf(expect, sizeof expect, " (stops near %.1f mm)", 1e3 * p.expected_height_m());
+    }
+    std::snprintf(b, sizeof b,
+                  "%sconsolidation, walls closing: sigma_v %.3f%s kPa  height %.2f mm%s  e %.4f",
+                  test.c_str(), p.normal_stress_pa() / 1e3, target, 1e3 * p.height_m(), expect,
+                  p.void_ratio());
   } else {
     std::snprintf(b, sizeof b, "%s%s", test.c_str(), p.stage().c_str());
   }
   const std::string accuracy = LabAccuracyText(j.spec());
   return accuracy.empty() ? std::string(b) : std::string(b) + "  accuracy " + accuracy;
+}
+
+std::string LabStepsText(const v1::Progress& p) {
+  if (p.job_total_steps() <= 0) return "";
+  char b[120];
+  char rate[48] = "";
+  if (p.time_steps_per_second() > 0.0) {
+    std::snprintf(rate, sizeof rate, " (%.0f steps/s)", p.time_steps_per_second());
+  }
+  std::snprintf(b, sizeof b, "step %lld of ~%lld%s", static_cast<long long>(p.job_step()),
+                static_cast<long long>(p.job_total_steps()), rate);
+  return b;
+}
+
+std::string DurationText(double seconds) {
+  if (!(seconds > 0.0)) return "unknown";
+  const long long s = static_cast<long long>(seconds + 0.5);
+  char b[48];
+  if (s < 1) {
+    return "< 1 s";
+  } else if (s < 60) {
+    std::snprintf(b, sizeof b, "%lld s", s);
+  } else if (s < 3600) {
+    std::snprintf(b, sizeof b, "%lld min %02lld s", s / 60, s % 60);
+  } else {
+    std::snprintf(b, sizeof b, "%lld h %02lld min", s / 3600, (s % 3600) / 60);
+  }
+  return b;
+}
+
+std::string LabJobLine(const v1::Job& j) {
+  const v1::Progress& p = j.progress();
+  char head[160];
+  std::snprintf(head, sizeof head, "%s %s %5.1f %%  ", j.name().c_str(),
+                v1::JobState_Name(j.state()).c_str(), 100.0 * p.fraction());
+  std::string line = head + LabProgressText(j);
+  const std::string steps = LabStepsText(p);
+  if (!steps.empty()) line += "  " + steps;
+  if (j.state() == v1::RUNNING) line += "  ETA " + DurationText(p.eta_s());
+  return line;
 }
 
 std::string LabResultText(const v1::Job& j) {

@@ -49,9 +49,20 @@ bool ParseLabJobSpec(const std::string& text, v1::JobSpec* spec);
 // when none is set.
 std::string LabAccuracyText(const v1::JobSpec& spec);
 
-// "consolidation 34.2 kPa e 0.712" / "test 2/4 shear 7.3 % tau 31.2 kPa sigma_n 50.1 kPa",
-// then "  accuracy fast" when the job carries its spec and it sets a preset.
+// The figures of the current stage: "consolidation, walls closing: sigma_v 12.300 of 50.000
+// kPa  height 31.20 mm (stops near 18.3 mm)  e 1.0123", then in the servo phase the
+// equilibrium criteria against their limits ("… UFR 3.1e-03 (<= 1e-02)  Ek/Ec 2.0e-05
+// (<= 1e-04)  checks passed 1/3 in a row …"), or "test 2/4 shear 7.30 %  tau 31.200 kPa
+// sigma_n 50.100 of 50.000 kPa  e 0.6012"; then "  accuracy fast" when the job carries its
+// spec and it sets a preset. The Python client prints the same (graindem.progress).
 std::string LabProgressText(const v1::Job& job);
+// "step 12300 of ~110000 (2450 steps/s)": the job's time steps; empty when not planned.
+std::string LabStepsText(const v1::Progress& progress);
+// "< 1 s", "42 s", "3 min 05 s", "1 h 02 min"; "unknown" for 0.
+std::string DurationText(double seconds);
+// The line `graindem watch` prints for a laboratory job: name, state, percent, the stage's
+// figures, the steps and (while RUNNING) "ETA 3 min 05 s".
+std::string LabJobLine(const v1::Job& job);
 // "peak friction angle 41.2 deg, residual 36.9 deg, void ratio 0.652" (SUCCEEDED lab jobs),
 // then "; accuracy fast" likewise.
 std::string LabResultText(const v1::Job& job);

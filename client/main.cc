@@ -80,8 +80,10 @@ int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::stri
   o.progress = [](const graindem::World&, const graindem::jobs::LabJobProgress& p) {
     graindem::v1::Job j;
     graindem::jobs::ToProgressProto(p, j.mutable_progress());
-    std::fprintf(stderr, "%5.1f %%  %s\n", 100.0 * p.fraction,
-                 graindem::client::LabProgressText(j).c_str());
+    const std::string steps = graindem::client::LabStepsText(j.progress());
+    std::fprintf(stderr, "%5.1f %%  %s%s%s  ETA %s\n", 100.0 * p.fraction,
+                 graindem::client::LabProgressText(j).c_str(), steps.empty() ? "" : "  ",
+                 steps.c_str(), graindem::client::DurationText(p.eta_s).c_str());
   };
   auto r = graindem::jobs::RunLabJob(job.lab, o);
   if (!r.ok()) {

@@ -109,7 +109,9 @@ void PrintJob(const v1::Job& j) {
                 p.stage().c_str(), 100.0 * p.fraction());
   }
   if (j.state() == v1::RUNNING && j.kind() != v1::JOB_KIND_SCENE) {
-    std::printf("  %s  ETA %.1f s", LabProgressText(j).c_str(), p.eta_s());
+    const std::string steps = LabStepsText(p);
+    std::printf("  %s%s%s  ETA %s", LabProgressText(j).c_str(), steps.empty() ? "" : "  ",
+                steps.c_str(), DurationText(p.eta_s()).c_str());
   } else if (j.state() == v1::RUNNING) {
     std::printf("  kinetic energy %.4e J  ETA %.1f s", p.kinetic_energy_j(), p.eta_s());
   }
@@ -383,7 +385,8 @@ int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& na
   const bool tty = !connection.json && ::isatty(STDOUT_FILENO) != 0;
   v1::JobUpdate update;
   v1::Job last;
-  std::string last_line;
+  std::string last_line, last_where;
+  std::chrono::steady_clock::time_point last_print{};
   while (reader->Read(&update)) {
     last = update.job();
     const v1::Progress& p = last.progress();
@@ -392,11 +395,12 @@ int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& na
     } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
       const int width = 30;
       const int filled = static_cast<int>(p.fraction() * width);
-      std::printf("\r[%s%s] %5.1f %%  %s  ETA %.0f s  %s   ",
+      // \033[K clears what a longer previous line left on the terminal.
+      std::printf("\r[%s%s] %5.1f %%  %s  ETA %s  %s\033[K",
                   std::string(static_cast<size_t>(filled), '#').c_str(),
                   std::string(static_cast<size_t>(width - filled), ' ').c_str(),
-                  100.0 * p.fraction(), LabProgressText(last).c_str(), p.eta_s(),
-                  StateText(last.state()));
+                  100.0 * p.fraction(), LabProgressText(last).c_str(),
+                  DurationText(p.eta_s()).c_str(), StateText(last.state()));
     } else if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(p.fraction() * width);
@@ -406,19 +410,31 @@ int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& na
                   100.0 * p.fraction(), p.simulated_time_s(), p.kinetic_energy_j(), p.eta_s(),
                   StateText(last.state()));
     } else {
-      char line[256];
+      std::string line;
+      bool due = true;
       if (last.kind() != v1::JOB_KIND_SCENE) {
-        std::snprintf(line, sizeof(line), "%s %s fraction %.2f %s", last.name().c_str(),
-                      StateText(last.state()), p.fraction(), LabProgressText(last).c_str());
+        // A laboratory job's figures change with every update: a line a second at most, and
+        // one at every change of stage, phase or state.
+        line = LabJobLine(last);
+        const std::string where = StateText(last.state()) + p.stage() + p.phase() +
+                                  std::to_string(p.test_index());
+        const auto now = std::chrono::steady_clock::now();
+        due = where != last_where || now - last_print >= std::chrono::seconds(1);
+        if (due) {
+          last_where = where;
+          last_print = now;
+        }
       } else {
-      std::snprintf(line, sizeof(line),
-                    "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
-                    last.name().c_str(), StateText(last.state()),
-                    static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
-                    p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
+        char b[256];
+        std::snprintf(b, sizeof(b),
+                      "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
+                      last.name().c_str(), StateText(last.state()),
+                      static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
+                      p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
+        line = b;
       }
-      if (line != last_line) std::printf("%s\n", line);
-      last_line = line;
+      if (due && line != last_line) std::printf("%s\n", line.c_str());
+      if (due) last_line = line;
     }
     if (update.has_force_chains() && !connection.json) {
       const v1::ForceChainSnapshot& f = update.force_chains();

@@ -423,6 +423,12 @@ StatusOr<ShearRate> ResolveShearRate(const Specimen& sp, const DirectShearOption
   return r;
 }
 
+std::int64_t ShearStageSteps(double max_shear_ratio, double box_x_m, double velocity_m_s,
+                             double time_step_s) {
+  const double travel = max_shear_ratio * box_x_m;
+  return static_cast<std::int64_t>(std::ceil(travel / (velocity_m_s * time_step_s))) + 2;
+}
+
 StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOptions& options) {
   if (Status s = ValidateDirectShearOptions(options); !s.ok()) return s;
   if (sp.bodies.size() == 0 || sp.walls.size() < 2) {
@@ -489,9 +495,8 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
                                                   SolidVolume(world.bodies(), sp.density_kg_m3),
                                                   &servo, &result);
   ShearRecorder* rec = recorder.get();
-  const double travel = o.max_shear_ratio * g.lx;
-  const auto steps = static_cast<std::int64_t>(
-      std::ceil(travel / (o.shear_velocity_m_s * settings.time_step))) + 2;
+  const std::int64_t steps =
+      ShearStageSteps(o.max_shear_ratio, g.lx, o.shear_velocity_m_s, settings.time_step);
   Stage stage("shear", steps);
   AddDynamicsElements(stage);
   stage.Add(MakeServoElement(&servo));
@@ -499,10 +504,12 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   if (o.progress) {
     stage.Add(MakePeriodic("progress", o.progress_interval_steps,
-                           [&o, &result](World& w, std::int64_t) {
+                           [&o, &result, steps](World& w, std::int64_t) {
       LabProgress p;
       p.stage = "shear";
       p.step = w.step_count();
+      p.stage_steps_estimate = steps;
+      p.time_step_s = w.time_step();
       p.time_s = w.time();
       p.target_stress_pa = result.normal_stress_target_pa;
       if (!result.series.empty()) {

@@ -106,6 +106,11 @@ struct ShearRate {
 };
 StatusOr<ShearRate> ResolveShearRate(const Specimen& specimen, const DirectShearOptions& options);
 
+// Time steps of a shear stage: the travel max_shear_ratio · box_x at the velocity, in steps of
+// time_step_s (RunDirectShear's stage length; progress estimates plan with it).
+std::int64_t ShearStageSteps(double max_shear_ratio, double box_x_m, double velocity_m_s,
+                             double time_step_s);
+
 // One point of the series; forces and stresses are averages over the sample interval, the
 // rest is the state at its end.
 struct ShearSample {

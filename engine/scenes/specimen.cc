@@ -99,6 +99,7 @@ class ConsolidationControl final : public StepElement {
     samples_ = 0;
     const EquilibriumMeasures m = MeasureEquilibrium(world, world.Contacts());
     last_ = m;
+    ++checks_;
     const EquilibriumCriterion& c = options_.equilibrium;
     const bool ok = std::abs(top_avg - options_.target_stress_pa) <=
                         c.stress_tolerance * options_.target_stress_pa &&
@@ -118,6 +119,9 @@ class ConsolidationControl final : public StepElement {
   double last_top() const { return last_top_; }
   double last_bottom() const { return last_bottom_; }
   const EquilibriumMeasures& last_measures() const { return last_; }
+  int checks() const { return checks_; }
+  int passed() const { return passed_; }
+  std::int64_t servo_start_step() const { return servo_start_step_; }
 
  private:
   static ServoOptions ServoWithTarget(const ConsolidationOptions& o) {
@@ -134,7 +138,7 @@ class ConsolidationControl final : public StepElement {
   double approach_time_ = 0.0;
   double top_sum_ = 0.0, bottom_sum_ = 0.0;
   std::int64_t samples_ = 0;
-  int passed_ = 0;
+  int passed_ = 0, checks_ = 0;
   double last_top_ = 0.0, last_bottom_ = 0.0;
   EquilibriumMeasures last_;
 };
@@ -435,21 +439,61 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   stage.Add(std::move(control));
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   if (o.progress) {
-    double solid = 0.0;
-    for (double v : sample.body_volume_m3) solid += v;
+    double solid = 0.0, sum_d = 0.0;
+    for (double v : sample.body_volume_m3) {
+      solid += v;
+      sum_d += std::cbrt(6.0 / std::numbers::pi * v);
+    }
+    const double mean_d = sum_d / static_cast<double>(sample.body_volume_m3.size());
+    const double dt = settings.time_step;
     stage.Add(MakePeriodic("progress", o.progress_interval_steps,
-                           [&o, &c, area, solid](World& w, std::int64_t) {
+                           [&o, &c, ctrl, area, solid, mean_d, dt, max_steps](World& w,
+                                                                              std::int64_t) {
       LabProgress p;
       p.stage = "consolidation";
       p.step = w.step_count();
+      p.time_step_s = dt;
       p.time_s = w.time();
       p.target_stress_pa = c.target_stress_pa;
       p.normal_stress_pa = WallNormalStress(w, kSpecimenTop, area);
-      // The approach ends near the target stress; the servo phase after it is short.
-      p.fraction = std::clamp(0.9 * p.normal_stress_pa / c.target_stress_pa, 0.0, 0.9);
-      const double height =
-          w.walls()[kSpecimenTop].point.z() - w.walls()[kSpecimenBottom].point.z();
-      p.void_ratio = VoidRatio(area * height, solid);
+      p.height_m = w.walls()[kSpecimenTop].point.z() - w.walls()[kSpecimenBottom].point.z();
+      p.expected_height_m = ExpectedConsolidatedHeight(solid, area);
+      p.mean_diameter_m = mean_d;
+      p.void_ratio = VoidRatio(area * p.height_m, solid);
+      const EquilibriumCriterion& e = c.equilibrium;
+      const std::int64_t interval = e.check_interval_steps;
+      const auto servo_estimate = static_cast<std::int64_t>(kServoTimeEstimateS / dt);
+      std::int64_t left = 0;
+      if (!ctrl->servo_on()) {
+        // Both walls close at wall_speed_m_s until the stress reaches the target, near the
+        // expected height; then the servo (its measured length, below).
+        p.phase = "approach";
+        const double gap = std::max(p.height_m - p.expected_height_m, 0.0);
+        left = static_cast<std::int64_t>(gap / (2.0 * c.wall_speed_m_s * dt)) + servo_estimate;
+      } else {
+        p.phase = "servo";
+        const std::int64_t servo_steps = p.step - ctrl->servo_start_step();
+        const std::int64_t checks_left =
+            std::max<std::int64_t>(e.consecutive_checks - ctrl->passed(), 1);
+        left = std::max(servo_estimate - servo_steps,
+                        checks_left * interval - servo_steps % interval);
+        LabEquilibrium& q = p.equilibrium;
+        q.checks = ctrl->checks();
+        q.checks_passed = ctrl->passed();
+        q.checks_required = e.consecutive_checks;
+        q.stress_pa = ctrl->checks() > 0 ? ctrl->last_top() : p.normal_stress_pa;
+        q.stress_tolerance = e.stress_tolerance;
+        q.unbalanced_force_ratio = ctrl->last_measures().unbalanced_force_ratio;
+        q.max_unbalanced_force_ratio = e.max_unbalanced_force_ratio;
+        q.kinetic_energy_ratio = ctrl->last_measures().kinetic_energy_ratio;
+        q.max_kinetic_energy_ratio = e.max_kinetic_energy_ratio;
+      }
+      p.stage_steps_estimate = std::min(p.step + left, max_steps);
+      p.fraction = p.stage_steps_estimate > 0
+                       ? std::clamp(static_cast<double>(p.step) /
+                                        static_cast<double>(p.stage_steps_estimate),
+                                    0.0, 1.0)
+                       : 0.0;
       o.progress(w, p);
       return Status::Ok();
     }));

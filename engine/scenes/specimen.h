@@ -180,6 +180,16 @@ SpecimenState MeasureSpecimenState(const World& world, double box_x, double box_
                                    double density, double top_stress, double bottom_stress);
 
 // Equilibrium measures of the last force computation.
+// For the progress estimate of a consolidation (the steps it has left), not for the physics:
+// the void ratio the approach is expected to end near (frictionless 1–2 mm spheres in 8–25 mm
+// boxes: e = 0.56–0.64 at 50 kPa, docs/direct-shear.md), and the servo phase's simulated time
+// (measured 0.01–0.03 s).
+inline constexpr double kExpectedConsolidatedVoidRatio = 0.6;
+inline constexpr double kServoTimeEstimateS = 0.02;
+inline double ExpectedConsolidatedHeight(double solid_volume_m3, double box_area_m2) {
+  return solid_volume_m3 * (1.0 + kExpectedConsolidatedVoidRatio) / box_area_m2;
+}
+
 struct EquilibriumMeasures {
   double unbalanced_force_ratio = 0.0;
   double kinetic_energy_ratio = 0.0;

@@ -2,11 +2,15 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string>
+#include <string_view>
 
 #include "engine/io/shear_result.h"
 #include "engine/io/specimen_file.h"
+#include "engine/scenes/accuracy_presets.h"
 
 namespace graindem::jobs {
 
@@ -14,25 +18,26 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// Share of a test's wall time spent consolidating (measured on the paper's scenes: the shear
-// stage is several times longer); only used to turn stage fractions into one job fraction.
-constexpr double kConsolidationShare = 0.25;
+double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
 // Turns stage progress into job progress, throttled by wall time, and turns the job's cancel
 // and interrupt flags into the single stop flag the engine stages poll.
+//
+// The job is planned in time steps, so that its fraction and ETA are measured rather than
+// guessed: the current stage reports its own step estimate (exact for shear; consolidation's
+// from the gap left to the expected height), the stages after it are planned from the job's
+// options and what consolidation showed (height, mean diameter, time step), and the steps left
+// are divided by the rate measured for each stage kind (time steps per wall second).
 class ProgressRelay {
  public:
-  ProgressRelay(const LabJobOptions& o, int test_count) : o_(o), test_count_(test_count) {}
+  ProgressRelay(const LabJob& job, const LabJobOptions& o) : job_(job), o_(o) {
+    if (job.kind == v1::JOB_KIND_CAMPAIGN) {
+      test_count_ = static_cast<int>(job.campaign.normal_stresses_pa.size());
+    }
+  }
 
   const std::atomic<bool>* stop_flag() const { return &stop_; }
-  void set_test(int index) { test_index_ = index; }
-  // Fraction of the job done before the current stage, and the stage's weight in the job.
-  void set_stage(double base, double weight) {
-    if (base == base_ && weight == weight_) return;
-    base_ = base;
-    weight_ = weight;
-    stage_start_ = Clock::now();
-  }
+  void set_test(int index) { test_index_ = index; }  // campaign: 1-based
 
   LabProgressFn Callback() {
     return [this](const World& w, const LabProgress& p) { OnStage(w, p); };
@@ -48,37 +53,128 @@ class ProgressRelay {
   }
 
  private:
+  struct Rate {
+    std::int64_t steps = 0;
+    double seconds = 0.0;
+    double per_second() const { return seconds > 0.0 ? static_cast<double>(steps) / seconds : 0.0; }
+  };
+
+  bool Consolidation(const LabProgress& p) const { return std::string_view(p.stage) == "consolidation"; }
+
+  // Steps of the shear stage of test k (0-based; a shear test: 0), planned as RunDirectShear
+  // will run it: the velocity as given or from the inertial number at the expected height.
+  std::int64_t PlannedShearSteps(int k) const {
+    const bool campaign = job_.kind == v1::JOB_KIND_CAMPAIGN;
+    const DirectShearOptions& ds = campaign ? job_.campaign.shear : job_.shear;
+    const SpecimenOptions& so = campaign ? job_.campaign.specimen : job_.specimen;
+    if (!(height_m_ > 0.0) || !(consolidation_dt_ > 0.0) || !(so.rayleigh_fraction > 0.0)) return 0;
+    const double sigma_n = campaign ? job_.campaign.normal_stresses_pa[static_cast<size_t>(k)]
+                           : ds.normal_stress_pa > 0.0 ? ds.normal_stress_pa
+                                                       : so.consolidation.target_stress_pa;
+    const double dt = consolidation_dt_ * ds.rayleigh_fraction / so.rayleigh_fraction;
+    const double v = ds.max_inertial_number > 0.0
+                         ? ShearVelocityForInertialNumber(ds.max_inertial_number, height_m_,
+                                                          mean_diameter_m_, sigma_n,
+                                                          so.density_kg_m3)
+                         : ds.shear_velocity_m_s;
+    if (!(v > 0.0) || !(dt > 0.0)) return 0;
+    return ShearStageSteps(ds.max_shear_ratio, so.box_x_m, v, dt);
+  }
+
   void OnStage(const World& w, const LabProgress& p) {
     if ((o_.cancel != nullptr && o_.cancel->load()) ||
         (o_.interrupt != nullptr && o_.interrupt->load())) {
       stop_ = true;
     }
-    if (!o_.progress) return;
     const auto now = Clock::now();
-    if (std::chrono::duration<double>(now - last_).count() < o_.progress_interval_s) return;
+    const std::string key = std::to_string(test_index_) + p.stage;
+    if (key != stage_key_) {  // a new stage: the previous one ended at its last step seen
+      if (!stage_key_.empty()) {
+        done_steps_ += last_step_;
+        if (last_was_consolidation_ && measured_consolidation_steps_ == 0) {
+          measured_consolidation_steps_ = last_step_;
+        }
+      }
+      stage_key_ = key;
+      stage_first_step_ = p.step;
+      stage_first_time_ = now;
+    }
+    last_step_ = p.step;
+    last_was_consolidation_ = Consolidation(p);
+    if (last_was_consolidation_) {
+      consolidation_dt_ = p.time_step_s;
+      mean_diameter_m_ = p.mean_diameter_m;
+      height_m_ = std::string_view(p.phase) == "servo" ? p.height_m
+                                                       : std::max(p.expected_height_m, 0.0);
+    }
+    // This stage's rate, kept per stage kind for planning the later stages of that kind.
+    Rate& kind_rate = last_was_consolidation_ ? consolidation_rate_ : shear_rate_;
+    const double stage_wall = Seconds(now - stage_first_time_);
+    if (stage_wall > 0.5 && p.step > stage_first_step_) {
+      kind_rate = {p.step - stage_first_step_, stage_wall};
+    }
+    if (!o_.progress) return;
+    if (Seconds(now - last_) < o_.progress_interval_s) return;
     last_ = now;
+
+    // Steps left, by stage kind: the current stage's, then every later stage's.
+    const std::int64_t here = std::max<std::int64_t>(p.stage_steps_estimate - p.step, 0);
+    std::int64_t consolidation_left = last_was_consolidation_ ? here : 0;
+    std::int64_t shear_left = last_was_consolidation_ ? 0 : here;
+    const int k = job_.kind == v1::JOB_KIND_CAMPAIGN ? std::max(test_index_ - 1, 0) : 0;
+    const bool inline_specimen =
+        job_.kind == v1::JOB_KIND_SHEAR_TEST && job_.specimen_file.empty();
+    if ((inline_specimen || job_.kind == v1::JOB_KIND_CAMPAIGN) && last_was_consolidation_) {
+      shear_left += PlannedShearSteps(k);
+    }
+    if (job_.kind == v1::JOB_KIND_CAMPAIGN) {
+      const std::int64_t consolidation = measured_consolidation_steps_ > 0
+                                             ? measured_consolidation_steps_
+                                             : (last_was_consolidation_ ? p.stage_steps_estimate : 0);
+      for (int j = k + 1; j < test_count_; ++j) {
+        consolidation_left += consolidation;
+        shear_left += PlannedShearSteps(j);
+      }
+    }
+    const double current = kind_rate.per_second();
+    const double c_rate = consolidation_rate_.per_second() > 0.0 ? consolidation_rate_.per_second() : current;
+    const double s_rate = shear_rate_.per_second() > 0.0 ? shear_rate_.per_second() : current;
+
     LabJobProgress j;
     j.stage = p.stage;
     j.test_index = test_index_;
     j.test_count = test_count_;
-    j.fraction = std::clamp(base_ + weight_ * p.fraction, 0.0, 1.0);
-    const double elapsed = std::chrono::duration<double>(now - start_).count();
-    j.eta_s = j.fraction > 0.01 ? elapsed * (1.0 - j.fraction) / j.fraction : 0.0;
-    const double stage_wall = std::chrono::duration<double>(now - stage_start_).count();
+    j.job_step = done_steps_ + p.step;
+    j.job_total_steps = j.job_step + consolidation_left + shear_left;
+    j.fraction = j.job_total_steps > 0 ? std::clamp(static_cast<double>(j.job_step) /
+                                                        static_cast<double>(j.job_total_steps),
+                                                    0.0, 1.0)
+                                       : 0.0;
+    j.time_steps_per_second = current;
+    if (c_rate > 0.0 && s_rate > 0.0) {
+      j.eta_s = static_cast<double>(consolidation_left) / c_rate +
+                static_cast<double>(shear_left) / s_rate;
+    }
     if (stage_wall > 0.0) {
-      j.member_steps_per_second = static_cast<double>(p.step) *
+      j.member_steps_per_second = static_cast<double>(p.step - stage_first_step_) *
                                   static_cast<double>(w.members().size()) / stage_wall;
     }
     j.figures = p;
     o_.progress(w, j);
   }
 
+  const LabJob& job_;
   const LabJobOptions& o_;
   int test_count_ = 0;
   int test_index_ = 0;
-  double base_ = -1.0, weight_ = 0.0;
   std::atomic<bool> stop_{false};
-  Clock::time_point start_ = Clock::now(), stage_start_ = Clock::now(), last_{};
+  std::string stage_key_;
+  std::int64_t done_steps_ = 0, last_step_ = 0, stage_first_step_ = 0;
+  std::int64_t measured_consolidation_steps_ = 0;
+  bool last_was_consolidation_ = false;
+  double consolidation_dt_ = 0.0, mean_diameter_m_ = 0.0, height_m_ = 0.0;
+  Rate consolidation_rate_, shear_rate_;
+  Clock::time_point stage_first_time_ = Clock::now(), last_{};
 };
 
 }  // namespace
@@ -87,10 +183,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
   const auto start = Clock::now();
   LabJobSummary sum;
-  const int tests = job.kind == v1::JOB_KIND_CAMPAIGN
-                        ? static_cast<int>(job.campaign.normal_stresses_pa.size())
-                        : 0;
-  ProgressRelay relay(o, tests);
+  ProgressRelay relay(job, o);
   // The engine's writers write a temporary file and rename it when complete.
   Status written = Status::Ok();
 
@@ -98,7 +191,6 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     SpecimenOptions so = job.specimen;
     so.cancel = relay.stop_flag();
     so.progress = relay.Callback();
-    relay.set_stage(0.0, 1.0);
     StatusOr<Specimen> sp = MakeSpecimen(so);
     if (!sp.ok()) return relay.Outcome(sp.status());
     sum.file_name = "specimen.h5";
@@ -110,7 +202,6 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     written = WriteSpecimenFile(o.output_path, sp.value());
   } else if (job.kind == v1::JOB_KIND_SHEAR_TEST) {
     Specimen specimen;
-    double base = 0.0;
     if (!job.specimen_file.empty()) {
       StatusOr<Specimen> read = ReadSpecimenFile(job.specimen_file);
       if (!read.ok()) return read.status();
@@ -119,18 +210,15 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       SpecimenOptions so = job.specimen;
       so.cancel = relay.stop_flag();
       so.progress = relay.Callback();
-      relay.set_stage(0.0, kConsolidationShare);
       StatusOr<Specimen> made = MakeSpecimen(so);
       if (!made.ok()) return relay.Outcome(made.status());
       specimen = std::move(made.value());
       sum.steps += specimen.run.steps;
       sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
-      base = kConsolidationShare;
     }
     DirectShearOptions ds = job.shear;
     ds.cancel = relay.stop_flag();
     ds.progress = relay.Callback();
-    relay.set_stage(base, 1.0 - base);
     StatusOr<ShearResult> r = RunDirectShear(specimen, ds);
     if (!r.ok()) return relay.Outcome(r.status());
     sum.file_name = "shear_test.h5";
@@ -155,18 +243,15 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       }
       return 0;
     };
-    const double n = static_cast<double>(stresses.size());
     LabProgressFn forward = relay.Callback();
     co.specimen.progress = [&, forward](const World& w, const LabProgress& p) {
       const int k = index_of(p.target_stress_pa);
       relay.set_test(k + 1);
-      relay.set_stage(k / n, kConsolidationShare / n);
       forward(w, p);
     };
     co.shear.progress = [&, forward](const World& w, const LabProgress& p) {
       const int k = index_of(p.target_stress_pa);
       relay.set_test(k + 1);
-      relay.set_stage((k + kConsolidationShare) / n, (1.0 - kConsolidationShare) / n);
       forward(w, p);
     };
     StatusOr<CampaignResult> r = RunCampaign(co);
@@ -204,6 +289,27 @@ void ToProgressProto(const LabJobProgress& p, v1::Progress* out) {
   out->set_shear_stress_pa(p.figures.shear_stress_pa);
   out->set_normal_stress_pa(p.figures.normal_stress_pa);
   out->set_void_ratio(p.figures.void_ratio);
+  out->set_total_steps(p.figures.stage_steps_estimate);
+  out->set_target_stress_pa(p.figures.target_stress_pa);
+  out->set_phase(p.figures.phase);
+  out->set_height_m(p.figures.height_m);
+  out->set_expected_height_m(p.figures.expected_height_m);
+  if (std::string_view(p.figures.phase) == "servo") {
+    const LabEquilibrium& q = p.figures.equilibrium;
+    v1::EquilibriumProgress* e = out->mutable_equilibrium();
+    e->set_checks(q.checks);
+    e->set_checks_passed(q.checks_passed);
+    e->set_checks_required(q.checks_required);
+    e->set_stress_pa(q.stress_pa);
+    e->set_stress_tolerance(q.stress_tolerance);
+    e->set_unbalanced_force_ratio(q.unbalanced_force_ratio);
+    e->set_max_unbalanced_force_ratio(q.max_unbalanced_force_ratio);
+    e->set_kinetic_energy_ratio(q.kinetic_energy_ratio);
+    e->set_max_kinetic_energy_ratio(q.max_kinetic_energy_ratio);
+  }
+  out->set_job_step(p.job_step);
+  out->set_job_total_steps(p.job_total_steps);
+  out->set_time_steps_per_second(p.time_steps_per_second);
 }
 
 }  // namespace graindem::jobs

@@ -33,8 +33,13 @@ struct LabJobProgress {
   std::string stage;         // "insertion", "consolidation", "shear"
   int test_index = 0;        // campaign: 1-based; 0 otherwise
   int test_count = 0;
-  double fraction = 0.0;     // of the whole job, [0, 1] (consolidation is estimated)
-  double eta_s = 0.0;        // wall clock left, estimated from the fraction [s]; 0 unknown
+  // Time steps of the whole job so far and its estimated total (every stage and test; the
+  // stages ahead are planned from the options and the consolidation's figures).
+  std::int64_t job_step = 0;
+  std::int64_t job_total_steps = 0;
+  double fraction = 0.0;     // job_step / job_total_steps, [0, 1]
+  double eta_s = 0.0;        // wall clock left: the steps left over the measured rates [s]; 0 unknown
+  double time_steps_per_second = 0.0;    // measured over the current stage
   double member_steps_per_second = 0.0;  // engine throughput of the current stage
   LabProgress figures;       // of the current stage
 };
