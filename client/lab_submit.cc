@@ -222,10 +222,10 @@ std::string LabJobLine(const v1::Job& j) {
   std::snprintf(head, sizeof head, "%s %s %5.1f %%  ", j.name().c_str(),
                 v1::JobState_Name(j.state()).c_str(), 100.0 * p.fraction());
   std::string line = head + LabProgressText(j);
+  if (j.state() != v1::RUNNING) return line;
   const std::string steps = LabStepsText(p);
   if (!steps.empty()) line += "  " + steps;
-  if (j.state() == v1::RUNNING) line += "  ETA " + DurationText(p.eta_s());
-  return line;
+  return line + "  ETA " + DurationText(p.eta_s());
 }
 
 std::string LabResultText(const v1::Job& j) {

@@ -646,6 +646,9 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
     OnProgress(entry, &w, [&p](v1::Progress* pr) { jobs::ToProgressProto(p, pr); });
   };
+  // Until the first stage reports: the particles are being placed (or the specimen read).
+  const char* first = job.specimen_file.empty() ? "insertion" : "reading the specimen";
+  OnProgress(entry, nullptr, [first](v1::Progress* pr) { pr->set_stage(first); });
   StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
   if (!r.ok()) return r.status();
   v1::ResultInfo info;

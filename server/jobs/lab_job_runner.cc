@@ -136,7 +136,12 @@ class ProgressRelay {
         shear_left += PlannedShearSteps(j);
       }
     }
-    const double current = kind_rate.per_second();
+    // Until this stage has run long enough to measure, its kind's earlier rate, else the
+    // job's so far.
+    const double job_wall = Seconds(now - job_start_);
+    const double job_rate =
+        job_wall > 0.2 ? static_cast<double>(done_steps_ + p.step) / job_wall : 0.0;
+    const double current = kind_rate.per_second() > 0.0 ? kind_rate.per_second() : job_rate;
     const double c_rate = consolidation_rate_.per_second() > 0.0 ? consolidation_rate_.per_second() : current;
     const double s_rate = shear_rate_.per_second() > 0.0 ? shear_rate_.per_second() : current;
 
@@ -174,7 +179,7 @@ class ProgressRelay {
   bool last_was_consolidation_ = false;
   double consolidation_dt_ = 0.0, mean_diameter_m_ = 0.0, height_m_ = 0.0;
   Rate consolidation_rate_, shear_rate_;
-  Clock::time_point stage_first_time_ = Clock::now(), last_{};
+  Clock::time_point job_start_ = Clock::now(), stage_first_time_ = Clock::now(), last_{};
 };
 
 }  // namespace

@@ -85,9 +85,9 @@ def progress_text(job):
         return (f"{job.name} {state} step {p.step}/{p.total_steps} t = {p.simulated_time_s:.6g} s "
                 f"fraction {p.fraction:.3f} kinetic energy {p.kinetic_energy_j:.4e} J")
     line = f"{job.name} {state} {100 * p.fraction:5.1f} %  {lab_progress_text(job)}"
+    if job.state != pb.RUNNING:
+        return line
     steps = steps_text(p)
     if steps:
         line += "  " + steps
-    if job.state == pb.RUNNING:
-        line += f"  ETA {duration_text(p.eta_s)}"
-    return line
+    return line + f"  ETA {duration_text(p.eta_s)}"
