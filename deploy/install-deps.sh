@@ -13,6 +13,7 @@ PACKAGES=(
   libtiff-dev libcpp-httplib-dev
   gnuplot-nox chromium python3-h5py python3-numpy
   python3-jsonschema python3-yaml
+  python3-grpcio python3-protobuf python3-pandas python3-pytest python3-matplotlib
 )
 
 missing=()
