@@ -2,6 +2,7 @@
 
 #include <google/protobuf/util/json_util.h>
 #include <grpcpp/grpcpp.h>
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -393,14 +394,22 @@ int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& na
     if (connection.json) {
       std::printf("%s\n", ToJson(update).c_str());
     } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
-      const int width = 30;
+      // The time left first, then the steps and the stage's figures, cut to the terminal's
+      // width (a wrapped line would not be redrawn in place); \033[K clears the rest.
+      const int width = 20;
       const int filled = static_cast<int>(p.fraction() * width);
-      // \033[K clears what a longer previous line left on the terminal.
-      std::printf("\r[%s%s] %5.1f %%  %s  ETA %s  %s\033[K",
-                  std::string(static_cast<size_t>(filled), '#').c_str(),
-                  std::string(static_cast<size_t>(width - filled), ' ').c_str(),
-                  100.0 * p.fraction(), LabProgressText(last).c_str(),
-                  DurationText(p.eta_s()).c_str(), StateText(last.state()));
+      char head[96];
+      std::snprintf(head, sizeof head, "[%s%s] %5.1f %%  ETA %s  ",
+                    std::string(static_cast<size_t>(filled), '#').c_str(),
+                    std::string(static_cast<size_t>(width - filled), ' ').c_str(),
+                    100.0 * p.fraction(), DurationText(p.eta_s()).c_str());
+      const std::string steps = LabStepsText(p);
+      std::string line = head + (steps.empty() ? "" : steps + "  ") + LabProgressText(last);
+      winsize ws{};
+      const size_t columns =
+          ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 120;
+      if (line.size() >= columns) line.resize(columns - 1);
+      std::printf("\r%s\033[K", line.c_str());
     } else if (tty) {
       const int width = 30;
       const int filled = static_cast<int>(p.fraction() * width);

@@ -53,10 +53,27 @@ class ProgressRelay {
   }
 
  private:
+  // Time steps per wall second over the last 5–10 s of a stage (the cost of a step changes as
+  // the packing densifies, so the recent rate predicts the next steps best).
   struct Rate {
-    std::int64_t steps = 0;
-    double seconds = 0.0;
-    double per_second() const { return seconds > 0.0 ? static_cast<double>(steps) / seconds : 0.0; }
+    Clock::time_point t0{}, t1{};
+    std::int64_t s0 = 0, s1 = 0;
+    double value = 0.0;
+    void Start(Clock::time_point now, std::int64_t step) {
+      t0 = t1 = now;
+      s0 = s1 = step;
+    }
+    void Sample(Clock::time_point now, std::int64_t step) {
+      if (Seconds(now - t1) >= 5.0) {
+        t0 = t1;
+        s0 = s1;
+        t1 = now;
+        s1 = step;
+      }
+      const double wall = Seconds(now - t0);
+      if (wall > 0.5 && step > s0) value = static_cast<double>(step - s0) / wall;
+    }
+    double per_second() const { return value; }
   };
 
   bool Consolidation(const LabProgress& p) const { return std::string_view(p.stage) == "consolidation"; }
@@ -98,6 +115,7 @@ class ProgressRelay {
       stage_key_ = key;
       stage_first_step_ = p.step;
       stage_first_time_ = now;
+      (Consolidation(p) ? consolidation_rate_ : shear_rate_).Start(now, p.step);
     }
     last_step_ = p.step;
     last_was_consolidation_ = Consolidation(p);
@@ -109,10 +127,8 @@ class ProgressRelay {
     }
     // This stage's rate, kept per stage kind for planning the later stages of that kind.
     Rate& kind_rate = last_was_consolidation_ ? consolidation_rate_ : shear_rate_;
+    kind_rate.Sample(now, p.step);
     const double stage_wall = Seconds(now - stage_first_time_);
-    if (stage_wall > 0.5 && p.step > stage_first_step_) {
-      kind_rate = {p.step - stage_first_step_, stage_wall};
-    }
     if (!o_.progress) return;
     if (Seconds(now - last_) < o_.progress_interval_s) return;
     last_ = now;

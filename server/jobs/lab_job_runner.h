@@ -39,7 +39,7 @@ struct LabJobProgress {
   std::int64_t job_total_steps = 0;
   double fraction = 0.0;     // job_step / job_total_steps, [0, 1]
   double eta_s = 0.0;        // wall clock left: the steps left over the measured rates [s]; 0 unknown
-  double time_steps_per_second = 0.0;    // measured over the current stage
+  double time_steps_per_second = 0.0;    // measured over the last 5–10 s of the current stage
   double member_steps_per_second = 0.0;  // engine throughput of the current stage
   LabProgress figures;       // of the current stage
 };

@@ -86,6 +86,11 @@ def test_progress_shows_the_stress_against_the_target_and_the_time_left(shear):
     eta = [p.eta_s for p in approach + servo + sheared if p.time_steps_per_second > 0]
     assert eta and all(e > 0 for e in eta)
     assert eta[-1] < eta[0]
+    # In the last stage the time left is the steps left over the rate measured in it.
+    for p in sheared:
+        if p.time_steps_per_second > 0:
+            left = p.job_total_steps - p.job_step
+            assert p.eta_s == pytest.approx(left / p.time_steps_per_second, rel=1e-9)
 
 
 def test_both_clients_print_the_same_progress_lines(shear):
