@@ -162,6 +162,12 @@ std::string LabProgressText(const v1::Job& j) {
     std::snprintf(b, sizeof b, "%sshear %.2f %%  tau %.3f kPa  sigma_n %.3f%s kPa  e %.4f",
                   test.c_str(), 100.0 * p.shear_ratio(), p.shear_stress_pa() / 1e3,
                   p.normal_stress_pa() / 1e3, target, p.void_ratio());
+  } else if (p.stage() == "consolidation" && p.phase() == "servo" &&
+             p.equilibrium().checks() == 0) {
+    std::snprintf(b, sizeof b,
+                  "%sconsolidation, servo to equilibrium: sigma_v %.3f%s kPa  first equilibrium "
+                  "check pending  e %.4f",
+                  test.c_str(), p.normal_stress_pa() / 1e3, target, p.void_ratio());
   } else if (p.stage() == "consolidation" && p.phase() == "servo") {
     const v1::EquilibriumProgress& q = p.equilibrium();
     std::snprintf(b, sizeof b,

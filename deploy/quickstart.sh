@@ -23,6 +23,8 @@ for _ in $(seq 100); do [ -s "$data/port" ] && break; sleep 0.1; done
 server="127.0.0.1:$(cat "$data/port")"
 echo "graindemd listening on $server (log: $data/graindemd.log)"
 
+echo "main job: a direct shear test of 3532 spheres, about 190000 time steps: about 2 min on an" \
+  "idle 2-core machine; the line below shows the stage, its figures, the steps and the time left"
 ./build/graindem submit --shear-test --job-id quickstart-shear --shear-velocity 0.04 \
   --server "$server" --watch
 ./build/graindem fetch jobs/quickstart-shear -o shear_test.h5 --server "$server"

@@ -20,6 +20,12 @@ using Clock = std::chrono::steady_clock;
 
 double Seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
 
+// Wall time of a shear step over a consolidation step of the same specimen, for the ETA of a
+// shear stage before its own rate is measured: friction (tangential history), twelve walls and
+// the recorder make a shear step dearer. Measured 2.5 on the paper's specimen (3,600 spheres,
+// 50 kPa: 615 against 242 steps/s, one engine thread).
+constexpr double kShearStepCost = 2.5;
+
 // Turns stage progress into job progress, throttled by wall time, and turns the job's cancel
 // and interrupt flags into the single stop flag the engine stages poll.
 //
@@ -158,8 +164,10 @@ class ProgressRelay {
     const double job_rate =
         job_wall > 0.2 ? static_cast<double>(done_steps_ + p.step) / job_wall : 0.0;
     const double current = kind_rate.per_second() > 0.0 ? kind_rate.per_second() : job_rate;
-    const double c_rate = consolidation_rate_.per_second() > 0.0 ? consolidation_rate_.per_second() : current;
-    const double s_rate = shear_rate_.per_second() > 0.0 ? shear_rate_.per_second() : current;
+    const double c_rate =
+        consolidation_rate_.per_second() > 0.0 ? consolidation_rate_.per_second() : current;
+    const double s_rate = shear_rate_.per_second() > 0.0 ? shear_rate_.per_second()
+                                                         : current / kShearStepCost;
 
     LabJobProgress j;
     j.stage = p.stage;

@@ -126,6 +126,10 @@ TEST(LabProgressLines, ApproachServoAndShearSayWhereTheJobIs) {
             "50.000 kPa  height 41.30 mm (stops near 18.0 mm)  e 0.6123  step 61500 of ~497000 "
             "(610 steps/s)  ETA 11 min 54 s");
   p->set_phase("servo");
+  p->set_normal_stress_pa(48100.0);
+  EXPECT_EQ(LabProgressText(job),
+            "test 2/4 consolidation, servo to equilibrium: sigma_v 48.100 of 50.000 kPa  first "
+            "equilibrium check pending  e 0.6123");
   v1::EquilibriumProgress* q = p->mutable_equilibrium();
   q->set_checks(2);
   q->set_checks_passed(1);

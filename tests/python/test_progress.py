@@ -22,7 +22,10 @@ def test_approach_servo_and_shear_lines_match_the_cli():
         "jobs/x RUNNING  12.4 %  test 2/4 consolidation, walls closing: sigma_v 1.234 of "
         "50.000 kPa  height 41.30 mm (stops near 18.0 mm)  e 0.6123  step 61500 of ~497000 "
         "(610 steps/s)  ETA 11 min 54 s")
-    p.phase = "servo"
+    p.phase, p.normal_stress_pa = "servo", 48100.0
+    assert lab_progress_text(job) == (
+        "test 2/4 consolidation, servo to equilibrium: sigma_v 48.100 of 50.000 kPa  first "
+        "equilibrium check pending  e 0.6123")
     q = p.equilibrium
     q.checks, q.checks_passed, q.checks_required = 2, 1, 3
     q.stress_pa, q.stress_tolerance = 49612.0, 0.01

@@ -26,6 +26,8 @@ LINE = re.compile(
     r"^jobs/shear RUNNING +\d+\.\d %  (?P<figures>"
     rf"consolidation, walls closing: sigma_v {NUM} of 50\.000 kPa  height {NUM} mm "
     rf"\(stops near {NUM} mm\)  e {NUM}"
+    rf"|consolidation, servo to equilibrium: sigma_v {NUM} of 50\.000 kPa  first equilibrium "
+    rf"check pending  e {NUM}"
     rf"|consolidation, servo to equilibrium: sigma_v {NUM} of 50\.000 kPa \(within 1 %\)  "
     r"UFR \S+ \(<= 1e-02\)  Ek/Ec \S+ \(<= 1e-04\)  checks passed [0-3]/3 in a row  "
     rf"e {NUM}"

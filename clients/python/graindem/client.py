@@ -53,12 +53,16 @@ def job_spec(spec):
     text = None
     if isinstance(spec, (str, os.PathLike)):
         s = os.fspath(spec)
-        if not s.lstrip().startswith("{") and os.path.exists(s):
-            with open(s, encoding="utf-8") as f:
-                text = f.read()
-        else:
+        if s.lstrip().startswith("{"):
             text = s
-        spec = json.loads(text)
+        else:
+            with open(s, encoding="utf-8") as f:  # FileNotFoundError names the path
+                text = f.read()
+        try:
+            spec = json.loads(text)
+        except json.JSONDecodeError as e:
+            raise InvalidArgumentError(grpc.StatusCode.INVALID_ARGUMENT,
+                                       f"spec: not JSON ({e})") from None
     if not isinstance(spec, dict):
         raise TypeError("spec: give a JobSpec or Scene message, a dict, JSON text or a JSON file "
                         f"path (got {type(spec).__name__})")

@@ -49,6 +49,10 @@ def lab_progress_text(job):
     if p.stage == "shear":
         text = (f"{test}shear {100 * p.shear_ratio:.2f} %  tau {p.shear_stress_pa / 1e3:.3f} kPa  "
                 f"sigma_n {p.normal_stress_pa / 1e3:.3f}{target} kPa  e {p.void_ratio:.4f}")
+    elif p.stage == "consolidation" and p.phase == "servo" and p.equilibrium.checks == 0:
+        text = (f"{test}consolidation, servo to equilibrium: sigma_v "
+                f"{p.normal_stress_pa / 1e3:.3f}{target} kPa  first equilibrium check pending  "
+                f"e {p.void_ratio:.4f}")
     elif p.stage == "consolidation" and p.phase == "servo":
         q = p.equilibrium
         text = (f"{test}consolidation, servo to equilibrium: sigma_v "
