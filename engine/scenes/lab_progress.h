@@ -13,10 +13,10 @@ namespace graindem {
 // Consolidation's servo phase against the equilibrium criterion (specimen.h): the figures of
 // the latest check and their limits.
 struct LabEquilibrium {
-  int checks = 0;           // checks made so far
-  int checks_passed = 0;    // consecutive passing checks up to the latest
+  int checks = 0;         // checks made so far
+  int checks_passed = 0;  // consecutive passing checks up to the latest
   int checks_required = 0;
-  double stress_pa = 0.0;   // top-wall stress averaged over the last check interval
+  double stress_pa = 0.0;  // top-wall stress averaged over the last check interval
   double stress_tolerance = 0.0;
   double unbalanced_force_ratio = 0.0;
   double max_unbalanced_force_ratio = 0.0;
@@ -25,9 +25,9 @@ struct LabEquilibrium {
 };
 
 struct LabProgress {
-  const char* stage = "";         // "consolidation" or "shear"
-  const char* phase = "";         // consolidation: "approach" or "servo"
-  std::int64_t step = 0;          // of the stage's world
+  const char* stage = "";  // "consolidation" or "shear"
+  const char* phase = "";  // consolidation: "approach" or "servo"
+  std::int64_t step = 0;   // of the stage's world
   // Steps the stage is expected to take in all: the shear stage's planned count (exact), or
   // for consolidation the steps run plus an estimate of those left (the approach: the gap to
   // expected_height_m at the wall speed; the servo: what the equilibrium checks still need).

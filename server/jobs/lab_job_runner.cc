@@ -52,8 +52,9 @@ class ProgressRelay {
   Status Outcome(const Status& s) const {
     if (s.ok() || s.code() != StatusCode::kCancelled) return s;
     if (o_.interrupt != nullptr && o_.interrupt->load()) {
-      return Status(StatusCode::kUnavailable, "interrupted by a server shutdown; the job runs "
-                                              "again from its start after the restart");
+      return Status(StatusCode::kUnavailable,
+                    "interrupted by a server shutdown; the job runs "
+                    "again from its start after the restart");
     }
     return s;
   }
@@ -82,7 +83,9 @@ class ProgressRelay {
     double per_second() const { return value; }
   };
 
-  bool Consolidation(const LabProgress& p) const { return std::string_view(p.stage) == "consolidation"; }
+  bool Consolidation(const LabProgress& p) const {
+    return std::string_view(p.stage) == "consolidation";
+  }
 
   // Steps of the shear stage of test k (0-based; a shear test: 0), planned as RunDirectShear
   // will run it: the velocity as given or from the inertial number at the expected height.
@@ -95,11 +98,10 @@ class ProgressRelay {
                            : ds.normal_stress_pa > 0.0 ? ds.normal_stress_pa
                                                        : so.consolidation.target_stress_pa;
     const double dt = consolidation_dt_ * ds.rayleigh_fraction / so.rayleigh_fraction;
-    const double v = ds.max_inertial_number > 0.0
-                         ? ShearVelocityForInertialNumber(ds.max_inertial_number, height_m_,
-                                                          mean_diameter_m_, sigma_n,
-                                                          so.density_kg_m3)
-                         : ds.shear_velocity_m_s;
+    const double v = ds.max_inertial_number > 0.0 ? ShearVelocityForInertialNumber(
+                                                        ds.max_inertial_number, height_m_,
+                                                        mean_diameter_m_, sigma_n, so.density_kg_m3)
+                                                  : ds.shear_velocity_m_s;
     if (!(v > 0.0) || !(dt > 0.0)) return 0;
     return ShearStageSteps(ds.max_shear_ratio, so.box_x_m, v, dt);
   }
@@ -128,8 +130,8 @@ class ProgressRelay {
     if (last_was_consolidation_) {
       consolidation_dt_ = p.time_step_s;
       mean_diameter_m_ = p.mean_diameter_m;
-      height_m_ = std::string_view(p.phase) == "servo" ? p.height_m
-                                                       : std::max(p.expected_height_m, 0.0);
+      height_m_ =
+          std::string_view(p.phase) == "servo" ? p.height_m : std::max(p.expected_height_m, 0.0);
     }
     // This stage's rate, kept per stage kind for planning the later stages of that kind.
     Rate& kind_rate = last_was_consolidation_ ? consolidation_rate_ : shear_rate_;
@@ -144,30 +146,31 @@ class ProgressRelay {
     std::int64_t consolidation_left = last_was_consolidation_ ? here : 0;
     std::int64_t shear_left = last_was_consolidation_ ? 0 : here;
     const int k = job_.kind == v1::JOB_KIND_CAMPAIGN ? std::max(test_index_ - 1, 0) : 0;
-    const bool inline_specimen =
-        job_.kind == v1::JOB_KIND_SHEAR_TEST && job_.specimen_file.empty();
+    const bool inline_specimen = job_.kind == v1::JOB_KIND_SHEAR_TEST && job_.specimen_file.empty();
     if ((inline_specimen || job_.kind == v1::JOB_KIND_CAMPAIGN) && last_was_consolidation_) {
       shear_left += PlannedShearSteps(k);
     }
     if (job_.kind == v1::JOB_KIND_CAMPAIGN) {
-      const std::int64_t consolidation = measured_consolidation_steps_ > 0
-                                             ? measured_consolidation_steps_
-                                             : (last_was_consolidation_ ? p.stage_steps_estimate : 0);
+      const std::int64_t consolidation =
+          measured_consolidation_steps_ > 0
+              ? measured_consolidation_steps_
+              : (last_was_consolidation_ ? p.stage_steps_estimate : 0);
       for (int j = k + 1; j < test_count_; ++j) {
         consolidation_left += consolidation;
         shear_left += PlannedShearSteps(j);
       }
     }
-    // Until this stage has run long enough to measure, its kind's earlier rate, else the
-    // job's so far.
+    // Each stage kind's latest measured rate. Until one is measured: the job's rate so far for
+    // consolidation, and the consolidation's over the shear step's cost for shear (a shear test
+    // of a stored specimen: the job's rate).
     const double job_wall = Seconds(now - job_start_);
     const double job_rate =
         job_wall > 0.2 ? static_cast<double>(done_steps_ + p.step) / job_wall : 0.0;
-    const double current = kind_rate.per_second() > 0.0 ? kind_rate.per_second() : job_rate;
-    const double c_rate =
-        consolidation_rate_.per_second() > 0.0 ? consolidation_rate_.per_second() : current;
-    const double s_rate = shear_rate_.per_second() > 0.0 ? shear_rate_.per_second()
-                                                         : current / kShearStepCost;
+    double c_rate = consolidation_rate_.per_second();
+    if (!(c_rate > 0.0) && last_was_consolidation_) c_rate = job_rate;
+    double s_rate = shear_rate_.per_second();
+    if (!(s_rate > 0.0)) s_rate = c_rate > 0.0 ? c_rate / kShearStepCost : job_rate;
+    const double current = last_was_consolidation_ ? c_rate : s_rate;
 
     LabJobProgress j;
     j.stage = p.stage;
@@ -175,14 +178,17 @@ class ProgressRelay {
     j.test_count = test_count_;
     j.job_step = done_steps_ + p.step;
     j.job_total_steps = j.job_step + consolidation_left + shear_left;
-    j.fraction = j.job_total_steps > 0 ? std::clamp(static_cast<double>(j.job_step) /
-                                                        static_cast<double>(j.job_total_steps),
-                                                    0.0, 1.0)
-                                       : 0.0;
+    j.fraction =
+        j.job_total_steps > 0
+            ? std::clamp(static_cast<double>(j.job_step) / static_cast<double>(j.job_total_steps),
+                         0.0, 1.0)
+            : 0.0;
     j.time_steps_per_second = current;
-    if (c_rate > 0.0 && s_rate > 0.0) {
-      j.eta_s = static_cast<double>(consolidation_left) / c_rate +
-                static_cast<double>(shear_left) / s_rate;
+    const bool known =
+        (consolidation_left == 0 || c_rate > 0.0) && (shear_left == 0 || s_rate > 0.0);
+    if (known && consolidation_left + shear_left > 0) {
+      j.eta_s = (consolidation_left > 0 ? static_cast<double>(consolidation_left) / c_rate : 0.0) +
+                (shear_left > 0 ? static_cast<double>(shear_left) / s_rate : 0.0);
     }
     if (stage_wall > 0.0) {
       j.member_steps_per_second = static_cast<double>(p.step - stage_first_step_) *
