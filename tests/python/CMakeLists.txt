@@ -7,7 +7,7 @@ set(GRAINDEM_PYTEST_ENV
   "GRAINDEM_SOURCE_DIR=${PROJECT_SOURCE_DIR}"
   "PYTHONDONTWRITEBYTECODE=1"
   "MPLBACKEND=Agg")
-foreach(name jobs templates shear_test examples results progress)
+foreach(name jobs templates shear_test examples results progress install)
   add_test(NAME Python.${name}
     COMMAND ${GRAINDEM_DEBIAN_PYTHON} -m pytest -q -p no:cacheprovider
       ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
