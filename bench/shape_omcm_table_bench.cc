@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   for (const Row& row : rows) {
     graindem::ShapeTemplateOptions o;
     o.mesh_level = level;
+    o.method = graindem::FillingMethod::kPaper;
     o.filling = row.filling;
     double spheres = 0, dv = 0, dpmi = 0, dv_mc = 0, dpmi_mc = 0, seconds = 0;
     for (size_t i = 0; i < surfaces.size(); ++i) {

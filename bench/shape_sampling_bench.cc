@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   graindem::ShapeTemplateOptions o;
+  o.method = graindem::FillingMethod::kPaper;
   o.filling = {0.02, 0.10, 1.0, 1, graindem::FillingOrder::kLargestFirst, 30};
   auto t = graindem::BuildShapeTemplate(surface.value(), "clump", file, o);
   if (!t.ok()) {

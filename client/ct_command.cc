@@ -153,7 +153,6 @@ CtCommand::CtCommand(CLI::App& templates) {
   CtCommandOptions& o = options_;
   o.pipeline.name_prefix.clear();  // default: the scan's file name
   imaging::CtPipelineOptions& p = o.pipeline;
-  SphereFillingParameters& f = p.shape.filling;
   app_->add_option("scan", o.input, "multi-page TIFF, folder of numbered TIFF slices, raw header (.hdr) or HDF5 (.h5)")
       ->required();
   app_->add_option("-o,--output", o.output, "template library to write (HDF5)")->required();
@@ -181,16 +180,7 @@ CtCommand::CtCommand(CLI::App& templates) {
   app_->add_option("--max-points", p.max_surface_points, "surface points per fit (evenly subsampled)")
       ->check(CLI::Range(100, 1000000))->capture_default_str();
   app_->add_option("--name", p.name_prefix, "template name prefix (default: the scan's file name)");
-  app_->add_option("--dmin", f.d_min, "OMCM d_min, as a fraction of the equivalent radius")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app_->add_option("--rmin", f.r_min, "OMCM r_min, as a fraction of the equivalent radius")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  app_->add_option("--pmax", f.p_max, "OMCM p_max, share of surface vertices sampled (0, 1]")
-      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
-  app_->add_option("--order", order_, "start-vertex order: random (paper) or largest_first")
-      ->check(CLI::IsMember({"random", "largest_first"}))->capture_default_str();
-  app_->add_option("--max-spheres", f.max_spheres, "cap on spheres per clump (0 = none)")->check(CLI::NonNegativeNumber);
-  app_->add_option("--seed", f.seed, "random seed of the filling")->capture_default_str();
+  filling_.Register(app_);
   app_->add_option("--level", p.shape.mesh_level, "icosphere level of the surface mesh")
       ->check(CLI::Range(1, 6))->capture_default_str();
   app_->add_flag("!--no-progress", o.progress, "no progress output");
@@ -200,12 +190,10 @@ bool CtCommand::Selected() const { return app_->parsed(); }
 
 int CtCommand::Run() const {
   CtCommandOptions o = options_;
-  auto order = ParseFillingOrder(order_);
-  if (!order.ok()) {
-    spdlog::error("{}", order.status().message());
+  if (Status s = filling_.Apply(&o.pipeline.shape); !s.ok()) {
+    spdlog::error("templates from-ct: {}", s.message());
     return 2;
   }
-  o.pipeline.shape.filling.order = order.value();
   return RunFromCt(o, stdout);
 }
 

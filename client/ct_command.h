@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <string>
 
+#include "client/filling_flags.h"
 #include "engine/imaging/ct_pipeline.h"
 #include "engine/imaging/volume_io.h"
 
@@ -41,7 +42,7 @@ class CtCommand {
  private:
   CLI::App* app_ = nullptr;
   CtCommandOptions options_;
-  std::string order_ = "random";
+  FillingFlags filling_;
 };
 
 }  // namespace graindem::client

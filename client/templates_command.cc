@@ -57,37 +57,75 @@ StatusOr<ShSurface> LoadPointCloud(const fs::path& path, const TemplatesBuildOpt
   return fit->surface;
 }
 
+// A figure that older libraries did not record prints as "-".
+std::string Figure(bool known, const char* format, double value) {
+  if (!known) return "-";
+  char b[32];
+  std::snprintf(b, sizeof(b), format, value);
+  return b;
+}
+
 void PrintTable(const std::vector<ShapeTemplate>& templates, std::FILE* out) {
-  std::fprintf(out, "%-28s %7s %9s %9s %9s %9s %9s %7s %8s\n", "template", "spheres", "dV_qmc%",
-               "dPMI_qmc%", "dV_mc%", "dPMI_mc%", "d_eq_mm", "spher.", "time_s");
-  double spheres = 0, dv = 0, dpmi = 0, dv_mc = 0, dpmi_mc = 0, seconds = 0;
+  std::fprintf(out, "%-28s %-9s %7s %8s %9s %8s %9s %6s %7s %7s %7s %8s %7s %7s\n", "template", "method",
+               "spheres", "dV_qmc%", "dPMI_qmc%", "dV_mc%", "dPMI_mc%", "IoU", "g->c", "c->g", "r_min",
+               "d_eq_mm", "spher.", "time_s");
+  double spheres = 0, dv = 0, dpmi = 0, dv_mc = 0, dpmi_mc = 0, seconds = 0, iou = 0, g2c = 0, c2g = 0;
+  double smallest = 0;
+  int measured = 0;
   for (const ShapeTemplate& t : templates) {
-    std::fprintf(out, "%-28s %7zu %9.2f %9.2f %9.2f %9.2f %9.3f %7.3f %8.3f\n", t.name.c_str(),
-                 t.spheres.size(), 100 * t.accuracy.volume_deviation,
+    const ClumpFidelity& f = t.fidelity;
+    std::fprintf(out, "%-28s %-9s %7zu %8.2f %9.2f %8.2f %9.2f %6s %7s %7s %7.3f %8.3f %7.3f %7.3f\n", t.name.c_str(),
+                 FillingMethodName(t.method), t.spheres.size(), 100 * t.accuracy.volume_deviation,
                  100 * t.accuracy.mean_moment_deviation, 100 * t.accuracy_monte_carlo.volume_deviation,
-                 100 * t.accuracy_monte_carlo.mean_moment_deviation,
-                 1e3 * t.descriptors.equivalent_diameter, t.descriptors.sphericity, t.build_seconds);
+                 100 * t.accuracy_monte_carlo.mean_moment_deviation, Figure(f.measured, "%.3f", f.iou).c_str(),
+                 Figure(f.measured, "%.3f", f.grain_to_clump).c_str(), Figure(f.measured, "%.3f", f.clump_to_grain).c_str(),
+                 f.smallest_radius, 1e3 * t.descriptors.equivalent_diameter, t.descriptors.sphericity, t.build_seconds);
     spheres += static_cast<double>(t.spheres.size());
     dv += std::abs(t.accuracy.volume_deviation);
     dpmi += t.accuracy.mean_moment_deviation;
     dv_mc += std::abs(t.accuracy_monte_carlo.volume_deviation);
     dpmi_mc += t.accuracy_monte_carlo.mean_moment_deviation;
     seconds += t.build_seconds;
+    smallest += f.smallest_radius;
+    if (f.measured) {
+      ++measured;
+      iou += f.iou;
+      g2c += f.grain_to_clump;
+      c2g += f.clump_to_grain;
+    }
   }
   if (templates.empty()) return;
   const double n = static_cast<double>(templates.size());
-  std::fprintf(out, "%-28s %7.1f %9.2f %9.2f %9.2f %9.2f %9s %7s %8.3f\n", "mean (|dV|, mean |dPMI|)",
-               spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n, 100 * dpmi_mc / n, "", "",
-               seconds / n);
+  const double m = std::max(1, measured);
+  std::fprintf(out, "%-38s %7.1f %8.2f %9.2f %8.2f %9.2f %6s %7s %7s %7.3f %8s %7s %7.3f\n", "mean (|dV|, mean |dPMI|)",
+               spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n, 100 * dpmi_mc / n,
+               Figure(measured > 0, "%.3f", iou / m).c_str(), Figure(measured > 0, "%.3f", g2c / m).c_str(),
+               Figure(measured > 0, "%.3f", c2g / m).c_str(), smallest / n, "", "", seconds / n);
   const ShapeTemplate& first = templates.front();
+  std::string parameters;
+  char b[256];
+  if (first.method == FillingMethod::kPaper) {
+    std::snprintf(b, sizeof(b), "paper's filling: d_min %.3g, r_min %.3g (x r_eq), p_max %.3g, order %s",
+                  first.filling.d_min, first.filling.r_min, first.filling.p_max, FillingOrderName(first.filling.order));
+  } else {
+    const OptimizedFillingParameters& o = first.optimized;
+    std::snprintf(b, sizeof(b), "optimized filling: at most %d spheres, r_min %.3g, protrusion %.3g (x r_eq)",
+                  o.max_spheres, o.r_min, o.protrusion);
+  }
+  parameters = b;
   std::fprintf(out,
-               "Table 1 metrics over %zu templates: d_min %.3g, r_min %.3g (x r_eq), p_max %.3g, "
-               "order %s: %.1f spheres per clump, mean |volume deviation| %.2f%%, mean |PMI "
-               "deviation| %.2f%% (quasi-Monte Carlo; paper's Monte Carlo: %.2f%%, %.2f%%), "
+               "%zu templates, %s: %.1f spheres per clump, mean |volume deviation| %.2f%%, mean |PMI "
+               "deviation| %.2f%% (quasi-Monte Carlo; paper's Monte Carlo: %.2f%%, %.2f%%), IoU %s, largest "
+               "surface distance grain->clump %s and clump->grain %s (x r_eq), smallest member %.3f r_eq, "
                "%.3f s per template\n",
-               templates.size(), first.filling.d_min, first.filling.r_min, first.filling.p_max,
-               FillingOrderName(first.filling.order), spheres / n, 100 * dv / n, 100 * dpmi / n,
-               100 * dv_mc / n, 100 * dpmi_mc / n, seconds / n);
+               templates.size(), parameters.c_str(), spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n,
+               100 * dpmi_mc / n, Figure(measured > 0, "%.3f", iou / m).c_str(),
+               Figure(measured > 0, "%.3f", g2c / m).c_str(), Figure(measured > 0, "%.3f", c2g / m).c_str(),
+               smallest / n, seconds / n);
+  std::fprintf(out,
+               "columns: dV, dPMI: volume and mean principal-moment deviation [%%]; IoU: intersection over "
+               "union with the grain; g->c, c->g: largest surface distance grain to clump and clump to "
+               "grain [x r_eq]; r_min: smallest member [x r_eq]; time_s: build time [s]\n");
 }
 
 void ShowProgress(size_t done, size_t total, const std::string& name) {
@@ -126,7 +164,10 @@ int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out) {
     spdlog::error("templates build: an output library (-o) is required");
     return 2;
   }
-  if (Status s = ValidateSphereFillingParameters(options.shape.filling); !s.ok()) {
+  const Status valid = options.shape.method == FillingMethod::kPaper
+                           ? ValidateSphereFillingParameters(options.shape.filling)
+                           : ValidateOptimizedFillingParameters(options.shape.optimized);
+  if (Status s = valid; !s.ok()) {
     spdlog::error("templates build: {}", s.message());
     return 2;
   }
@@ -200,22 +241,11 @@ TemplatesCommand::TemplatesCommand(CLI::App& app) {
       "library of graindemd (list, get, create, delete)");
   templates_->require_subcommand(1);
   build_ = templates_->add_subcommand(
-      "build", "SH particles (NIST *.dat or *.xyz point clouds) -> OMCM clumps -> library (HDF5)");
+      "build", "SH particles (NIST *.dat or *.xyz point clouds) -> sphere clumps -> library (HDF5)");
   TemplatesBuildOptions& o = build_options_;
-  SphereFillingParameters& f = o.shape.filling;
   build_->add_option("inputs", o.inputs, "coefficient/point files or folders of them")->required();
   build_->add_option("-o,--output", o.output, "template library to write (HDF5)")->required();
-  build_->add_option("--dmin", f.d_min, "OMCM d_min, as a fraction of the equivalent radius")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  build_->add_option("--rmin", f.r_min, "OMCM r_min, as a fraction of the equivalent radius")
-      ->check(CLI::NonNegativeNumber)->capture_default_str();
-  build_->add_option("--pmax", f.p_max, "OMCM p_max, share of surface vertices sampled (0, 1]")
-      ->check(CLI::Range(1e-9, 1.0))->capture_default_str();
-  build_->add_option("--order", order_, "start-vertex order: random (paper) or largest_first")
-      ->check(CLI::IsMember({"random", "largest_first"}))->capture_default_str();
-  build_->add_option("--max-spheres", f.max_spheres, "cap on spheres per clump (0 = none)")
-      ->check(CLI::NonNegativeNumber);
-  build_->add_option("--seed", f.seed, "random seed of the filling")->capture_default_str();
+  filling_.Register(build_);
   build_->add_option("--level", o.shape.mesh_level, "icosphere level of the surface mesh")
       ->check(CLI::Range(1, 6))->capture_default_str();
   build_->add_option("--degree", o.sh_degree, "spherical-harmonic degree")
@@ -239,12 +269,10 @@ int TemplatesCommand::Run() const {
   if (show_->parsed()) return ShowTemplateLibrary(show_path_, stdout);
   if (from_ct_->Selected()) return from_ct_->Run();
   TemplatesBuildOptions options = build_options_;
-  auto order = ParseFillingOrder(order_);
-  if (!order.ok()) {
-    spdlog::error("{}", order.status().message());
+  if (Status s = filling_.Apply(&options.shape); !s.ok()) {
+    spdlog::error("templates build: {}", s.message());
     return 2;
   }
-  options.shape.filling.order = order.value();
   return BuildTemplates(options, stdout);
 }
 

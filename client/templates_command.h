@@ -1,6 +1,6 @@
 // `graindem templates …`: builds a shape-template library from real particles and shows one,
 // offline:
-//   graindem templates build DIR_OR_FILES… --dmin D --rmin R --pmax P -o library.h5
+//   graindem templates build DIR_OR_FILES… [--method optimized|paper] [--max-spheres N] -o library.h5
 //   graindem templates show library.h5
 // Inputs are NIST/VCCTL coefficient files (*.dat, `n m Re Im`) or point clouds (*.xyz,
 // `x y z` per line, fitted by least squares); folders are searched for both, in name order.
@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "client/ct_command.h"
+#include "client/filling_flags.h"
 #include "engine/shape/shape_template.h"
 
 namespace graindem::client {
@@ -59,7 +60,7 @@ class TemplatesCommand {
   CLI::App* build_ = nullptr;
   CLI::App* show_ = nullptr;
   TemplatesBuildOptions build_options_;
-  std::string order_ = "random";
+  FillingFlags filling_;
   std::string show_path_;
   std::unique_ptr<CtCommand> from_ct_;  // templates from-ct
 

@@ -75,6 +75,20 @@ void PrintTemplateDetail(const v1::ShapeTemplate& t) {
               t.principal_moment_1_m5(), t.principal_moment_2_m5(), t.principal_moment_3_m5());
   std::printf("clump volume deviation:      %+.4f %%\n", 100.0 * t.clump_volume_deviation());
   std::printf("clump mean moment deviation: %.4f %%\n", 100.0 * t.clump_mean_moment_deviation());
+  if (t.kind() == v1::TEMPLATE_KIND_CLUMP) {
+    std::printf("filling method:              %s\n", t.filling_method().c_str());
+    const double r_eq = 0.5 * t.equivalent_diameter_m();
+    std::printf("smallest member radius:      %.6f mm (%.4f r_eq)\n", 1e3 * t.smallest_member_radius_m(),
+                r_eq > 0 ? t.smallest_member_radius_m() / r_eq : 0.0);
+    if (t.fidelity_measured()) {
+      std::printf("clump IoU with the grain:    %.4f\n", t.clump_iou());
+      std::printf("largest surface distance:    %.4f r_eq grain->clump, %.4f r_eq clump->grain\n",
+                  t.surface_distance_grain_to_clump_r_eq(), t.surface_distance_clump_to_grain_r_eq());
+    } else {
+      std::printf("clump IoU, surface distance: not measured (older library)\n");
+    }
+    std::printf("build time [s]:              %.3f\n", t.build_seconds());
+  }
   if (t.spheres_size() > 0) {
     std::printf("member spheres (body frame: centre of mass, principal axes):\n");
     PrintMemberSpheres(t, "  ");
@@ -169,15 +183,25 @@ TemplateServiceCommands::TemplateServiceCommands(CLI::App* templates) {
       ->delimiter(',')
       ->needs(sand);
   create_->add_option("--seed", c.seed, "seed of the virtual sand [1]")->needs(sand);
-  create_->add_option("--dmin", c.d_min, "OMCM d_min, x equivalent radius, (0, 1) [0.05]")
+  create_->add_option("--method", c.method, "sphere filling: optimized or paper (Ferellec-McDowell) [optimized]")
+      ->check(CLI::IsMember({"optimized", "paper"}));
+  create_->add_option("--dmin", c.d_min, "paper: d_min, x equivalent radius, (0, 1) [0.05]")
       ->check(UnitInterval(false));
-  create_->add_option("--rmin", c.r_min, "OMCM r_min, x equivalent radius, (0, 1) [0.10]")
+  create_->add_option("--rmin", c.r_min, "smallest member radius, x equivalent radius, (0, 1) [0.10]")
       ->check(UnitInterval(false));
   create_
-      ->add_option("--pmax", c.p_max, "OMCM p_max, share of surface vertices tried, (0, 1] [0.20]")
+      ->add_option("--pmax", c.p_max, "paper: p_max, share of surface vertices tried, (0, 1] [0.20]")
       ->check(UnitInterval(true));
-  create_->add_option("--max-spheres", c.max_spheres, "cap on spheres per clump [0: none]")
+  create_->add_option("--max-spheres", c.max_spheres, "members per clump at most [optimized: 30; paper: 0 = none]")
       ->check(CLI::Range(0, 1000000));
+  create_->add_option("--protrusion", c.protrusion, "optimized: reach beyond the surface, x equivalent radius, [0, 0.5] [0.10]")
+      ->check(CLI::Range(0.0, 0.5));
+  create_->add_option("--target-volume", c.target_volume, "optimized: stop once |volume deviation| <= this fraction [0: off]")
+      ->check(CLI::Range(0.0, 0.999));
+  create_->add_option("--target-moments", c.target_moments, "optimized: ... and mean |moment deviation| <= this [0: off]")
+      ->check(CLI::Range(0.0, 0.999));
+  create_->add_option("--voxels", c.voxels, "optimized: voxels per equivalent radius, [6, 40] [16]")
+      ->check(CLI::Range(6, 40));
   create_->add_option("--filling-seed", c.filling_seed, "seed of the sphere filling [1]");
   create_
       ->add_option("--level", c.mesh_level, "icosphere level of the surface vertices, [1, 6] [4]")
@@ -293,6 +317,11 @@ int TemplateServiceCommands::Create() const {
     }
   }
   v1::ClumpParameters& clump = *spec.mutable_clump();
+  clump.set_method(f.method);
+  clump.set_protrusion(f.protrusion);
+  clump.set_target_volume_deviation(f.target_volume);
+  clump.set_target_moment_deviation(f.target_moments);
+  clump.set_voxels_per_radius(f.voxels);
   clump.set_d_min(f.d_min);
   clump.set_r_min(f.r_min);
   clump.set_p_max(f.p_max);

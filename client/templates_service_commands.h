@@ -29,8 +29,11 @@ struct TemplatesCreateFlags {
   std::uint64_t seed = 0;         // of the virtual sand
   double metres_per_unit = 1e-3;  // --length-unit of the files
   int degree = 0;                 // 0: 15
+  std::string method;        // "optimized" | "paper"; empty: the server's default (optimized)
   double d_min = 0, r_min = 0, p_max = 0;
   int max_spheres = 0;
+  double protrusion = 0, target_volume = 0, target_moments = 0;
+  int voxels = 0;
   std::uint64_t filling_seed = 0;
   int mesh_level = 0;
   std::string request_id, job_id, display_name;

@@ -94,6 +94,17 @@ v1::ShapeTemplate FromEngine(const ShapeTemplate& e, const std::string& library)
   t.set_principal_moment_3_m5(e.particle_frame.moments[2]);
   t.set_clump_volume_deviation(e.accuracy.volume_deviation);
   t.set_clump_mean_moment_deviation(e.accuracy.mean_moment_deviation);
+  t.set_filling_method(FillingMethodName(e.method));
+  t.set_fidelity_measured(e.fidelity.measured);
+  if (e.fidelity.measured) {
+    t.set_clump_iou(e.fidelity.iou);
+    t.set_surface_distance_grain_to_clump_r_eq(e.fidelity.grain_to_clump);
+    t.set_surface_distance_clump_to_grain_r_eq(e.fidelity.clump_to_grain);
+  }
+  double smallest = e.spheres.empty() ? 0.0 : e.spheres.front().radius;
+  for (const Sphere& s : e.spheres) smallest = std::min(smallest, s.radius);
+  t.set_smallest_member_radius_m(smallest);
+  t.set_build_seconds(e.build_seconds);
   for (const Sphere& s : e.spheres) {
     v1::MemberSphere* m = t.add_spheres();
     m->set_x_m(s.center.x());

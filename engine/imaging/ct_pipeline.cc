@@ -44,7 +44,10 @@ Status ValidateCtPipelineOptions(const CtPipelineOptions& o) {
                            std::to_string((o.sh_degree + 1) * (o.sh_degree + 1)));
   }
   if (o.build_templates) {
-    if (Status s = ValidateSphereFillingParameters(o.shape.filling); !s.ok()) return s;
+    const Status valid = o.shape.method == FillingMethod::kPaper
+                             ? ValidateSphereFillingParameters(o.shape.filling)
+                             : ValidateOptimizedFillingParameters(o.shape.optimized);
+    if (!valid.ok()) return valid;
   }
   return Status::Ok();
 }

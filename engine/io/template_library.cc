@@ -2,7 +2,10 @@
 
 #include <H5Cpp.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
+#include <numbers>
 #include <set>
 
 #include "engine/io/h5.h"
@@ -106,13 +109,26 @@ void WriteTemplate(H5::Group& templates, const ShapeTemplate& t) {
 
   H5::Group gen = g.createGroup("generation");
   h5::WriteAttribute(gen, "mesh_level", static_cast<std::int64_t>(t.mesh_level));
-  h5::WriteAttribute(gen, "d_min", t.filling.d_min);
-  h5::WriteAttribute(gen, "r_min", t.filling.r_min);
-  h5::WriteAttribute(gen, "p_max", t.filling.p_max);
-  h5::WriteAttribute(gen, "seed", static_cast<std::int64_t>(t.filling.seed));
-  h5::WriteAttribute(gen, "order", std::string(FillingOrderName(t.filling.order)));
-  h5::WriteAttribute(gen, "max_spheres", static_cast<std::int64_t>(t.filling.max_spheres));
-  h5::WriteAttribute(gen, "sampled_vertices", static_cast<std::int64_t>(t.sampled_vertices));
+  h5::WriteAttribute(gen, "method", std::string(FillingMethodName(t.method)));
+  if (t.method == FillingMethod::kPaper) {
+    h5::WriteAttribute(gen, "d_min", t.filling.d_min);
+    h5::WriteAttribute(gen, "r_min", t.filling.r_min);
+    h5::WriteAttribute(gen, "p_max", t.filling.p_max);
+    h5::WriteAttribute(gen, "seed", static_cast<std::int64_t>(t.filling.seed));
+    h5::WriteAttribute(gen, "order", std::string(FillingOrderName(t.filling.order)));
+    h5::WriteAttribute(gen, "max_spheres", static_cast<std::int64_t>(t.filling.max_spheres));
+    h5::WriteAttribute(gen, "sampled_vertices", static_cast<std::int64_t>(t.sampled_vertices));
+  } else {
+    const OptimizedFillingParameters& o = t.optimized;
+    h5::WriteAttribute(gen, "max_spheres", static_cast<std::int64_t>(o.max_spheres));
+    h5::WriteAttribute(gen, "r_min", o.r_min);
+    h5::WriteAttribute(gen, "protrusion", o.protrusion);
+    h5::WriteAttribute(gen, "target_volume_deviation", o.target_volume_deviation);
+    h5::WriteAttribute(gen, "target_moment_deviation", o.target_moment_deviation);
+    h5::WriteAttribute(gen, "voxels_per_radius", static_cast<std::int64_t>(o.voxels_per_radius));
+    h5::WriteAttribute(gen, "iterations", static_cast<std::int64_t>(o.iterations));
+    h5::WriteAttribute(gen, "seed", static_cast<std::int64_t>(o.seed));
+  }
 
   std::vector<double> spheres;
   for (const Sphere& s : t.spheres) {
@@ -133,6 +149,13 @@ void WriteTemplate(H5::Group& templates, const ShapeTemplate& t) {
   H5::Group dev = g.createGroup("deviation");
   WriteAccuracy(dev, "clump", t.accuracy);
   WriteAccuracy(dev, "clump_monte_carlo", t.accuracy_monte_carlo);
+
+  H5::Group fid = g.createGroup("fidelity");
+  h5::WriteAttribute(fid, "iou", t.fidelity.iou);
+  h5::WriteAttribute(fid, "iou_standard_error", t.fidelity.iou_standard_error);
+  h5::WriteAttribute(fid, "grain_to_clump_max_r_eq", t.fidelity.grain_to_clump);
+  h5::WriteAttribute(fid, "clump_to_grain_max_r_eq", t.fidelity.clump_to_grain);
+  h5::WriteAttribute(fid, "smallest_member_radius_r_eq", t.fidelity.smallest_radius);
 
   H5::Group d = g.createGroup("descriptors");
   const ShapeDescriptors& s = t.descriptors;
@@ -200,9 +223,9 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
       return InvalidArgument(path + ": not a graindem template library (format attribute missing)");
     }
     const std::int64_t version = h5::ReadInt64Attribute(root, "format_version");
-    if (version != kTemplateLibraryVersion) {
+    if (version < 1 || version > kTemplateLibraryVersion) {
       return InvalidArgument(path + ": template library format version " + std::to_string(version) +
-                             " is not supported (expected " + std::to_string(kTemplateLibraryVersion) + ")");
+                             " is not supported (expected 1 to " + std::to_string(kTemplateLibraryVersion) + ")");
     }
     H5::Group group = file.openGroup("templates");
     const std::string joined = h5::ReadStringAttribute(group, "order");
@@ -229,15 +252,33 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
 
       H5::Group gen = file.openGroup(base + "/generation");
       t.mesh_level = static_cast<int>(h5::ReadInt64Attribute(gen, "mesh_level"));
-      t.filling.d_min = h5::ReadDoubleAttribute(gen, "d_min");
-      t.filling.r_min = h5::ReadDoubleAttribute(gen, "r_min");
-      t.filling.p_max = h5::ReadDoubleAttribute(gen, "p_max");
-      t.filling.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(gen, "seed"));
-      auto order = ParseFillingOrder(h5::ReadStringAttribute(gen, "order"));
-      if (!order.ok()) return InvalidArgument(path + ": template " + name + ": " + order.status().message());
-      t.filling.order = order.value();
-      t.filling.max_spheres = static_cast<int>(h5::ReadInt64Attribute(gen, "max_spheres"));
-      t.sampled_vertices = static_cast<int>(h5::ReadInt64Attribute(gen, "sampled_vertices"));
+      t.method = FillingMethod::kPaper;  // the only method of version 1
+      if (version >= 2) {
+        auto method = ParseFillingMethod(h5::ReadStringAttribute(gen, "method"));
+        if (!method.ok()) return InvalidArgument(path + ": template " + name + ": " + method.status().message());
+        t.method = method.value();
+      }
+      if (t.method == FillingMethod::kPaper) {
+        t.filling.d_min = h5::ReadDoubleAttribute(gen, "d_min");
+        t.filling.r_min = h5::ReadDoubleAttribute(gen, "r_min");
+        t.filling.p_max = h5::ReadDoubleAttribute(gen, "p_max");
+        t.filling.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(gen, "seed"));
+        auto order = ParseFillingOrder(h5::ReadStringAttribute(gen, "order"));
+        if (!order.ok()) return InvalidArgument(path + ": template " + name + ": " + order.status().message());
+        t.filling.order = order.value();
+        t.filling.max_spheres = static_cast<int>(h5::ReadInt64Attribute(gen, "max_spheres"));
+        t.sampled_vertices = static_cast<int>(h5::ReadInt64Attribute(gen, "sampled_vertices"));
+      } else {
+        OptimizedFillingParameters& o = t.optimized;
+        o.max_spheres = static_cast<int>(h5::ReadInt64Attribute(gen, "max_spheres"));
+        o.r_min = h5::ReadDoubleAttribute(gen, "r_min");
+        o.protrusion = h5::ReadDoubleAttribute(gen, "protrusion");
+        o.target_volume_deviation = h5::ReadDoubleAttribute(gen, "target_volume_deviation");
+        o.target_moment_deviation = h5::ReadDoubleAttribute(gen, "target_moment_deviation");
+        o.voxels_per_radius = static_cast<int>(h5::ReadInt64Attribute(gen, "voxels_per_radius"));
+        o.iterations = static_cast<int>(h5::ReadInt64Attribute(gen, "iterations"));
+        o.seed = static_cast<std::uint64_t>(h5::ReadInt64Attribute(gen, "seed"));
+      }
 
       std::vector<hsize_t> dims;
       const std::vector<double> s = h5::ReadDoubles(file, base + "/spheres", &dims);
@@ -256,6 +297,21 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
       t.clump_monte_carlo = ReadSampled(file, base + "/clump_monte_carlo");
       t.accuracy = ReadAccuracy(file, base + "/deviation/clump");
       t.accuracy_monte_carlo = ReadAccuracy(file, base + "/deviation/clump_monte_carlo");
+      if (version >= 2) {
+        H5::Group fid = file.openGroup(base + "/fidelity");
+        t.fidelity.iou = h5::ReadDoubleAttribute(fid, "iou");
+        t.fidelity.iou_standard_error = h5::ReadDoubleAttribute(fid, "iou_standard_error");
+        t.fidelity.grain_to_clump = h5::ReadDoubleAttribute(fid, "grain_to_clump_max_r_eq");
+        t.fidelity.clump_to_grain = h5::ReadDoubleAttribute(fid, "clump_to_grain_max_r_eq");
+        t.fidelity.smallest_radius = h5::ReadDoubleAttribute(fid, "smallest_member_radius_r_eq");
+        t.fidelity.measured = true;
+      } else if (!t.spheres.empty() && t.particle.volume > 0) {
+        // Not measured in version 1; the smallest member follows from the spheres.
+        const double r_eq = std::cbrt(3.0 * t.particle.volume / (4.0 * std::numbers::pi));
+        double smallest = t.spheres.front().radius;
+        for (const Sphere& sp : t.spheres) smallest = std::min(smallest, sp.radius);
+        t.fidelity.smallest_radius = smallest / r_eq;
+      }
 
       H5::Group d = file.openGroup(base + "/descriptors");
       ShapeDescriptors& sd = t.descriptors;

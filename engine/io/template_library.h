@@ -12,7 +12,10 @@
 namespace graindem {
 
 inline constexpr const char* kTemplateLibraryFormat = "graindem.template_library";
-inline constexpr std::int64_t kTemplateLibraryVersion = 1;
+// Version 2 added the filling method (optimized | paper) with its parameters and the fidelity
+// group (IoU, surface distances, smallest member); version 1 files are still read (method
+// paper, fidelity not measured except the smallest member, which follows from the spheres).
+inline constexpr std::int64_t kTemplateLibraryVersion = 2;
 
 // Writes (truncating) `path`. Template names must be unique and non-empty and contain no '/'.
 Status WriteTemplateLibrary(const std::string& path, const std::vector<ShapeTemplate>& templates);

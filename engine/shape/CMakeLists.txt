@@ -16,6 +16,8 @@ add_library(graindem_shape
   sobol_sequence.cc
   sampled_mass_properties.cc
   sphere_filling.cc
+  optimized_filling.cc
+  clump_fidelity.cc
   shape_descriptors.cc
   clump_accuracy.cc
   shape_template.cc

@@ -36,20 +36,36 @@ StatusOr<ShapeTemplate> BuildShapeTemplate(const ShSurface& surface, const std::
   t.body_origin = t.particle.centroid;
   t.body_axes = t.particle_frame.axes;
 
-  std::vector<Vec3> inward(mesh->outward_normals.size());
-  for (size_t i = 0; i < inward.size(); ++i) inward[i] = -mesh->outward_normals[i];
   const double r_eq = std::cbrt(3.0 * t.particle.volume / (4.0 * std::numbers::pi));
-  auto filled = FillWithSpheres(mesh->mesh.vertices, inward, r_eq, options.filling);
-  if (!filled.ok()) return Status(filled.status().code(), name + ": " + filled.status().message());
-  t.sampled_vertices = filled->sampled;
-  for (const Sphere& s : filled->spheres) {
-    t.spheres.push_back({t.body_axes.transpose() * (s.center - t.body_origin), s.radius});
+  t.method = options.method;
+  if (options.method == FillingMethod::kPaper) {
+    std::vector<Vec3> inward(mesh->outward_normals.size());
+    for (size_t i = 0; i < inward.size(); ++i) inward[i] = -mesh->outward_normals[i];
+    auto filled = FillWithSpheres(mesh->mesh.vertices, inward, r_eq, options.filling);
+    if (!filled.ok()) return Status(filled.status().code(), name + ": " + filled.status().message());
+    t.sampled_vertices = filled->sampled;
+    for (const Sphere& s : filled->spheres) {
+      t.spheres.push_back({t.body_axes.transpose() * (s.center - t.body_origin), s.radius});
+    }
+  } else {
+    t.optimized = options.optimized;
+    // The voxelised solid needs a fine enough surface whatever level the template records.
+    StatusOr<ShMesh> fine = options.mesh_level >= kOptimizedFillingMeshLevel
+                                ? StatusOr<ShMesh>(mesh.value())
+                                : MeshShSurface(surface, kOptimizedFillingMeshLevel);
+    if (!fine.ok()) return Status(fine.status().code(), name + ": " + fine.status().message());
+    TriangleMesh body = fine->mesh;
+    for (Vec3& v : body.vertices) v = t.body_axes.transpose() * (v - t.body_origin);
+    auto filled = FillOptimized(body, r_eq, options.optimized);
+    if (!filled.ok()) return Status(filled.status().code(), name + ": " + filled.status().message());
+    t.spheres = filled->spheres;
   }
 
   t.clump = ClumpMassProperties(t.spheres, options.clump_sampling);
   t.clump_monte_carlo = ClumpMassProperties(t.spheres, options.paper_monte_carlo);
   t.accuracy = CompareClumpWithParticle(t.clump, t.particle, t.particle_frame);
   t.accuracy_monte_carlo = CompareClumpWithParticle(t.clump_monte_carlo, t.particle, t.particle_frame);
+  t.fidelity = MeasureClumpFidelity(surface, t.body_origin, t.body_axes, t.spheres, r_eq);
   auto descriptors = ComputeShapeDescriptors(surface, mesh->mesh, t.particle, t.particle_frame);
   if (!descriptors.ok()) return Status(descriptors.status().code(), name + ": " + descriptors.status().message());
   t.descriptors = descriptors.value();

@@ -1,5 +1,6 @@
 // A shape template: everything a specimen needs to insert clumps of one real particle, built
-// by the pipeline SH surface → mesh → exact mass properties → OMCM clump → accuracy.
+// by the pipeline SH surface → mesh → exact mass properties → OMCM clump → accuracy and
+// fidelity (IoU, surface distances).
 //
 // Frames: the SH surface is kept in its source coordinates (centre = expansion origin). The
 // body frame has its origin at the particle's centre of mass and its axes along the principal
@@ -15,6 +16,8 @@
 #include "engine/geometry/mass_properties.h"
 #include "engine/geometry/sphere.h"
 #include "engine/shape/clump_accuracy.h"
+#include "engine/shape/clump_fidelity.h"
+#include "engine/shape/optimized_filling.h"
 #include "engine/shape/sampled_mass_properties.h"
 #include "engine/shape/shape_descriptors.h"
 #include "engine/shape/sh_surface.h"
@@ -23,9 +26,17 @@
 
 namespace graindem {
 
+// Icosphere level of the surface the optimised filling voxelises (the template's mesh_level
+// when that is finer).
+inline constexpr int kOptimizedFillingMeshLevel = 4;
+
 struct ShapeTemplateOptions {
   int mesh_level = 4;  // icosphere level of the surface vertices used by the filling
-  SphereFillingParameters filling;
+  // Which generator fills the particle: the optimised filling (default) or the paper's
+  // Ferellec–McDowell filling with `filling`.
+  FillingMethod method = FillingMethod::kOptimized;
+  OptimizedFillingParameters optimized;  // method kOptimized
+  SphereFillingParameters filling;       // method kPaper
   // Clump mass properties: quasi-Monte Carlo for the reported deviations…
   SamplingOptions clump_sampling{SamplingMethod::kQuasiMonteCarlo, 1 << 13, 16, 1};
   // …and the paper's plain Monte Carlo (N = 10 000 in its §3.2) for comparison.
@@ -37,7 +48,9 @@ struct ShapeTemplate {
   std::string source;  // file or description it was built from
   ShSurface surface;   // source frame [m]
   int mesh_level = 0;
-  SphereFillingParameters filling;
+  FillingMethod method = FillingMethod::kPaper;
+  OptimizedFillingParameters optimized;  // method kOptimized
+  SphereFillingParameters filling;       // method kPaper
 
   MassProperties particle;         // exact (quadrature), source frame, per unit density
   PrincipalFrame particle_frame;   // principal moments [m⁵] and axes in the source frame
@@ -49,6 +62,7 @@ struct ShapeTemplate {
   SampledMassProperties clump_monte_carlo;   // body frame, paper_monte_carlo
   ClumpAccuracy accuracy;                    // from `clump`
   ClumpAccuracy accuracy_monte_carlo;        // from `clump_monte_carlo`
+  ClumpFidelity fidelity;                    // IoU, surface distances, smallest member
   ShapeDescriptors descriptors;
   int sampled_vertices = 0;
   double build_seconds = 0.0;

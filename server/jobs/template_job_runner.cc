@@ -23,7 +23,14 @@ std::string Num(double v) {
 }
 
 Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeTemplateOptions* o) {
-  SphereFillingParameters& p = o->filling;
+  if (c.method().empty() || c.method() == "optimized") {
+    o->method = FillingMethod::kOptimized;
+  } else if (c.method() == "paper") {
+    o->method = FillingMethod::kPaper;
+  } else {
+    return InvalidArgument(f + "method = '" + c.method() + "' is not a filling method (\"optimized\" or \"paper\")");
+  }
+  const bool paper = o->method == FillingMethod::kPaper;
   auto fraction = [&](double v, const char* name, bool closed, double* out) -> Status {
     if (v == 0.0) return Status::Ok();  // default
     if (!std::isfinite(v) || v < 0.0 || v > 1.0 || (!closed && v == 1.0)) {
@@ -33,15 +40,62 @@ Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeT
     *out = v;
     return Status::Ok();
   };
-  if (Status s = fraction(c.d_min(), "d_min", false, &p.d_min); !s.ok()) return s;
-  if (Status s = fraction(c.r_min(), "r_min", false, &p.r_min); !s.ok()) return s;
-  if (Status s = fraction(c.p_max(), "p_max", true, &p.p_max); !s.ok()) return s;
-  if (c.max_spheres() < 0 || c.max_spheres() > 10000) {
-    return InvalidArgument(f + "max_spheres = " + std::to_string(c.max_spheres()) +
-                           " is outside the allowed range [0, 10000] (0: no cap)");
+  auto only = [&](bool given, const char* name, const char* method) -> Status {
+    if (!given) return Status::Ok();
+    return InvalidArgument(f + name + " applies only to method \"" + method + "\"");
+  };
+  if (paper) {
+    SphereFillingParameters& p = o->filling;
+    if (Status s = only(c.protrusion() != 0.0, "protrusion", "optimized"); !s.ok()) return s;
+    if (Status s = only(c.target_volume_deviation() != 0.0, "target_volume_deviation", "optimized"); !s.ok()) return s;
+    if (Status s = only(c.target_moment_deviation() != 0.0, "target_moment_deviation", "optimized"); !s.ok()) return s;
+    if (Status s = only(c.voxels_per_radius() != 0, "voxels_per_radius", "optimized"); !s.ok()) return s;
+    if (Status s = fraction(c.d_min(), "d_min", false, &p.d_min); !s.ok()) return s;
+    if (Status s = fraction(c.r_min(), "r_min", false, &p.r_min); !s.ok()) return s;
+    if (Status s = fraction(c.p_max(), "p_max", true, &p.p_max); !s.ok()) return s;
+    if (c.max_spheres() < 0 || c.max_spheres() > 10000) {
+      return InvalidArgument(f + "max_spheres = " + std::to_string(c.max_spheres()) +
+                             " is outside the allowed range [0, 10000] (0: no cap)");
+    }
+    p.max_spheres = c.max_spheres();
+    if (c.seed() != 0) p.seed = c.seed();
+  } else {
+    OptimizedFillingParameters& p = o->optimized;
+    if (Status s = only(c.d_min() != 0.0, "d_min", "paper"); !s.ok()) return s;
+    if (Status s = only(c.p_max() != 0.0, "p_max", "paper"); !s.ok()) return s;
+    if (Status s = fraction(c.r_min(), "r_min", false, &p.r_min); !s.ok()) return s;
+    if (c.max_spheres() < 0 || c.max_spheres() > 1000) {
+      return InvalidArgument(f + "max_spheres = " + std::to_string(c.max_spheres()) +
+                             " is outside the allowed range [1, 1000] (0: the default, 30)");
+    }
+    if (c.max_spheres() != 0) p.max_spheres = c.max_spheres();
+    if (!std::isfinite(c.protrusion()) || c.protrusion() < 0.0 || c.protrusion() > 0.5) {
+      return InvalidArgument(f + "protrusion = " + Num(c.protrusion()) +
+                             " is outside the allowed range [0, 0.5] (× r_eq; 0: the default, 0.10)");
+    }
+    if (c.protrusion() != 0.0) p.protrusion = c.protrusion();
+    auto target = [&](double v, const char* name, double* out) -> Status {
+      if (!std::isfinite(v) || v < 0.0 || v >= 1.0) {
+        return InvalidArgument(f + name + " = " + Num(v) + " is outside the allowed range [0, 1) (0: no target)");
+      }
+      *out = v;
+      return Status::Ok();
+    };
+    if (Status s = target(c.target_volume_deviation(), "target_volume_deviation", &p.target_volume_deviation); !s.ok()) {
+      return s;
+    }
+    if (Status s = target(c.target_moment_deviation(), "target_moment_deviation", &p.target_moment_deviation); !s.ok()) {
+      return s;
+    }
+    if (c.voxels_per_radius() != 0) {
+      if (c.voxels_per_radius() < 6 || c.voxels_per_radius() > 40) {
+        return InvalidArgument(f + "voxels_per_radius = " + std::to_string(c.voxels_per_radius()) +
+                               " is outside the allowed range [6, 40]");
+      }
+      p.voxels_per_radius = c.voxels_per_radius();
+    }
+    if (c.seed() != 0) p.seed = c.seed();
   }
-  p.max_spheres = c.max_spheres();
-  if (c.seed() != 0) p.seed = c.seed();
   if (c.mesh_level() != 0) {
     if (c.mesh_level() < 1 || c.mesh_level() > 6) {
       return InvalidArgument(f + "mesh_level = " + std::to_string(c.mesh_level()) +

@@ -1,7 +1,8 @@
 // Template jobs (JOB_KIND_TEMPLATE, Templates.CreateTemplate): a TemplateBuildSpec — SH
 // coefficients, a point cloud (fitted by spherical harmonics), or virtual sand generated from
 // existing clump templates — goes through the shape pipeline (engine/shape/shape_template.h:
-// mesh → exact mass properties → Ferellec–McDowell sphere filling → clump accuracy) and is
+// mesh → exact mass properties → sphere filling (optimised by default, or the paper's
+// Ferellec–McDowell) → clump accuracy) and is
 // written as a template library (docs/template-library.md), the job's result file. Installing
 // the templates into the server's catalog is the job manager's part.
 #pragma once

@@ -17,6 +17,7 @@ namespace {
 ShapeTemplateOptions SmallOptions() {
   ShapeTemplateOptions o;
   o.mesh_level = 3;
+  o.method = FillingMethod::kPaper;
   o.filling.p_max = 0.3;
   o.clump_sampling.points_per_replica = 4096;
   o.paper_monte_carlo.points_per_replica = 1250;

@@ -132,6 +132,7 @@ TEST(SphereFilling, MorePermissiveParametersNeverRaiseTheDeviationOnRealSand) {
     for (int k = 0; k < 3; ++k) {
       ShapeTemplateOptions o;
       o.mesh_level = 3;
+      o.method = FillingMethod::kPaper;
       o.filling = sets[k];
       o.clump_sampling.points_per_replica = 4096;
       o.paper_monte_carlo.points_per_replica = 1000;

@@ -20,6 +20,7 @@ ShapeTemplate RealTemplate(const std::string& number, int max_spheres) {
   EXPECT_TRUE(surface.ok());
   ShapeTemplateOptions o;
   o.mesh_level = 3;
+  o.method = FillingMethod::kPaper;
   o.filling.p_max = 0.3;
   o.filling.max_spheres = max_spheres;
   o.clump_sampling.points_per_replica = 1024;
