@@ -5,7 +5,8 @@
 // generator), IoU with the grain, the largest surface distances both ways (× r_eq), the
 // smallest member (× r_eq) and the build time per template (one core).
 //   bench_shape_filling_table [FOLDER_OF_DAT_FILES] [--limit N] [--virtual N] [--counts 10,20,...]
-//                             [--methods optimized,paper]
+//                             [--methods optimized,paper] [--voxels N] [--iterations N]
+//                             [--protrusion P] [--no-check]
 // A grid cross-check of the quasi-Monte Carlo deviations is printed for the first particle.
 #include <algorithm>
 #include <chrono>
@@ -34,10 +35,17 @@ std::vector<int> ParseList(const std::string& text) {
   return out;
 }
 
+int g_voxels = 0, g_iterations = -1;
+double g_protrusion = -1;
+bool g_check = true;
+
 ShapeTemplateOptions Options(FillingMethod method, int spheres) {
   ShapeTemplateOptions o;
   o.method = method;
   o.optimized.max_spheres = spheres;
+  if (g_voxels > 0) o.optimized.voxels_per_radius = g_voxels;
+  if (g_iterations >= 0) o.optimized.iterations = g_iterations;
+  if (g_protrusion >= 0) o.optimized.protrusion = g_protrusion;
   // The paper's filling with every vertex a possible start (p_max 1) and the cap: the most
   // spheres it can place under its d_min / r_min, largest share of the volume it can reach.
   o.filling = SphereFillingParameters{0.05, 0.10, 1.0, 1, FillingOrder::kRandom, spheres};
@@ -112,6 +120,14 @@ int main(int argc, char** argv) {
       limit = std::atoi(argv[++a]);
     } else if (arg == "--virtual" && a + 1 < argc) {
       virtual_count = std::atoi(argv[++a]);
+    } else if (arg == "--voxels" && a + 1 < argc) {
+      g_voxels = std::atoi(argv[++a]);
+    } else if (arg == "--iterations" && a + 1 < argc) {
+      g_iterations = std::atoi(argv[++a]);
+    } else if (arg == "--protrusion" && a + 1 < argc) {
+      g_protrusion = std::atof(argv[++a]);
+    } else if (arg == "--no-check") {
+      g_check = false;
     } else if (arg == "--counts" && a + 1 < argc) {
       counts = ParseList(argv[++a]);
     } else if (arg == "--methods" && a + 1 < argc) {
@@ -167,6 +183,6 @@ int main(int argc, char** argv) {
       if (!sand.empty()) Row("virtual", sand, method, count);
     }
   }
-  if (!surfaces.empty()) GridCrossCheck(surfaces.front());
+  if (g_check && !surfaces.empty()) GridCrossCheck(surfaces.front());
   return 0;
 }

@@ -32,7 +32,7 @@ struct ClumpFidelity {
 };
 
 struct ClumpFidelityOptions {
-  std::int64_t iou_points_per_replica = 1 << 13;
+  std::int64_t iou_points_per_replica = 1 << 12;
   int iou_replicas = 8;
   std::uint64_t seed = 1;
   int surface_level = 5;

@@ -18,6 +18,9 @@ namespace graindem {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
+// A member must account for at least this share of the grain's voxels, when it is placed
+// (greedy gain) and after the optimisation (pruning).
+constexpr double kSmallestShare = 1e-3;
 
 std::string Num(double v) {
   char b[32];
@@ -324,7 +327,7 @@ class Filler {
   // Adds members from the candidates, largest symmetric-difference gain first; returns how many.
   int Greedy(int goal) {
     RecomputeCovered();
-    const double min_gain = 2e-4 * g_.target_voxels;
+    const double min_gain = kSmallestShare * g_.target_voxels;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry> queue;
     for (int c = 0; c < static_cast<int>(candidates.size()); ++c) queue.push({Gain(candidates[static_cast<size_t>(c)]), -c});
@@ -444,7 +447,7 @@ class Filler {
       for (size_t i = 1; i < spheres.size(); ++i) {
         if (removal_[i] < removal_[worst]) worst = i;
       }
-      if (removal_[worst] >= 1e-3 * g_.target_voxels) break;
+      if (removal_[worst] >= kSmallestShare * g_.target_voxels) break;
       spheres.erase(spheres.begin() + static_cast<std::ptrdiff_t>(worst));
       ++removed;
     }
@@ -733,9 +736,8 @@ StatusOr<OptimizedFillingResult> FillOptimized(const TriangleMesh& mesh, double 
     filler.Greedy(p.max_spheres);
     ++out.stages;
     filler.Optimise(p.iterations);
-    for (int round = 0; round < 2; ++round) {
-      if (filler.Prune() == 0) break;
-      if (filler.Greedy(p.max_spheres) == 0) break;
+    // Members the optimisation made redundant free their budget for one more greedy round.
+    if (filler.Prune() > 0 && filler.Greedy(p.max_spheres) > 0) {
       ++out.stages;
       filler.Optimise(std::max(1, p.iterations / 2));
     }

@@ -8,6 +8,7 @@ graindem_test(shape_tests
     test_nist_sh_file.cc
     test_mass_properties.cc
     test_sphere_filling.cc
+    test_optimized_filling.cc
     test_shape_template.cc
     test_virtual_sand.cc
     test_template_shape_source.cc
