@@ -3,7 +3,8 @@
 // particles and on virtual sand made from them. For each: the mean member count, mean
 // |volume deviation|, mean principal-moment deviation (quasi-Monte Carlo, independent of the
 // generator), IoU with the grain, the largest surface distances both ways (× r_eq), the
-// smallest member (× r_eq) and the build time per template (one core).
+// smallest member (× r_eq) and the build time per template on one core (process CPU time, which
+// other work on a shared machine does not inflate, with the worst template; and wall time).
 //   bench_shape_filling_table [FOLDER_OF_DAT_FILES] [--limit N] [--virtual N] [--counts 10,20,...]
 //                             [--methods optimized,paper] [--voxels N] [--iterations N]
 //                             [--protrusion P] [--no-check]
@@ -13,6 +14,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <ctime>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -54,12 +56,15 @@ ShapeTemplateOptions Options(FillingMethod method, int spheres) {
 
 void Row(const char* set, const std::vector<ShSurface>& surfaces, FillingMethod method, int spheres) {
   const ShapeTemplateOptions o = Options(method, spheres);
-  double members = 0, dv = 0, dpmi = 0, iou = 0, g2c = 0, c2g = 0, rmin = 0, seconds = 0, worst_seconds = 0;
+  double members = 0, dv = 0, dpmi = 0, iou = 0, g2c = 0, c2g = 0, rmin = 0, seconds = 0;
+  double cpu_seconds = 0, worst_cpu = 0;
   int n = 0;
   for (size_t i = 0; i < surfaces.size(); ++i) {
     char name[32];
     std::snprintf(name, sizeof(name), "p%zu", i);
+    const std::clock_t cpu_start = std::clock();
     auto t = BuildShapeTemplate(surfaces[i], name, set, o);
+    const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
     if (!t.ok()) {
       std::fprintf(stderr, "%s\n", t.status().message().c_str());
       continue;
@@ -73,13 +78,14 @@ void Row(const char* set, const std::vector<ShSurface>& surfaces, FillingMethod 
     c2g += t->fidelity.clump_to_grain;
     rmin += t->fidelity.smallest_radius;
     seconds += t->build_seconds;
-    worst_seconds = std::max(worst_seconds, t->build_seconds);
+    cpu_seconds += cpu;
+    worst_cpu = std::max(worst_cpu, cpu);
   }
   if (n == 0) return;
   const double m = n;
-  std::printf("| %s | %s | %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f (%.2f) |\n", set,
+  std::printf("| %s | %s | %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f (%.2f) | %.2f |\n", set,
               FillingMethodName(method), spheres, members / m, 100 * dv / m, 100 * dpmi / m, iou / m, g2c / m,
-              c2g / m, rmin / m, seconds / m, worst_seconds);
+              c2g / m, rmin / m, cpu_seconds / m, worst_cpu, seconds / m);
   std::fflush(stdout);
 }
 
@@ -175,8 +181,8 @@ int main(int argc, char** argv) {
   std::printf("%zu particles from %s; %zu virtual sand particles made from them\n", surfaces.size(), folder.c_str(),
               sand.size());
   std::printf("| set | method | max spheres | spheres | mean abs dV %% | mean abs dPMI %% | IoU | grain->clump [r_eq] | "
-              "clump->grain [r_eq] | smallest [r_eq] | s/template (worst) |\n");
-  std::printf("|---|---|---|---|---|---|---|---|---|---|---|\n");
+              "clump->grain [r_eq] | smallest [r_eq] | CPU s/template (worst) | wall s/template |\n");
+  std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int count : counts) {
     for (FillingMethod method : methods) {
       Row("real", surfaces, method, count);

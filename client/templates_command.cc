@@ -58,10 +58,10 @@ StatusOr<ShSurface> LoadPointCloud(const fs::path& path, const TemplatesBuildOpt
 }
 
 // A figure that older libraries did not record prints as "-".
-std::string Figure(bool known, const char* format, double value) {
+std::string Figure(bool known, double value) {
   if (!known) return "-";
   char b[32];
-  std::snprintf(b, sizeof(b), format, value);
+  std::snprintf(b, sizeof(b), "%.3f", value);
   return b;
 }
 
@@ -77,8 +77,8 @@ void PrintTable(const std::vector<ShapeTemplate>& templates, std::FILE* out) {
     std::fprintf(out, "%-28s %-9s %7zu %8.2f %9.2f %8.2f %9.2f %6s %7s %7s %7.3f %8.3f %7.3f %7.3f\n", t.name.c_str(),
                  FillingMethodName(t.method), t.spheres.size(), 100 * t.accuracy.volume_deviation,
                  100 * t.accuracy.mean_moment_deviation, 100 * t.accuracy_monte_carlo.volume_deviation,
-                 100 * t.accuracy_monte_carlo.mean_moment_deviation, Figure(f.measured, "%.3f", f.iou).c_str(),
-                 Figure(f.measured, "%.3f", f.grain_to_clump).c_str(), Figure(f.measured, "%.3f", f.clump_to_grain).c_str(),
+                 100 * t.accuracy_monte_carlo.mean_moment_deviation, Figure(f.measured, f.iou).c_str(),
+                 Figure(f.measured, f.grain_to_clump).c_str(), Figure(f.measured, f.clump_to_grain).c_str(),
                  f.smallest_radius, 1e3 * t.descriptors.equivalent_diameter, t.descriptors.sphericity, t.build_seconds);
     spheres += static_cast<double>(t.spheres.size());
     dv += std::abs(t.accuracy.volume_deviation);
@@ -99,8 +99,8 @@ void PrintTable(const std::vector<ShapeTemplate>& templates, std::FILE* out) {
   const double m = std::max(1, measured);
   std::fprintf(out, "%-38s %7.1f %8.2f %9.2f %8.2f %9.2f %6s %7s %7s %7.3f %8s %7s %7.3f\n", "mean (|dV|, mean |dPMI|)",
                spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n, 100 * dpmi_mc / n,
-               Figure(measured > 0, "%.3f", iou / m).c_str(), Figure(measured > 0, "%.3f", g2c / m).c_str(),
-               Figure(measured > 0, "%.3f", c2g / m).c_str(), smallest / n, "", "", seconds / n);
+               Figure(measured > 0, iou / m).c_str(), Figure(measured > 0, g2c / m).c_str(),
+               Figure(measured > 0, c2g / m).c_str(), smallest / n, "", "", seconds / n);
   const ShapeTemplate& first = templates.front();
   std::string parameters;
   char b[256];
@@ -119,8 +119,8 @@ void PrintTable(const std::vector<ShapeTemplate>& templates, std::FILE* out) {
                "surface distance grain->clump %s and clump->grain %s (x r_eq), smallest member %.3f r_eq, "
                "%.3f s per template\n",
                templates.size(), parameters.c_str(), spheres / n, 100 * dv / n, 100 * dpmi / n, 100 * dv_mc / n,
-               100 * dpmi_mc / n, Figure(measured > 0, "%.3f", iou / m).c_str(),
-               Figure(measured > 0, "%.3f", g2c / m).c_str(), Figure(measured > 0, "%.3f", c2g / m).c_str(),
+               100 * dpmi_mc / n, Figure(measured > 0, iou / m).c_str(),
+               Figure(measured > 0, g2c / m).c_str(), Figure(measured > 0, c2g / m).c_str(),
                smallest / n, seconds / n);
   std::fprintf(out,
                "columns: dV, dPMI: volume and mean principal-moment deviation [%%]; IoU: intersection over "

@@ -7,7 +7,7 @@
 //     surface to the grain surface (a two-sided Hausdorff distance of the two boundaries), in
 //     units of r_eq. The grain surface is sampled at the vertices of a level-5 icosphere
 //     (10 242 points, r(u)·u), the clump surface at the exposed points of a spiral lattice on
-//     each member (spacing 0.03 r_eq, points inside another member dropped). A grain point
+//     each member (spacing 0.04 r_eq, points inside another member dropped). A grain point
 //     outside the clump uses the exact distance min_i(|p − c_i| − r_i); other pairs use the
 //     nearest sampled point, so the figures are upper bounds within about half a spacing;
 //   * the smallest member radius, × r_eq.
@@ -36,7 +36,7 @@ struct ClumpFidelityOptions {
   int iou_replicas = 8;
   std::uint64_t seed = 1;
   int surface_level = 5;
-  double clump_spacing = 0.03;  // × r_eq
+  double clump_spacing = 0.04;  // × r_eq
 };
 
 // `spheres` are in the body frame: x_source = body_origin + body_axes · x_body; `surface` is in

@@ -297,7 +297,7 @@ class Filler {
  public:
   Filler(const Grid& grid, const TriangleMesh& mesh, double r_eq, const OptimizedFillingParameters& p)
       : g_(grid), p_(p), r_min_(p.r_min * r_eq), tol_(p.protrusion * r_eq), eps_(0.4 * grid.h),
-        band_(6.0 * eps_) {
+        band_(5.0 * eps_) {
     covered_.assign(g_.size(), false);
     depth_.assign(g_.size(), -kInf);
     second_.assign(g_.size(), -kInf);
@@ -357,13 +357,26 @@ class Filler {
     if (track_second) std::fill(second_.begin(), second_.end(), -kInf);
     for (int s = 0; s < static_cast<int>(spheres.size()); ++s) {
       const Sphere& sp = spheres[static_cast<size_t>(s)];
+      const double reach = sp.radius + band_;
       std::array<int, 3> lo{}, hi{};
-      g_.Range(sp.center, sp.radius + band_, &lo, &hi);
+      g_.Range(sp.center, reach, &lo, &hi);
       for (int k = lo[2]; k <= hi[2]; ++k) {
+        const double dz = g_.origin.z() + (k + 0.5) * g_.h - sp.center.z();
         for (int j = lo[1]; j <= hi[1]; ++j) {
-          for (int i = lo[0]; i <= hi[0]; ++i) {
+          const double dy = g_.origin.y() + (j + 0.5) * g_.h - sp.center.y();
+          const double rest = reach * reach - dy * dy - dz * dz;
+          if (rest < 0.0) continue;
+          // Only the voxels of this row within the reach of the sphere.
+          const double half = std::sqrt(rest);
+          const int i0 = std::max(lo[0], static_cast<int>(std::ceil((sp.center.x() - half - g_.origin.x()) / g_.h - 0.5)));
+          const int i1 = std::min(hi[0], static_cast<int>(std::floor((sp.center.x() + half - g_.origin.x()) / g_.h - 0.5)));
+          const double yz = dy * dy + dz * dz;
+          for (int i = i0; i <= i1; ++i) {
             const size_t v = g_.Index(i, j, k);
-            const double d = sp.radius - (g_.Center(i, j, k) - sp.center).norm();
+            // Deep inside another member already: saturated, no gradient, nothing to track.
+            if (!track_second && depth_[v] > band_) continue;
+            const double dx = g_.origin.x() + (i + 0.5) * g_.h - sp.center.x();
+            const double d = sp.radius - std::sqrt(dx * dx + yz);
             if (d > depth_[v]) {
               if (track_second) second_[v] = depth_[v];
               depth_[v] = d;

@@ -127,6 +127,23 @@ TEST_F(TemplatesE2E, ShCoefficientsBecomeATemplateThatSurvivesARestartAndCanBeDe
   EXPECT_LE(made.sphere_count(), 8);
   EXPECT_EQ(made.spheres_size(), made.sphere_count());  // FULL view by default
   EXPECT_NE(made.source().find("created by " + job.name()), std::string::npos) << made.source();
+  // The optimised filling is the default, here and for the built-in library (at most 30 members),
+  // and every template reports how closely its clump follows the grain.
+  EXPECT_EQ(made.filling_method(), "optimized");
+  EXPECT_EQ(builtin.filling_method(), "optimized");
+  EXPECT_LE(builtin.sphere_count(), 30);
+  for (const v1::ShapeTemplate* t : {&made, &builtin}) {
+    EXPECT_TRUE(t->fidelity_measured()) << t->name();
+    EXPECT_GT(t->clump_iou(), 0.5) << t->name();
+    EXPECT_LE(t->clump_iou(), 1.0) << t->name();
+    EXPECT_GT(t->surface_distance_grain_to_clump_r_eq(), 0.0) << t->name();
+    EXPECT_GT(t->surface_distance_clump_to_grain_r_eq(), 0.0) << t->name();
+    EXPECT_GT(t->smallest_member_radius_m(), 0.0) << t->name();
+    EXPECT_GT(t->build_seconds(), 0.0) << t->name();
+  }
+  // The built-in clumps meet the first milestone of the optimised filling (8 % / 12 %).
+  EXPECT_LT(std::abs(builtin.clump_volume_deviation()), 0.08);
+  EXPECT_LT(builtin.clump_mean_moment_deviation(), 0.12);
   // The same surface: the exact (quadrature) volume and moments do not depend on the filling.
   EXPECT_NEAR(made.volume_m3(), builtin.volume_m3(), 1e-9 * builtin.volume_m3());
   EXPECT_NEAR(made.principal_moment_3_m5(), builtin.principal_moment_3_m5(),
@@ -278,6 +295,25 @@ TEST_F(TemplatesE2E, BadRequestsGetTheirCodeAndField) {
   spec = ShSpec("ok");
   spec.mutable_clump()->set_p_max(1.5);
   expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.p_max");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_method("best");
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.method");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_max_spheres(1001);
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.max_spheres");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_protrusion(0.7);
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.protrusion");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_target_volume_deviation(-0.1);
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.target_volume_deviation");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_d_min(0.1);  // a parameter of the paper's filling only
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.d_min");
+  spec = ShSpec("ok");
+  spec.mutable_clump()->set_method("paper");
+  spec.mutable_clump()->set_voxels_per_radius(12);  // a parameter of the optimised filling only
+  expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.voxels_per_radius");
   spec = ShSpec("ok");
   spec.mutable_clump()->set_mesh_level(9);
   expect(spec, grpc::StatusCode::INVALID_ARGUMENT, "spec.template_build.clump.mesh_level");

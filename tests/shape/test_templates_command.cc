@@ -28,7 +28,7 @@ TEST(TemplatesCommand, ParsesTheBuildCommandLine) {
   CLI::App app;
   client::TemplatesCommand templates(app);
   const std::string out = ::testing::TempDir() + "/cli-library.h5";
-  std::vector<std::string> args = {"graindem", "templates", "build", testing::NistFolder(), "--dmin", "0.1",
+  std::vector<std::string> args = {"graindem", "templates", "build", testing::NistFolder(), "--method", "paper", "--dmin", "0.1",
                                    "--rmin", "0.2", "--pmax", "0.3", "--order", "largest_first",
                                    "--level", "3", "-o", out, "--limit", "2", "--samples", "1024",
                                    "--no-progress"};
@@ -41,9 +41,62 @@ TEST(TemplatesCommand, ParsesTheBuildCommandLine) {
   ASSERT_TRUE(library.ok()) << library.status().message();
   ASSERT_EQ(library->size(), 2u);
   EXPECT_EQ(library->front().name, "MA106A-1-fine-anm-00003");
+  EXPECT_EQ(library->front().method, FillingMethod::kPaper);
   EXPECT_EQ(library->front().filling.d_min, 0.1);
   EXPECT_EQ(library->front().filling.order, FillingOrder::kLargestFirst);
   EXPECT_EQ(library->front().mesh_level, 3);
+}
+
+int ParseAndRun(std::vector<std::string> args) {
+  CLI::App app;
+  client::TemplatesCommand templates(app);
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  return templates.Run();
+}
+
+TEST(TemplatesCommand, OptimizedIsTheDefaultAndItsKnobsReachTheLibrary) {
+  const std::string out = ::testing::TempDir() + "/cli-optimized.h5";
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", testing::NistFile("00003"), "--max-spheres", "12",
+                         "--rmin", "0.2", "--protrusion", "0.05", "--voxels", "10", "--iterations", "40",
+                         "--seed", "3", "--samples", "1024", "--no-progress", "-o", out}),
+            0);
+  const auto library = ReadTemplateLibrary(out);
+  ASSERT_TRUE(library.ok()) << library.status().message();
+  const ShapeTemplate& t = library->front();
+  EXPECT_EQ(t.method, FillingMethod::kOptimized);
+  EXPECT_EQ(t.optimized.max_spheres, 12);
+  EXPECT_EQ(t.optimized.r_min, 0.2);
+  EXPECT_EQ(t.optimized.protrusion, 0.05);
+  EXPECT_EQ(t.optimized.voxels_per_radius, 10);
+  EXPECT_EQ(t.optimized.seed, 3u);
+  EXPECT_LE(t.spheres.size(), 12u);
+  EXPECT_GE(t.fidelity.smallest_radius, 0.2 - 1e-12);
+  EXPECT_TRUE(t.fidelity.measured);
+}
+
+TEST(TemplatesCommand, FillingFlagsOfTheOtherMethodOrOutOfRangeAreRefused) {
+  const std::string out = ::testing::TempDir() + "/cli-refused.h5";
+  const std::string in = testing::NistFile("00003");
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--dmin", "0.1", "-o", out}), 2);
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--method", "paper", "--protrusion", "0.1", "-o", out}), 2);
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--max-spheres", "0", "-o", out}), 2);
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--rmin", "0", "-o", out}), 2);
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--protrusion", "-0.1", "-o", out}), 2);
+  EXPECT_EQ(ParseAndRun({"graindem", "templates", "build", in, "--target-volume", "1.5", "-o", out}), 2);
+  ShapeTemplateOptions shape;
+  client::FillingFlags flags;
+  CLI::App app;
+  flags.Register(&app);
+  std::vector<std::string> args = {"x", "--max-spheres", "-2"};
+  std::vector<char*> argv;
+  for (std::string& a : args) argv.push_back(a.data());
+  app.parse(static_cast<int>(argv.size()), argv.data());
+  const Status s = flags.Apply(&shape);
+  EXPECT_FALSE(s.ok());
+  EXPECT_NE(s.message().find("--max-spheres = -2 is outside the allowed range [1, 1000]"), std::string::npos)
+      << s.message();
 }
 
 TEST(TemplatesCommand, BuildPrintsTheTableAndShowReadsItBack) {
@@ -57,7 +110,8 @@ TEST(TemplatesCommand, BuildPrintsTheTableAndShowReadsItBack) {
   const std::string table = Capture([&](std::FILE* f) { return client::BuildTemplates(o, f); }, &code);
   EXPECT_EQ(code, 0);
   EXPECT_NE(table.find("MA106A-1-fine-anm-00008"), std::string::npos) << table;
-  EXPECT_NE(table.find("Table 1 metrics over 2 templates"), std::string::npos) << table;
+  EXPECT_NE(table.find("2 templates, optimized filling: at most 30 spheres"), std::string::npos) << table;
+  EXPECT_NE(table.find("IoU"), std::string::npos) << table;
   const std::string shown = Capture([&](std::FILE* f) { return client::ShowTemplateLibrary(o.output, f); }, &code);
   EXPECT_EQ(code, 0);
   EXPECT_EQ(shown, table.substr(0, table.find("wrote ")));
