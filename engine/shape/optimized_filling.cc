@@ -435,6 +435,16 @@ class Filler {
       const double lr = g_.h * (0.05 + 0.45 * 0.5 * (1.0 + std::cos(3.141592653589793 * progress)));
       const double c1 = 1.0 - std::pow(beta1, it + 1), c2 = 1.0 - std::pow(beta2, it + 1);
       for (size_t i = 0; i < n; ++i) {
+        // A member held at its protrusion bound r = D(c) + protrusion that wants to grow can
+        // only grow by moving its centre inwards: the radius follows the centre there, so
+        // its gradient goes to the centre through ∇D (else centres drift to the surface and
+        // the bound shrinks them).
+        const bool held = grad[i][3] < 0.0 && spheres[i].radius >= g_.Distance(spheres[i].center) + tol_ - 1e-9 * g_.h;
+        if (held) {
+          const Vec3 dd = g_.DistanceGradient(spheres[i].center);
+          for (int q = 0; q < 3; ++q) grad[i][static_cast<size_t>(q)] += grad[i][3] * dd[q];
+          grad[i][3] = 0.0;
+        }
         std::array<double, 4> step{};
         for (int q = 0; q < 4; ++q) {
           const double gq = grad[i][static_cast<size_t>(q)];
@@ -444,7 +454,7 @@ class Filler {
           step[static_cast<size_t>(q)] = lr * mh / (std::sqrt(sh) + 1e-12);
         }
         spheres[i].center -= Vec3(step[0], step[1], step[2]);
-        spheres[i].radius -= step[3];
+        spheres[i].radius = held ? g_.Distance(spheres[i].center) + tol_ : spheres[i].radius - step[3];
         Constrain(&spheres[i]);
       }
     }
