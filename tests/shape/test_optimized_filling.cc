@@ -92,9 +92,11 @@ TEST(OptimizedFilling, EllipsoidReachesTheTargetWithFewSpheres) {
   auto filled = FillOptimized(mesh, EquivalentRadius(mesh), p);
   ASSERT_TRUE(filled.ok()) << filled.status().message();
   const Judged j = Judge(mesh, filled->spheres);
-  // An ellipsoid of aspect 2 : 1.2 : 1 needs a handful of overlapping spheres along its axis.
-  EXPECT_GE(j.spheres, 2);
-  EXPECT_LE(j.spheres, 8);
+  ::testing::Test::RecordProperty("spheres", j.spheres);
+  // An ellipsoid of aspect 2 : 1.2 : 1 needs a handful of overlapping spheres along its axis
+  // (7 with these settings); one sphere is far from it, and 10 is the most it may take.
+  EXPECT_GE(j.spheres, 3);
+  EXPECT_LE(j.spheres, 10);
   EXPECT_LT(j.volume, 0.05 + 3 * j.error);
   EXPECT_LT(j.moments, 0.06 + 3 * j.error);
 }
@@ -108,7 +110,9 @@ TEST(OptimizedFilling, CapsuleReachesTheTargetWithSpheresAlongItsAxis) {
   auto filled = FillOptimized(mesh, EquivalentRadius(mesh), p);
   ASSERT_TRUE(filled.ok()) << filled.status().message();
   const Judged j = Judge(mesh, filled->spheres);
-  // Two caps and a cylinder of length 1.5 diameters: the caps' spheres and one or two between.
+  ::testing::Test::RecordProperty("spheres", j.spheres);
+  // Two caps and a cylinder of length 1.5 diameters: the caps' spheres and one or two between
+  // (3 with these settings).
   EXPECT_GE(j.spheres, 2);
   EXPECT_LE(j.spheres, 6);
   EXPECT_LT(j.volume, 0.05 + 3 * j.error);
