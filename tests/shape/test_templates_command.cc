@@ -117,6 +117,19 @@ TEST(TemplatesCommand, BuildPrintsTheTableAndShowReadsItBack) {
   EXPECT_EQ(shown, table.substr(0, table.find("wrote ")));
 }
 
+TEST(TemplatesCommand, ShowReadsAFormatOneLibraryAndMarksWhatItDidNotKeep) {
+  int code = -1;
+  const std::string shown = Capture(
+      [&](std::FILE* f) {
+        return client::ShowTemplateLibrary(std::string(GRAINDEM_SOURCE_DIR) + "/tests/shape/data/library-v1.h5", f);
+      },
+      &code);
+  EXPECT_EQ(code, 0);
+  EXPECT_NE(shown.find("MA106A-1-fine-anm-00003      paper"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("IoU -,"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("paper's filling: d_min 0.05"), std::string::npos) << shown;
+}
+
 TEST(TemplatesCommand, MissingInputAndBadFilesGiveErrorCodes) {
   client::TemplatesBuildOptions o;
   o.output = ::testing::TempDir() + "/never.h5";
