@@ -54,7 +54,8 @@ ShapeTemplateOptions Options(FillingMethod method, int spheres) {
   return o;
 }
 
-void Row(const char* set, const std::vector<ShSurface>& surfaces, FillingMethod method, int spheres) {
+void Row(const char* set, const std::vector<ShSurface>& surfaces, FillingMethod method,
+         int spheres) {
   const ShapeTemplateOptions o = Options(method, spheres);
   double members = 0, dv = 0, dpmi = 0, iou = 0, g2c = 0, c2g = 0, rmin = 0, seconds = 0;
   double cpu_seconds = 0, worst_cpu = 0;
@@ -83,9 +84,10 @@ void Row(const char* set, const std::vector<ShSurface>& surfaces, FillingMethod 
   }
   if (n == 0) return;
   const double m = n;
-  std::printf("| %s | %s | %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f (%.2f) | %.2f |\n", set,
-              FillingMethodName(method), spheres, members / m, 100 * dv / m, 100 * dpmi / m, iou / m, g2c / m,
-              c2g / m, rmin / m, cpu_seconds / m, worst_cpu, seconds / m);
+  std::printf(
+      "| %s | %s | %d | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f | %.2f (%.2f) | %.2f |\n",
+      set, FillingMethodName(method), spheres, members / m, 100 * dv / m, 100 * dpmi / m, iou / m,
+      g2c / m, c2g / m, rmin / m, cpu_seconds / m, worst_cpu, seconds / m);
   std::fflush(stdout);
 }
 
@@ -101,15 +103,18 @@ void GridCrossCheck(const ShSurface& surface) {
   for (int k = 0; k < n; ++k) {
     for (int j = 0; j < n; ++j) {
       for (int i = 0; i < n; ++i) {
-        if (clump.Contains(box.lower + Vec3(i + 0.5, j + 0.5, k + 0.5).cwiseProduct(cell))) inside += 1;
+        if (clump.Contains(box.lower + Vec3(i + 0.5, j + 0.5, k + 0.5).cwiseProduct(cell)))
+          inside += 1;
       }
     }
   }
   const double grid_volume = inside * cell.prod();
-  std::printf("grid cross-check (first particle, 30 spheres, %d^3 cells): clump volume %.6e m^3 on the grid, "
-              "%.6e ± %.1e m^3 by quasi-Monte Carlo (difference %.3f %% of the particle volume)\n",
-              n, grid_volume, t->clump.estimate.volume, t->clump.volume_error,
-              100 * (t->clump.estimate.volume - grid_volume) / t->particle.volume);
+  std::printf(
+      "grid cross-check (first particle, 30 spheres, %d^3 cells): clump volume %.6e m^3 on the "
+      "grid, "
+      "%.6e ± %.1e m^3 by quasi-Monte Carlo (difference %.3f %% of the particle volume)\n",
+      n, grid_volume, t->clump.estimate.volume, t->clump.volume_error,
+      100 * (t->clump.estimate.volume - grid_volume) / t->particle.volume);
 }
 
 }  // namespace
@@ -178,10 +183,12 @@ int main(int argc, char** argv) {
     }
     sand = generated->particles;
   }
-  std::printf("%zu particles from %s; %zu virtual sand particles made from them\n", surfaces.size(), folder.c_str(),
-              sand.size());
-  std::printf("| set | method | max spheres | spheres | mean abs dV %% | mean abs dPMI %% | IoU | grain->clump [r_eq] | "
-              "clump->grain [r_eq] | smallest [r_eq] | CPU s/template (worst) | wall s/template |\n");
+  std::printf("%zu particles from %s; %zu virtual sand particles made from them\n", surfaces.size(),
+              folder.c_str(), sand.size());
+  std::printf(
+      "| set | method | max spheres | spheres | mean abs dV %% | mean abs dPMI %% | IoU | "
+      "grain->clump [r_eq] | "
+      "clump->grain [r_eq] | smallest [r_eq] | CPU s/template (worst) | wall s/template |\n");
   std::printf("|---|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int count : counts) {
     for (FillingMethod method : methods) {

@@ -19,31 +19,45 @@ namespace graindem::client {
 class FillingFlags {
  public:
   void Register(CLI::App* app) {
-    app->add_option("--method", method_, "sphere filling: optimized (default) or paper (Ferellec-McDowell)")
-        ->check(CLI::IsMember({"optimized", "paper"}))->capture_default_str();
-    max_spheres_opt_ = app->add_option("--max-spheres", max_spheres_,
-                                       "members per clump at most (optimized: 1..1000, default 30; paper: 0 = no cap)");
-    app->add_option("--rmin", r_min_, "smallest member radius, as a fraction of the equivalent radius r_eq")
+    app->add_option("--method", method_,
+                    "sphere filling: optimized (default) or paper (Ferellec-McDowell)")
+        ->check(CLI::IsMember({"optimized", "paper"}))
         ->capture_default_str();
-    paper_only_.push_back(app->add_option("--dmin", d_min_, "paper: d_min, as a fraction of r_eq")->capture_default_str());
-    paper_only_.push_back(
-        app->add_option("--pmax", p_max_, "paper: p_max, share of surface vertices sampled (0, 1]")->capture_default_str());
-    paper_only_.push_back(app->add_option("--order", order_, "paper: start-vertex order, random or largest_first")
-                              ->check(CLI::IsMember({"random", "largest_first"}))
+    max_spheres_opt_ = app->add_option(
+        "--max-spheres", max_spheres_,
+        "members per clump at most (optimized: 1..1000, default 30; paper: 0 = no cap)");
+    app->add_option("--rmin", r_min_,
+                    "smallest member radius, as a fraction of the equivalent radius r_eq")
+        ->capture_default_str();
+    paper_only_.push_back(app->add_option("--dmin", d_min_, "paper: d_min, as a fraction of r_eq")
                               ->capture_default_str());
-    optimized_only_.push_back(
-        app->add_option("--protrusion", protrusion_, "optimized: how far a member may reach beyond the surface, x r_eq [0, 0.5]")
+    paper_only_.push_back(
+        app->add_option("--pmax", p_max_, "paper: p_max, share of surface vertices sampled (0, 1]")
             ->capture_default_str());
-    optimized_only_.push_back(app->add_option("--target-volume", target_volume_,
-                                              "optimized: stop adding members once |volume deviation| <= this fraction (0: off)")
-                                  ->capture_default_str());
-    optimized_only_.push_back(app->add_option("--target-moments", target_moments_,
-                                              "optimized: ... and mean |principal-moment deviation| <= this fraction (0: off)")
-                                  ->capture_default_str());
+    paper_only_.push_back(
+        app->add_option("--order", order_, "paper: start-vertex order, random or largest_first")
+            ->check(CLI::IsMember({"random", "largest_first"}))
+            ->capture_default_str());
     optimized_only_.push_back(
-        app->add_option("--voxels", voxels_, "optimized: voxels per equivalent radius [6, 40]")->capture_default_str());
+        app->add_option("--protrusion", protrusion_,
+                        "optimized: how far a member may reach beyond the surface, x r_eq [0, 0.5]")
+            ->capture_default_str());
     optimized_only_.push_back(
-        app->add_option("--iterations", iterations_, "optimized: optimisation steps [0, 5000]")->capture_default_str());
+        app->add_option(
+               "--target-volume", target_volume_,
+               "optimized: stop adding members once |volume deviation| <= this fraction (0: off)")
+            ->capture_default_str());
+    optimized_only_.push_back(
+        app->add_option(
+               "--target-moments", target_moments_,
+               "optimized: ... and mean |principal-moment deviation| <= this fraction (0: off)")
+            ->capture_default_str());
+    optimized_only_.push_back(
+        app->add_option("--voxels", voxels_, "optimized: voxels per equivalent radius [6, 40]")
+            ->capture_default_str());
+    optimized_only_.push_back(
+        app->add_option("--iterations", iterations_, "optimized: optimisation steps [0, 5000]")
+            ->capture_default_str());
     app->add_option("--seed", seed_, "random seed of the filling")->capture_default_str();
   }
 
@@ -55,7 +69,8 @@ class FillingFlags {
     const bool paper = shape->method == FillingMethod::kPaper;
     for (const CLI::Option* opt : paper ? optimized_only_ : paper_only_) {
       if (opt->count() > 0) {
-        return InvalidArgument(opt->get_name() + " applies only to --method " + (paper ? "optimized" : "paper"));
+        return InvalidArgument(opt->get_name() + " applies only to --method " +
+                               (paper ? "optimized" : "paper"));
       }
     }
     if (paper) {
@@ -69,11 +84,14 @@ class FillingFlags {
       if (!order.ok()) return order.status();
       f.order = order.value();
       if (f.max_spheres < 0) {
-        return InvalidArgument("--max-spheres = " + std::to_string(f.max_spheres) +
-                               " is outside the allowed range [0, ∞) for --method paper (0: no cap)");
+        return InvalidArgument(
+            "--max-spheres = " + std::to_string(f.max_spheres) +
+            " is outside the allowed range [0, ∞) for --method paper (0: no cap)");
       }
-      if (!(f.d_min >= 0.0 && f.d_min < 1.0)) return InvalidArgument("--dmin must be in [0, 1) (x r_eq)");
-      if (!(f.r_min >= 0.0 && f.r_min < 1.0)) return InvalidArgument("--rmin must be in [0, 1) (x r_eq)");
+      if (!(f.d_min >= 0.0 && f.d_min < 1.0))
+        return InvalidArgument("--dmin must be in [0, 1) (x r_eq)");
+      if (!(f.r_min >= 0.0 && f.r_min < 1.0))
+        return InvalidArgument("--rmin must be in [0, 1) (x r_eq)");
       if (!(f.p_max > 0.0 && f.p_max <= 1.0)) return InvalidArgument("--pmax must be in (0, 1]");
       return ValidateSphereFillingParameters(f);
     }
@@ -91,16 +109,20 @@ class FillingFlags {
       return InvalidArgument("--max-spheres = " + std::to_string(o.max_spheres) +
                              " is outside the allowed range [1, 1000] for --method optimized");
     }
-    if (!(o.r_min > 0.0 && o.r_min < 1.0)) return InvalidArgument("--rmin must be in (0, 1) (x r_eq) for --method optimized");
-    if (!(o.protrusion >= 0.0 && o.protrusion <= 0.5)) return InvalidArgument("--protrusion must be in [0, 0.5] (x r_eq)");
+    if (!(o.r_min > 0.0 && o.r_min < 1.0))
+      return InvalidArgument("--rmin must be in (0, 1) (x r_eq) for --method optimized");
+    if (!(o.protrusion >= 0.0 && o.protrusion <= 0.5))
+      return InvalidArgument("--protrusion must be in [0, 0.5] (x r_eq)");
     if (!(o.target_volume_deviation >= 0.0 && o.target_volume_deviation < 1.0)) {
       return InvalidArgument("--target-volume must be in [0, 1) (a fraction; 0: off)");
     }
     if (!(o.target_moment_deviation >= 0.0 && o.target_moment_deviation < 1.0)) {
       return InvalidArgument("--target-moments must be in [0, 1) (a fraction; 0: off)");
     }
-    if (o.voxels_per_radius < 6 || o.voxels_per_radius > 40) return InvalidArgument("--voxels must be in [6, 40]");
-    if (o.iterations < 0 || o.iterations > 5000) return InvalidArgument("--iterations must be in [0, 5000]");
+    if (o.voxels_per_radius < 6 || o.voxels_per_radius > 40)
+      return InvalidArgument("--voxels must be in [6, 40]");
+    if (o.iterations < 0 || o.iterations > 5000)
+      return InvalidArgument("--iterations must be in [0, 5000]");
     return ValidateOptimizedFillingParameters(o);
   }
 

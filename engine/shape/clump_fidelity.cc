@@ -16,7 +16,8 @@ namespace {
 class SortedPoints {
  public:
   explicit SortedPoints(std::vector<Vec3> points) : points_(std::move(points)) {
-    std::sort(points_.begin(), points_.end(), [](const Vec3& a, const Vec3& b) { return a.x() < b.x(); });
+    std::sort(points_.begin(), points_.end(),
+              [](const Vec3& a, const Vec3& b) { return a.x() < b.x(); });
   }
   bool empty() const { return points_.empty(); }
   double Nearest(const Vec3& q) const {
@@ -84,7 +85,8 @@ ClumpFidelity MeasureClumpFidelity(const ShSurface& surface, const Vec3& body_or
   const double golden = std::numbers::pi * (3.0 - std::sqrt(5.0));
   for (int i = 0; i < static_cast<int>(clump.size()); ++i) {
     const Sphere& s = clump[static_cast<size_t>(i)];
-    const int n = std::max(12, static_cast<int>(std::ceil(4.0 * std::numbers::pi * s.radius * s.radius / (spacing * spacing))));
+    const int n = std::max(12, static_cast<int>(std::ceil(4.0 * std::numbers::pi * s.radius *
+                                                          s.radius / (spacing * spacing))));
     for (int k = 0; k < n; ++k) {
       const double z = 1.0 - (2.0 * k + 1.0) / n;
       const double rho = std::sqrt(std::max(0.0, 1.0 - z * z));
@@ -100,7 +102,8 @@ ClumpFidelity MeasureClumpFidelity(const ShSurface& surface, const Vec3& body_or
   for (const Vec3& p : grain) {
     double outside = std::numeric_limits<double>::infinity();
     for (const Sphere& s : clump) outside = std::min(outside, (p - s.center).norm() - s.radius);
-    const double d = outside >= 0.0 ? outside : (clump_points.empty() ? 0.0 : clump_points.Nearest(p));
+    const double d =
+        outside >= 0.0 ? outside : (clump_points.empty() ? 0.0 : clump_points.Nearest(p));
     g2c = std::max(g2c, d);
   }
   // Clump surface → grain surface.

@@ -25,8 +25,10 @@ namespace graindem {
 struct ClumpFidelity {
   double iou = 0.0;
   double iou_standard_error = 0.0;
-  double grain_to_clump = 0.0;   // max over the grain surface of the distance to the clump surface, × r_eq
-  double clump_to_grain = 0.0;   // max over the clump surface of the distance to the grain surface, × r_eq
+  double grain_to_clump =
+      0.0;  // max over the grain surface of the distance to the clump surface, × r_eq
+  double clump_to_grain =
+      0.0;  // max over the clump surface of the distance to the grain surface, × r_eq
   double smallest_radius = 0.0;  // smallest member radius, × r_eq
   bool measured = false;         // false for libraries written before these figures were kept
 };
@@ -43,6 +45,7 @@ struct ClumpFidelityOptions {
 // the source frame.
 ClumpFidelity MeasureClumpFidelity(const ShSurface& surface, const Vec3& body_origin,
                                    const Mat3& body_axes, const std::vector<Sphere>& spheres,
-                                   double equivalent_radius, const ClumpFidelityOptions& options = {});
+                                   double equivalent_radius,
+                                   const ClumpFidelityOptions& options = {});
 
 }  // namespace graindem

@@ -40,12 +40,13 @@ struct Grid {
 
   size_t Index(int i, int j, int k) const {
     return (static_cast<size_t>(k) * static_cast<size_t>(ny) + static_cast<size_t>(j)) *
-               static_cast<size_t>(nx) + static_cast<size_t>(i);
+               static_cast<size_t>(nx) +
+           static_cast<size_t>(i);
   }
-  size_t size() const { return static_cast<size_t>(nx) * static_cast<size_t>(ny) * static_cast<size_t>(nz); }
-  Vec3 Center(int i, int j, int k) const {
-    return origin + h * Vec3(i + 0.5, j + 0.5, k + 0.5);
+  size_t size() const {
+    return static_cast<size_t>(nx) * static_cast<size_t>(ny) * static_cast<size_t>(nz);
   }
+  Vec3 Center(int i, int j, int k) const { return origin + h * Vec3(i + 0.5, j + 0.5, k + 0.5); }
   // Trilinear signed distance; clamped to the grid.
   double Distance(const Vec3& p) const {
     const Vec3 u = (p - origin) / h - Vec3::Constant(0.5);
@@ -54,7 +55,8 @@ struct Grid {
     const std::array<int, 3> n{nx, ny, nz};
     for (int d = 0; d < 3; ++d) {
       const double c = std::clamp(u[d], 0.0, static_cast<double>(n[static_cast<size_t>(d)] - 1));
-      lo[static_cast<size_t>(d)] = std::min(static_cast<int>(std::floor(c)), n[static_cast<size_t>(d)] - 2);
+      lo[static_cast<size_t>(d)] =
+          std::min(static_cast<int>(std::floor(c)), n[static_cast<size_t>(d)] - 2);
       f[static_cast<size_t>(d)] = c - lo[static_cast<size_t>(d)];
     }
     double out = 0.0;
@@ -81,7 +83,8 @@ struct Grid {
       const double a = (c[d] - radius - origin[d]) / h - 0.5;
       const double b = (c[d] + radius - origin[d]) / h - 0.5;
       (*lo)[static_cast<size_t>(d)] = std::max(0, static_cast<int>(std::ceil(a)));
-      (*hi)[static_cast<size_t>(d)] = std::min(n[static_cast<size_t>(d)] - 1, static_cast<int>(std::floor(b)));
+      (*hi)[static_cast<size_t>(d)] =
+          std::min(n[static_cast<size_t>(d)] - 1, static_cast<int>(std::floor(b)));
     }
   }
 };
@@ -102,7 +105,8 @@ void DistanceTransform1D(std::vector<double>& f, std::vector<double>& d, std::ve
     double s = 0;
     while (true) {
       const int p = v[static_cast<size_t>(k)];
-      s = ((f[static_cast<size_t>(q)] + q * q) - (f[static_cast<size_t>(p)] + p * p)) / (2.0 * (q - p));
+      s = ((f[static_cast<size_t>(q)] + q * q) - (f[static_cast<size_t>(p)] + p * p)) /
+          (2.0 * (q - p));
       if (s <= z[static_cast<size_t>(k)] && k > 0) {
         --k;
         continue;
@@ -129,7 +133,8 @@ std::vector<double> SquaredDistanceTo(const Grid& g, const std::vector<bool>& se
   std::vector<double> out(g.size());
   for (size_t i = 0; i < out.size(); ++i) out[i] = seed[i] ? 0.0 : kInf;
   const int n_max = std::max({g.nx, g.ny, g.nz});
-  std::vector<double> f(static_cast<size_t>(n_max)), d(static_cast<size_t>(n_max)), z(static_cast<size_t>(n_max) + 1);
+  std::vector<double> f(static_cast<size_t>(n_max)), d(static_cast<size_t>(n_max)),
+      z(static_cast<size_t>(n_max) + 1);
   std::vector<int> v(static_cast<size_t>(n_max));
   auto pass = [&](int n, auto index_of, int count_a, int count_b) {
     for (int a = 0; a < count_a; ++a) {
@@ -140,9 +145,12 @@ std::vector<double> SquaredDistanceTo(const Grid& g, const std::vector<bool>& se
       }
     }
   };
-  pass(g.nx, [&](int q, int a, int b) { return g.Index(q, a, b); }, g.ny, g.nz);
-  pass(g.ny, [&](int q, int a, int b) { return g.Index(a, q, b); }, g.nx, g.nz);
-  pass(g.nz, [&](int q, int a, int b) { return g.Index(a, b, q); }, g.nx, g.ny);
+  pass(
+      g.nx, [&](int q, int a, int b) { return g.Index(q, a, b); }, g.ny, g.nz);
+  pass(
+      g.ny, [&](int q, int a, int b) { return g.Index(a, q, b); }, g.nx, g.nz);
+  pass(
+      g.nz, [&](int q, int a, int b) { return g.Index(a, b, q); }, g.nx, g.ny);
   return out;
 }
 
@@ -167,7 +175,8 @@ bool RayCrossing(const Vec3& a, const Vec3& b, const Vec3& c, double x, double y
 
 // Inside intervals of the ray through (x, y); false when the crossings do not pair up (the ray
 // met an edge or a vertex exactly).
-bool RayIntervals(std::vector<Crossing>& crossings, std::vector<std::pair<double, double>>* intervals) {
+bool RayIntervals(std::vector<Crossing>& crossings,
+                  std::vector<std::pair<double, double>>* intervals) {
   std::sort(crossings.begin(), crossings.end(), [](const Crossing& p, const Crossing& q) {
     return p.z < q.z || (p.z == q.z && p.sign > q.sign);
   });
@@ -206,14 +215,17 @@ Grid Voxelise(const TriangleMesh& mesh, double h, double pad, const Vec3& jitter
     const double x0 = std::min({a.x(), b.x(), c.x()}), x1 = std::max({a.x(), b.x(), c.x()});
     const double y0 = std::min({a.y(), b.y(), c.y()}), y1 = std::max({a.y(), b.y(), c.y()});
     const int i0 = std::max(0, static_cast<int>(std::ceil((x0 - g.origin.x()) / (0.5 * h) - 0.5)));
-    const int i1 = std::min(sx - 1, static_cast<int>(std::floor((x1 - g.origin.x()) / (0.5 * h) - 0.5)));
+    const int i1 =
+        std::min(sx - 1, static_cast<int>(std::floor((x1 - g.origin.x()) / (0.5 * h) - 0.5)));
     const int j0 = std::max(0, static_cast<int>(std::ceil((y0 - g.origin.y()) / (0.5 * h) - 0.5)));
-    const int j1 = std::min(sy - 1, static_cast<int>(std::floor((y1 - g.origin.y()) / (0.5 * h) - 0.5)));
+    const int j1 =
+        std::min(sy - 1, static_cast<int>(std::floor((y1 - g.origin.y()) / (0.5 * h) - 0.5)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         Crossing cross{};
         if (RayCrossing(a, b, c, ray_x(i), ray_y(j), &cross)) {
-          rays[static_cast<size_t>(j) * static_cast<size_t>(sx) + static_cast<size_t>(i)].push_back(cross);
+          rays[static_cast<size_t>(j) * static_cast<size_t>(sx) + static_cast<size_t>(i)].push_back(
+              cross);
         }
       }
     }
@@ -221,7 +233,8 @@ Grid Voxelise(const TriangleMesh& mesh, double h, double pad, const Vec3& jitter
   std::vector<std::pair<double, double>> intervals;
   for (int j = 0; j < sy; ++j) {
     for (int i = 0; i < sx; ++i) {
-      std::vector<Crossing>& cr = rays[static_cast<size_t>(j) * static_cast<size_t>(sx) + static_cast<size_t>(i)];
+      std::vector<Crossing>& cr =
+          rays[static_cast<size_t>(j) * static_cast<size_t>(sx) + static_cast<size_t>(i)];
       if (cr.empty()) continue;
       if (!RayIntervals(cr, &intervals)) {
         // An exact edge or vertex hit: cast a slightly moved ray instead.
@@ -229,7 +242,8 @@ Grid Voxelise(const TriangleMesh& mesh, double h, double pad, const Vec3& jitter
         cr.clear();
         for (const auto& tri : mesh.triangles) {
           Crossing cross{};
-          if (RayCrossing(mesh.vertices[static_cast<size_t>(tri[0])], mesh.vertices[static_cast<size_t>(tri[1])],
+          if (RayCrossing(mesh.vertices[static_cast<size_t>(tri[0])],
+                          mesh.vertices[static_cast<size_t>(tri[1])],
                           mesh.vertices[static_cast<size_t>(tri[2])], x, y, &cross)) {
             cr.push_back(cross);
           }
@@ -258,7 +272,8 @@ Grid Voxelise(const TriangleMesh& mesh, double h, double pad, const Vec3& jitter
   const std::vector<double> to_inside = SquaredDistanceTo(g, inside);
   g.distance.resize(g.size());
   for (size_t v = 0; v < g.size(); ++v) {
-    g.distance[v] = inside[v] ? h * (std::sqrt(to_outside[v]) - 0.5) : -h * (std::sqrt(to_inside[v]) - 0.5);
+    g.distance[v] =
+        inside[v] ? h * (std::sqrt(to_outside[v]) - 0.5) : -h * (std::sqrt(to_inside[v]) - 0.5);
   }
   return g;
 }
@@ -295,8 +310,13 @@ std::vector<Candidate> MedialCandidates(const Grid& g, double r_min) {
 
 class Filler {
  public:
-  Filler(const Grid& grid, const TriangleMesh& mesh, double r_eq, const OptimizedFillingParameters& p)
-      : g_(grid), p_(p), r_min_(p.r_min * r_eq), tol_(p.protrusion * r_eq), eps_(0.4 * grid.h),
+  Filler(const Grid& grid, const TriangleMesh& mesh, double r_eq,
+         const OptimizedFillingParameters& p)
+      : g_(grid),
+        p_(p),
+        r_min_(p.r_min * r_eq),
+        tol_(p.protrusion * r_eq),
+        eps_(0.4 * grid.h),
         band_(5.0 * eps_) {
     covered_.assign(g_.size(), false);
     depth_.assign(g_.size(), -kInf);
@@ -317,7 +337,8 @@ class Filler {
     samples_.reserve(1 << 15);
     for (int s = 0; s < (1 << 15); ++s) {
       const auto u = sobol.Next();
-      samples_.push_back(sample_box_.lower + Vec3(u[0], u[1], u[2]).cwiseProduct(sample_box_.size()));
+      samples_.push_back(sample_box_.lower +
+                         Vec3(u[0], u[1], u[2]).cwiseProduct(sample_box_.size()));
     }
   }
 
@@ -330,7 +351,8 @@ class Filler {
     const double min_gain = kSmallestShare * g_.target_voxels;
     using Entry = std::pair<double, int>;
     std::priority_queue<Entry> queue;
-    for (int c = 0; c < static_cast<int>(candidates.size()); ++c) queue.push({Gain(candidates[static_cast<size_t>(c)]), -c});
+    for (int c = 0; c < static_cast<int>(candidates.size()); ++c)
+      queue.push({Gain(candidates[static_cast<size_t>(c)]), -c});
     int added = 0;
     while (static_cast<int>(spheres.size()) < goal && !queue.empty()) {
       const auto [bound, neg] = queue.top();
@@ -368,8 +390,12 @@ class Filler {
           if (rest < 0.0) continue;
           // Only the voxels of this row within the reach of the sphere.
           const double half = std::sqrt(rest);
-          const int i0 = std::max(lo[0], static_cast<int>(std::ceil((sp.center.x() - half - g_.origin.x()) / g_.h - 0.5)));
-          const int i1 = std::min(hi[0], static_cast<int>(std::floor((sp.center.x() + half - g_.origin.x()) / g_.h - 0.5)));
+          const int i0 = std::max(
+              lo[0],
+              static_cast<int>(std::ceil((sp.center.x() - half - g_.origin.x()) / g_.h - 0.5)));
+          const int i1 = std::min(
+              hi[0],
+              static_cast<int>(std::floor((sp.center.x() + half - g_.origin.x()) / g_.h - 0.5)));
           const double yz = dy * dy + dz * dz;
           for (int i = i0; i <= i1; ++i) {
             const size_t v = g_.Index(i, j, k);
@@ -439,7 +465,8 @@ class Filler {
         // only grow by moving its centre inwards: the radius follows the centre there, so
         // its gradient goes to the centre through ∇D (else centres drift to the surface and
         // the bound shrinks them).
-        const bool held = grad[i][3] < 0.0 && spheres[i].radius >= g_.Distance(spheres[i].center) + tol_ - 1e-9 * g_.h;
+        const bool held = grad[i][3] < 0.0 &&
+                          spheres[i].radius >= g_.Distance(spheres[i].center) + tol_ - 1e-9 * g_.h;
         if (held) {
           const Vec3 dd = g_.DistanceGradient(spheres[i].center);
           for (int q = 0; q < 3; ++q) grad[i][static_cast<size_t>(q)] += grad[i][3] * dd[q];
@@ -449,12 +476,15 @@ class Filler {
         for (int q = 0; q < 4; ++q) {
           const double gq = grad[i][static_cast<size_t>(q)];
           m[i][static_cast<size_t>(q)] = beta1 * m[i][static_cast<size_t>(q)] + (1 - beta1) * gq;
-          s[i][static_cast<size_t>(q)] = beta2 * s[i][static_cast<size_t>(q)] + (1 - beta2) * gq * gq;
-          const double mh = m[i][static_cast<size_t>(q)] / c1, sh = s[i][static_cast<size_t>(q)] / c2;
+          s[i][static_cast<size_t>(q)] =
+              beta2 * s[i][static_cast<size_t>(q)] + (1 - beta2) * gq * gq;
+          const double mh = m[i][static_cast<size_t>(q)] / c1,
+                       sh = s[i][static_cast<size_t>(q)] / c2;
           step[static_cast<size_t>(q)] = lr * mh / (std::sqrt(sh) + 1e-12);
         }
         spheres[i].center -= Vec3(step[0], step[1], step[2]);
-        spheres[i].radius = held ? g_.Distance(spheres[i].center) + tol_ : spheres[i].radius - step[3];
+        spheres[i].radius =
+            held ? g_.Distance(spheres[i].center) + tol_ : spheres[i].radius - step[3];
         Constrain(&spheres[i]);
       }
     }
@@ -508,7 +538,8 @@ class Filler {
     }
     vm.volume = cell * static_cast<double>(n);
     vm.first = cell * (first + static_cast<double>(n) * target_centroid_);
-    vm.second = cell * (second + first * target_centroid_.transpose() + target_centroid_ * first.transpose() +
+    vm.second = cell * (second + first * target_centroid_.transpose() +
+                        target_centroid_ * first.transpose() +
                         static_cast<double>(n) * target_centroid_ * target_centroid_.transpose());
     Deviation out;
     if (n == 0) {
@@ -532,7 +563,8 @@ class Filler {
   std::vector<Sphere> Polish(const std::vector<Sphere>& members, Deviation* dev) const {
     auto apply = [&](const std::array<double, 4>& q) {
       std::vector<Sphere> out = members;
-      const Mat3 stretch = target_axes_ * Vec3(q[1], q[2], q[3]).asDiagonal() * target_axes_.transpose();
+      const Mat3 stretch =
+          target_axes_ * Vec3(q[1], q[2], q[3]).asDiagonal() * target_axes_.transpose();
       for (Sphere& s : out) {
         s.center = target_centroid_ + stretch * (s.center - target_centroid_);
         s.radius *= q[0];
@@ -555,14 +587,16 @@ class Filler {
         std::array<double, 4> qp = q;
         qp[static_cast<size_t>(c)] += delta;
         const std::array<double, 4> fp = residual(Measure(apply(qp)));
-        for (int r = 0; r < 4; ++r) jac(r, c) = (fp[static_cast<size_t>(r)] - f[static_cast<size_t>(r)]) / delta;
+        for (int r = 0; r < 4; ++r)
+          jac(r, c) = (fp[static_cast<size_t>(r)] - f[static_cast<size_t>(r)]) / delta;
       }
       const Eigen::Vector4d rhs(-f[0], -f[1], -f[2], -f[3]);
       Eigen::Vector4d step = jac.colPivHouseholderQr().solve(rhs);
       if (!step.allFinite()) break;
       const double largest = step.cwiseAbs().maxCoeff();
       if (largest > 0.05) step *= 0.05 / largest;
-      for (int c = 0; c < 4; ++c) q[static_cast<size_t>(c)] = std::clamp(q[static_cast<size_t>(c)] + step[c], 0.85, 1.15);
+      for (int c = 0; c < 4; ++c)
+        q[static_cast<size_t>(c)] = std::clamp(q[static_cast<size_t>(c)] + step[c], 0.85, 1.15);
       std::vector<Sphere> trial = apply(q);
       current = Measure(trial);
       if (current.score() < best.score()) {
@@ -637,7 +671,8 @@ class Filler {
     for (int k = lo[2]; k <= hi[2]; ++k) {
       for (int j = lo[1]; j <= hi[1]; ++j) {
         for (int i = lo[0]; i <= hi[0]; ++i) {
-          if ((g_.Center(i, j, k) - s.center).squaredNorm() <= s.radius * s.radius) covered_[g_.Index(i, j, k)] = true;
+          if ((g_.Center(i, j, k) - s.center).squaredNorm() <= s.radius * s.radius)
+            covered_[g_.Index(i, j, k)] = true;
         }
       }
     }
@@ -688,16 +723,19 @@ Status ValidateOptimizedFillingParameters(const OptimizedFillingParameters& p) {
                            " (× r_eq) is outside the allowed range [0, 0.5]");
   }
   if (!(p.target_volume_deviation >= 0.0 && p.target_volume_deviation < 1.0)) {
-    return InvalidArgument("optimized filling: target_volume_deviation = " + Num(p.target_volume_deviation) +
-                           " is outside the allowed range [0, 1) (0: no target)");
+    return InvalidArgument(
+        "optimized filling: target_volume_deviation = " + Num(p.target_volume_deviation) +
+        " is outside the allowed range [0, 1) (0: no target)");
   }
   if (!(p.target_moment_deviation >= 0.0 && p.target_moment_deviation < 1.0)) {
-    return InvalidArgument("optimized filling: target_moment_deviation = " + Num(p.target_moment_deviation) +
-                           " is outside the allowed range [0, 1) (0: no target)");
+    return InvalidArgument(
+        "optimized filling: target_moment_deviation = " + Num(p.target_moment_deviation) +
+        " is outside the allowed range [0, 1) (0: no target)");
   }
   if (p.voxels_per_radius < 6 || p.voxels_per_radius > 40) {
-    return InvalidArgument("optimized filling: voxels_per_radius = " + std::to_string(p.voxels_per_radius) +
-                           " is outside the allowed range [6, 40]");
+    return InvalidArgument(
+        "optimized filling: voxels_per_radius = " + std::to_string(p.voxels_per_radius) +
+        " is outside the allowed range [6, 40]");
   }
   if (p.iterations < 0 || p.iterations > 5000) {
     return InvalidArgument("optimized filling: iterations = " + std::to_string(p.iterations) +
@@ -710,13 +748,16 @@ StatusOr<OptimizedFillingResult> FillOptimized(const TriangleMesh& mesh, double 
                                                const OptimizedFillingParameters& p) {
   if (Status s = ValidateOptimizedFillingParameters(p); !s.ok()) return s;
   if (!(equivalent_radius > 0) || !std::isfinite(equivalent_radius)) {
-    return InvalidArgument("optimized filling: the equivalent radius must be positive, got " + Num(equivalent_radius));
+    return InvalidArgument("optimized filling: the equivalent radius must be positive, got " +
+                           Num(equivalent_radius));
   }
   if (mesh.vertices.size() < 4 || mesh.triangles.size() < 4) {
-    return InvalidArgument("optimized filling: the surface mesh needs at least 4 vertices and 4 triangles");
+    return InvalidArgument(
+        "optimized filling: the surface mesh needs at least 4 vertices and 4 triangles");
   }
   if (const std::string defect = DescribeWatertightnessDefect(mesh); !defect.empty()) {
-    return InvalidArgument("optimized filling: the surface mesh does not bound a volume: " + defect);
+    return InvalidArgument("optimized filling: the surface mesh does not bound a volume: " +
+                           defect);
   }
   const double h = equivalent_radius / p.voxels_per_radius;
   std::mt19937_64 random(p.seed);
@@ -724,14 +765,15 @@ StatusOr<OptimizedFillingResult> FillOptimized(const TriangleMesh& mesh, double 
   const Vec3 jitter(unit(random), unit(random), unit(random));
   const Grid grid = Voxelise(mesh, h, p.protrusion * equivalent_radius + 3.0 * h, jitter);
   if (grid.target_voxels < 1.0) {
-    return FailedPrecondition("optimized filling: the solid is smaller than a voxel (h = " + Num(h) + " m)");
+    return FailedPrecondition(
+        "optimized filling: the solid is smaller than a voxel (h = " + Num(h) + " m)");
   }
 
   Filler filler(grid, mesh, equivalent_radius, p);
   filler.candidates = MedialCandidates(grid, p.r_min * equivalent_radius);
   if (filler.candidates.empty()) {
-    return FailedPrecondition("optimized filling: no inscribed sphere of radius ≥ r_min = " + Num(p.r_min) +
-                              " × r_eq fits in the solid; lower r_min");
+    return FailedPrecondition("optimized filling: no inscribed sphere of radius ≥ r_min = " +
+                              Num(p.r_min) + " × r_eq fits in the solid; lower r_min");
   }
   OptimizedFillingResult out;
   out.candidates = static_cast<int>(filler.candidates.size());

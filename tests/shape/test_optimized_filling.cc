@@ -50,7 +50,8 @@ struct Judged {
 Judged Judge(const TriangleMesh& mesh, const std::vector<Sphere>& spheres) {
   const MassProperties exact = MeshMassProperties(mesh);
   const PrincipalFrame frame = ComputePrincipalFrame(exact.inertia);
-  const SampledMassProperties clump = ClumpMassProperties(spheres, {SamplingMethod::kQuasiMonteCarlo, 1 << 13, 16, 7});
+  const SampledMassProperties clump =
+      ClumpMassProperties(spheres, {SamplingMethod::kQuasiMonteCarlo, 1 << 13, 16, 7});
   const ClumpAccuracy a = CompareClumpWithParticle(clump, exact, frame);
   return {static_cast<int>(spheres.size()), std::abs(a.volume_deviation), a.mean_moment_deviation,
           a.volume_deviation_error + a.mean_moment_deviation_error};
@@ -85,7 +86,8 @@ TEST(OptimizedFilling, SphereGivesOneSphere) {
 
 TEST(OptimizedFilling, EllipsoidReachesTheTargetWithFewSpheres) {
   const Vec3 axes(2e-3, 1.2e-3, 1e-3);
-  const TriangleMesh mesh = RadialMesh([&](const Vec3& u) { return testing::EllipsoidRadius(u, axes); });
+  const TriangleMesh mesh =
+      RadialMesh([&](const Vec3& u) { return testing::EllipsoidRadius(u, axes); });
   OptimizedFillingParameters p = Quick();
   p.target_volume_deviation = 0.05;
   p.target_moment_deviation = 0.06;
@@ -140,8 +142,10 @@ TEST(OptimizedFilling, MoreSpheresNeverWorsenTheDeviationBeyondNoise) {
     EXPECT_LE(j.spheres, n);
     if (n > 4) {
       // Each deviation may only rise by sampling noise (3 standard errors) plus 0.5 %.
-      EXPECT_LE(j.volume, previous.volume + 3 * (j.error + previous.error) + 0.005) << n << " spheres";
-      EXPECT_LE(j.moments, previous.moments + 3 * (j.error + previous.error) + 0.005) << n << " spheres";
+      EXPECT_LE(j.volume, previous.volume + 3 * (j.error + previous.error) + 0.005)
+          << n << " spheres";
+      EXPECT_LE(j.moments, previous.moments + 3 * (j.error + previous.error) + 0.005)
+          << n << " spheres";
     }
     previous = j;
   }
@@ -152,7 +156,8 @@ TEST(OptimizedFilling, MoreSpheresNeverWorsenTheDeviationBeyondNoise) {
 
 TEST(OptimizedFilling, SameSeedSameSpheresOtherSeedEquallyGood) {
   const Vec3 axes(1.6e-3, 1.1e-3, 0.8e-3);
-  const TriangleMesh mesh = RadialMesh([&](const Vec3& u) { return testing::EllipsoidRadius(u, axes); });
+  const TriangleMesh mesh =
+      RadialMesh([&](const Vec3& u) { return testing::EllipsoidRadius(u, axes); });
   const double r_eq = EquivalentRadius(mesh);
   OptimizedFillingParameters p = Quick();
   p.max_spheres = 10;
@@ -167,7 +172,8 @@ TEST(OptimizedFilling, SameSeedSameSpheresOtherSeedEquallyGood) {
     EXPECT_EQ(a->spheres[i].radius, b->spheres[i].radius);
   }
   bool differs = a->spheres.size() != c->spheres.size();
-  for (size_t i = 0; !differs && i < a->spheres.size(); ++i) differs = a->spheres[i].center != c->spheres[i].center;
+  for (size_t i = 0; !differs && i < a->spheres.size(); ++i)
+    differs = a->spheres[i].center != c->spheres[i].center;
   EXPECT_TRUE(differs) << "the seed shifts the voxel grid";
   const Judged ja = Judge(mesh, a->spheres), jc = Judge(mesh, c->spheres);
   EXPECT_NEAR(ja.volume, jc.volume, 0.03);
@@ -186,8 +192,10 @@ TEST(OptimizedFilling, BadLimitsAreErrorsNamingTheField) {
       {[](OptimizedFillingParameters& p) { p.r_min = 0.0; }, "r_min"},
       {[](OptimizedFillingParameters& p) { p.r_min = -0.1; }, "r_min"},
       {[](OptimizedFillingParameters& p) { p.protrusion = -0.01; }, "protrusion"},
-      {[](OptimizedFillingParameters& p) { p.target_volume_deviation = -0.05; }, "target_volume_deviation"},
-      {[](OptimizedFillingParameters& p) { p.target_moment_deviation = 1.0; }, "target_moment_deviation"},
+      {[](OptimizedFillingParameters& p) { p.target_volume_deviation = -0.05; },
+       "target_volume_deviation"},
+      {[](OptimizedFillingParameters& p) { p.target_moment_deviation = 1.0; },
+       "target_moment_deviation"},
       {[](OptimizedFillingParameters& p) { p.voxels_per_radius = 0; }, "voxels_per_radius"},
       {[](OptimizedFillingParameters& p) { p.iterations = -1; }, "iterations"},
   };
@@ -198,7 +206,8 @@ TEST(OptimizedFilling, BadLimitsAreErrorsNamingTheField) {
     ASSERT_FALSE(r.ok()) << c.field;
     EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument);
     EXPECT_NE(r.status().message().find(c.field), std::string::npos) << r.status().message();
-    EXPECT_NE(r.status().message().find("allowed range"), std::string::npos) << r.status().message();
+    EXPECT_NE(r.status().message().find("allowed range"), std::string::npos)
+        << r.status().message();
   }
   EXPECT_FALSE(FillOptimized(mesh, 0.0, OptimizedFillingParameters{}).ok());
   EXPECT_FALSE(FillOptimized(mesh, -1e-3, OptimizedFillingParameters{}).ok());
@@ -207,7 +216,8 @@ TEST(OptimizedFilling, BadLimitsAreErrorsNamingTheField) {
   open.triangles.pop_back();
   auto r = FillOptimized(open, 1e-3, OptimizedFillingParameters{});
   ASSERT_FALSE(r.ok());
-  EXPECT_NE(r.status().message().find("does not bound a volume"), std::string::npos) << r.status().message();
+  EXPECT_NE(r.status().message().find("does not bound a volume"), std::string::npos)
+      << r.status().message();
 }
 
 TEST(OptimizedFilling, NonStarShapedSurfaceIsAnError) {
@@ -219,7 +229,8 @@ TEST(OptimizedFilling, NonStarShapedSurfaceIsAnError) {
   ASSERT_TRUE(surface.ok());
   auto t = BuildShapeTemplate(surface.value(), "lobe", "analytic");
   ASSERT_FALSE(t.ok());
-  EXPECT_NE(t.status().message().find("not star-shaped"), std::string::npos) << t.status().message();
+  EXPECT_NE(t.status().message().find("not star-shaped"), std::string::npos)
+      << t.status().message();
   EXPECT_NE(t.status().message().find("lobe"), std::string::npos) << t.status().message();
 }
 
@@ -228,8 +239,8 @@ TEST(ClumpFidelity, ConcentricSmallerSphereHasClosedFormFigures) {
   // IoU = 0.9³, both surface distances 0.1 R = 0.1 r_eq.
   const double radius = 1e-3;
   const ShSurface grain = testing::SphereSurface(radius);
-  const ClumpFidelity f =
-      MeasureClumpFidelity(grain, Vec3::Zero(), Mat3::Identity(), {{Vec3::Zero(), 0.9 * radius}}, radius);
+  const ClumpFidelity f = MeasureClumpFidelity(grain, Vec3::Zero(), Mat3::Identity(),
+                                               {{Vec3::Zero(), 0.9 * radius}}, radius);
   EXPECT_NEAR(f.iou, 0.729, 3 * f.iou_standard_error + 0.003);
   // Within the sampling resolution (grain points about 0.035 R apart).
   EXPECT_NEAR(f.grain_to_clump, 0.1, 0.005);
@@ -272,7 +283,8 @@ TEST(TemplateLibrary, OptimizedTemplatesRoundTripAndVersionOneFilesStillRead) {
   std::filesystem::remove(path);
 
   // A library written by the format-1 code (Ferellec–McDowell, 6 spheres, level 2), kept as it was.
-  auto old = ReadTemplateLibrary(std::string(GRAINDEM_SOURCE_DIR) + "/tests/shape/data/library-v1.h5");
+  auto old =
+      ReadTemplateLibrary(std::string(GRAINDEM_SOURCE_DIR) + "/tests/shape/data/library-v1.h5");
   ASSERT_TRUE(old.ok()) << old.status().message();
   ASSERT_EQ(old->size(), 1u);
   const ShapeTemplate& v1 = old->front();
