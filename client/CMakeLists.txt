@@ -8,7 +8,8 @@ target_sources(graindem PRIVATE ct_command.cc)
 target_link_libraries(graindem PRIVATE graindem_imaging)
 
 # The built-in template library graindemd ships: the bundled NIST sand (data/nist-sand-sh) built
-# with the pipeline's defaults (the paper's d_min, r_min, p_max) by this client, ~2 s. The server
+# with the pipeline's defaults (the optimised sphere filling, at most 30 members; figures in
+# docs/template-library.md) by this client, ~5 s. The server
 # finds it next to its executable (share/graindem/templates); deploy/ installs it.
 set(GRAINDEM_BUILTIN_LIBRARY ${PROJECT_BINARY_DIR}/share/graindem/templates/nist-sand.h5)
 file(GLOB GRAINDEM_NIST_FILES CONFIGURE_DEPENDS
