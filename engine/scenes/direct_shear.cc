@@ -365,6 +365,11 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
     return InvalidArgument("direct_shear.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
                            " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
   }
+  if (o.contact_fraction != 0.0 &&
+      !(o.contact_fraction > 0.0 && o.contact_fraction <= kMaxContactFraction)) {
+    return InvalidArgument("direct_shear.contact_fraction = " + Num(o.contact_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+  }
   if (!(o.sample_interval_ratio > 0.0 && o.sample_interval_ratio <= o.max_shear_ratio)) {
     return InvalidArgument("direct_shear.sample_interval_ratio = " + Num(o.sample_interval_ratio) +
                            " is outside the allowed range (0, max_shear_ratio]");
@@ -467,8 +472,19 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
 
   TimeStepRequest step_request;
   step_request.rayleigh_fraction = o.rayleigh_fraction;
-  const TimeStepChoice step = ChooseTimeStep(
-      RayleighSpheresOf(sp.bodies, sp.members, table, sp.density_kg_m3), step_request);
+  step_request.rule = o.time_step_rule;
+  step_request.contact_fraction = o.contact_fraction;
+  // Contact rule: grains meet at up to twice the box and servo speeds and are pressed by up to
+  // the normal stress; walls of material 1.
+  step_request.load.impact_speed = 2.0 * (o.shear_velocity_m_s + o.servo.max_speed_m_s);
+  step_request.load.stress = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
+  step_request.load.wall_materials = {1};
+  const TimeStepChoice step =
+      o.time_step_rule == TimeStepRule::kRayleigh
+          ? ChooseTimeStep(RayleighSpheresOf(sp.bodies, sp.members, table, sp.density_kg_m3),
+                           step_request)
+          : ChooseTimeStep(RayleighSpheresOf(sp.bodies, sp.members, table, sp.density_kg_m3),
+                           ContactStepBodiesOf(sp.bodies, sp.members), table, step_request);
   WorldSettings settings;
   settings.gravity = sp.gravity;
   settings.time_step = step.time_step;
@@ -483,7 +499,9 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   result.normal_stress_target_pa = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
   result.bodies = world.bodies().size();
   result.time_step_s = settings.time_step;
-  result.rayleigh_fraction = o.rayleigh_fraction;
+  result.rayleigh_fraction = step.rule == TimeStepRule::kRayleigh
+                                ? o.rayleigh_fraction
+                                : step.time_step / step.rayleigh_time;
   result.time_step_rule = step.Describe();
   result.rate = rate.value();
   result.initial_void_ratio = sp.state.void_ratio;

@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "engine/analysis/fabric_tensor.h"
+#include "engine/physics/time_step.h"
 #include "engine/analysis/friction_mobilisation.h"
 #include "engine/analysis/rose_histogram.h"
 #include "engine/core/status.h"
@@ -69,6 +70,8 @@ struct DirectShearOptions {
   // docs/direct-shear.md).
   ServoOptions servo{50e3, 0.3, 0.05, 10};
   double rayleigh_fraction = 0.1;
+  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;  // as SpecimenOptions
+  double contact_fraction = 0.0;                          // 0 → kDefaultContactFraction
   double sample_interval_ratio = 0.002;  // series sample every 0.2% of shear ratio
   std::vector<double> snapshot_ratios = {0.0, 0.05, 0.10, 0.15, 0.20};
   bool peak_snapshot = true;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <sstream>
 
 #include "engine/physics/time_step.h"
@@ -142,6 +143,11 @@ Status ValidateScene(const SceneDescription& scene) {
     return InvalidArgument("time_step.rayleigh_fraction = " + Num(scene.rayleigh_fraction) +
                            " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
   }
+  if (scene.contact_fraction != 0.0 &&
+      !(scene.contact_fraction > 0.0 && scene.contact_fraction <= kMaxContactFraction)) {
+    return InvalidArgument("time_step.contact_fraction = " + Num(scene.contact_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+  }
   if (Status s = NonNegative(scene.output.timeseries_interval, "output.timeseries_interval_s", "s");
       !s.ok()) {
     return s;
@@ -168,18 +174,82 @@ Status ValidateScene(const SceneDescription& scene) {
   return Status::Ok();
 }
 
+namespace {
+
+// The largest relative normal speed of an impact the scene can produce: two bodies, each at the
+// largest initial speed (rotation included) plus the fall over the scene's extent, against each
+// other, or one against the fastest wall.
+double SceneImpactSpeed(const SceneDescription& scene) {
+  double v = 0.0;
+  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
+  Vec3 hi = -lo;
+  for (const SphereSpec& b : scene.spheres) {
+    v = std::max(v, b.velocity.norm() + b.angular_velocity.norm() * b.radius);
+    lo = lo.cwiseMin(b.position);
+    hi = hi.cwiseMax(b.position);
+  }
+  for (const ClumpSpec& k : scene.clumps) {
+    double reach = 0.0;
+    const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
+    for (size_t m = 0; m < t.member_offsets.size(); ++m) {
+      reach = std::max(reach, t.member_offsets[m].norm() + t.member_radii[m]);
+    }
+    v = std::max(v, k.velocity.norm() + k.angular_velocity.norm() * reach);
+    lo = lo.cwiseMin(k.position);
+    hi = hi.cwiseMax(k.position);
+  }
+  double v_wall = 0.0;
+  for (const Wall& w : scene.walls) v_wall = std::max(v_wall, w.velocity.norm());
+  const double extent = scene.spheres.empty() && scene.clumps.empty() ? 0.0 : (hi - lo).norm();
+  const double fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
+  return 2.0 * (v + fall) + v_wall;
+}
+
+}  // namespace
+
 StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
   // Bodies in scene order (spheres, then clumps), members in body order, as BuildWorld adds them.
   std::vector<RayleighSphere> spheres;
+  std::vector<ContactStepBody> kinds;  // contact rule: each sphere, then one per clump type
   Index body = 0, member = 0;
   for (const SphereSpec& b : scene.spheres) {
     const Material& m = scene.materials[static_cast<size_t>(b.material)];
+    if (scene.time_step_rule != TimeStepRule::kRayleigh) {
+      ContactStepBody k;
+      k.mass = b.density * 4.0 / 3.0 * std::numbers::pi * b.radius * b.radius * b.radius;
+      k.inertia = Vec3::Constant(0.4 * k.mass * b.radius * b.radius);
+      k.offsets = {Vec3::Zero()};
+      k.radii = {b.radius};
+      k.material = b.material;
+      k.body = body;
+      k.first_member = member;
+      kinds.push_back(std::move(k));
+    }
     spheres.push_back({b.radius, b.density, m.youngs_modulus_pa, m.poisson_ratio, body++, member++});
   }
+  std::vector<Index> kind_of_type(scene.clump_types.size(), -1);
   for (const ClumpSpec& k : scene.clumps) {
     const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
     const Material& m = scene.materials[static_cast<size_t>(k.material)];
     const double density = t.mass / t.volume;
+    if (scene.time_step_rule != TimeStepRule::kRayleigh) {
+      Index& kind = kind_of_type[static_cast<size_t>(k.type)];
+      // One kind per (type, material); a type used with two materials gets one kind per use.
+      if (kind >= 0 && kinds[static_cast<size_t>(kind)].material == k.material) {
+        ++kinds[static_cast<size_t>(kind)].count;
+      } else {
+        ContactStepBody c;
+        c.mass = t.mass;
+        c.inertia = t.principal_inertia;
+        c.offsets = t.member_offsets;
+        c.radii = t.member_radii;
+        c.material = k.material;
+        c.body = body;
+        c.first_member = member;
+        kind = static_cast<Index>(kinds.size());
+        kinds.push_back(std::move(c));
+      }
+    }
     for (double r : t.member_radii) {
       spheres.push_back({r, density, m.youngs_modulus_pa, m.poisson_ratio, body, member++});
     }
@@ -190,13 +260,38 @@ StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
   request.rayleigh_fraction = scene.rayleigh_fraction;
   // No spheres: nothing constrains the step; use the given one or 1/1000 of the duration.
   request.fallback_step = scene.duration / 1000.0;
-  const TimeStepChoice c = ChooseTimeStep(spheres, request);
-  if (c.given && c.limiting_member >= 0 && c.fraction > kMaxRayleighFraction &&
-      !scene.force_time_step) {
+  request.rule = scene.time_step_rule;
+  request.contact_fraction = scene.contact_fraction;
+  if (scene.time_step_rule == TimeStepRule::kRayleigh) {
+    const TimeStepChoice c = ChooseTimeStep(spheres, request);
+    if (c.given && c.limiting_member >= 0 && c.fraction > kMaxRayleighFraction &&
+        !scene.force_time_step) {
+      return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
+                             " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
+                             " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
+                             " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+                             "] s. Set time_step.force = true to run anyway");
+    }
+    return c;
+  }
+  request.load.impact_speed = SceneImpactSpeed(scene);
+  for (const Wall& w : scene.walls) request.load.wall_materials.push_back(w.material);
+  const TimeStepChoice c = ChooseTimeStep(spheres, kinds, MaterialTable(scene.materials), request);
+  if (c.given && c.rule == TimeStepRule::kRayleigh && c.limiting_member >= 0 &&
+      c.fraction > kMaxRayleighFraction && !scene.force_time_step) {
     return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
                            " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
                            " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
                            " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+                           "] s. Set time_step.force = true to run anyway");
+  }
+  if (c.given && c.rule == TimeStepRule::kContact && c.fraction > kMaxContactFraction &&
+      !scene.force_time_step) {
+    return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
+                           " of the stiffest contact's critical step t_crit (" +
+                           Num(c.contact.critical_step) + " s, contact rule); the stable range "
+                           "is (0, " + Num(kMaxContactFraction) + " t_crit] = (0, " +
+                           Num(kMaxContactFraction * c.contact.critical_step) +
                            "] s. Set time_step.force = true to run anyway");
   }
   return c;

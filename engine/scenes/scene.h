@@ -59,7 +59,9 @@ struct SceneDescription {
   Vec3 gravity = Vec3::Zero();  // [m/s²]
   double time_step = 0.0;       // [s]; 0 → rayleigh_fraction × smallest Rayleigh time
   double rayleigh_fraction = 0.0;  // 0 → kDefaultRayleighFraction
-  bool force_time_step = false;    // accept a step above kMaxRayleighFraction × t_R
+  bool force_time_step = false;    // accept a step above the rule's limit (0.3 t_R, 0.3 t_crit)
+  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;
+  double contact_fraction = 0.0;   // contact rule: 0 → kDefaultContactFraction
   double duration = 0.0;           // [s]
   OutputSpec output;
   bool limit_force = false;

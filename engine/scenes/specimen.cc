@@ -194,6 +194,11 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
     return InvalidArgument("specimen.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
                            " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
   }
+  if (o.contact_fraction != 0.0 &&
+      !(o.contact_fraction > 0.0 && o.contact_fraction <= kMaxContactFraction)) {
+    return InvalidArgument("specimen.contact_fraction = " + Num(o.contact_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+  }
   const ConsolidationOptions& c = o.consolidation;
   if (Status s = PositiveField(c.target_stress_pa, "consolidation.target_stress_pa", "Pa");
       !s.ok()) {
@@ -415,8 +420,23 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   MaterialTable materials({frictionless});
   TimeStepRequest step_request;
   step_request.rayleigh_fraction = o.rayleigh_fraction;
-  const TimeStepChoice step = ChooseTimeStep(
-      RayleighSpheresOf(sample.bodies, sample.members, materials, o.density_kg_m3), step_request);
+  step_request.rule = o.time_step_rule;
+  step_request.contact_fraction = o.contact_fraction;
+  // Contact rule: grains meet at up to twice the fastest a grain can move (walls, servo, the
+  // fall over the box) and are pressed by up to the target stress; walls of material 0.
+  const ConsolidationOptions& cons = o.consolidation;
+  step_request.load.impact_speed =
+      2.0 * (cons.wall_speed_m_s + cons.servo.max_speed_m_s + std::sqrt(2.0 * o.gravity.norm() * h));
+  step_request.load.stress = cons.target_stress_pa;
+  step_request.load.wall_materials = {0};
+  const TimeStepChoice step =
+      o.time_step_rule == TimeStepRule::kRayleigh
+          ? ChooseTimeStep(
+                RayleighSpheresOf(sample.bodies, sample.members, materials, o.density_kg_m3),
+                step_request)
+          : ChooseTimeStep(
+                RayleighSpheresOf(sample.bodies, sample.members, materials, o.density_kg_m3),
+                ContactStepBodiesOf(sample.bodies, sample.members), materials, step_request);
   WorldSettings settings;
   settings.gravity = o.gravity;
   settings.time_step = step.time_step;

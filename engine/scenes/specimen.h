@@ -27,6 +27,7 @@
 #include "engine/core/status.h"
 #include "engine/geometry/sphere.h"
 #include "engine/physics/material.h"
+#include "engine/physics/time_step.h"
 #include "engine/scenes/lab_progress.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/servo.h"
@@ -101,6 +102,10 @@ struct SpecimenOptions {
   int insertion_attempts = 2000;  // random tries per particle before giving up
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // [m/s²]
   double rayleigh_fraction = 0.1;  // Δt = fraction × smallest Rayleigh time (paper: 1/10)
+  // kContact / kAuto (clumps): Δt = contact_fraction × t_crit of the stiffest contact
+  // (docs/engine.md); 0 → kDefaultContactFraction.
+  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;
+  double contact_fraction = 0.0;
   ConsolidationOptions consolidation;
   const std::atomic<bool>* cancel = nullptr;
   LabProgressFn progress;  // consolidation progress (stage "consolidation")

@@ -4,4 +4,5 @@ graindem_test(stability_tests
   SOURCES
     test_stability.cc
     test_accuracy_presets.cc
+    test_clump_time_step.cc
   LIBS graindem_engine graindem_shape)
