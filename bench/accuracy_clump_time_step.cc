@@ -1,7 +1,11 @@
 // The contact time-step rule for clumps against the Rayleigh rule (docs/stability.md, "Clumps:
 // the contact rule"; docs/performance.md, "Time step of clumps").
 //
-//   bench_accuracy_clump_time_step [--gas-steps N] [--library LIB.h5 ...]
+//   bench_accuracy_clump_time_step [--gas-steps N] [--library LIB.h5|SH_DIR ...]
+//                                  [--max-spheres N] [--only-library] [--paper]
+//                                  [--stress PA] [--restitution E]
+//   e.g. --library data/nist-sand-sh/MA106A-1-fine --only-library        (built-in filling)
+//        --library data/nist-sand-sh/MA106A-1-fine --max-spheres 30 --only-library
 //
 // 1. Impacts of the bump clump (tests/stability/clump_step_scenes.h) on its eccentric and on its
 //    central 0.1 mm member, against a wall and against a second clump, at 0.1, 1 and 10 m/s,
@@ -13,7 +17,7 @@
 //    (default 1e5) at 0.1 t_crit, and over the same simulated time at 0.1 t_R.
 // 3. The stability boundary: the gas and a 10 m/s eccentric wall impact (e = 0.9) at k t_crit,
 //    k = 0.1 … 4.
-// 4. For each template library given: the step of a specimen of those clumps (equivalent radius
+// 4. For each template library (or folder of NIST SH files, filled here) given: the step of a specimen of those clumps (equivalent radius
 //    0.5 mm, paper material, consolidation at 100 kPa; the load the specimen stage assumes) under
 //    both rules, and the steps per simulated second.
 #include <algorithm>
@@ -25,7 +29,10 @@
 #include <string>
 #include <vector>
 
+#include <filesystem>
+
 #include "engine/io/template_library.h"
+#include "engine/shape/nist_sh_file.h"
 #include "tests/stability/clump_step_scenes.h"
 
 namespace {
@@ -33,8 +40,13 @@ namespace {
 using namespace graindem;             // NOLINT
 using namespace graindem::stability;  // NOLINT
 
+bool g_paper = false;  // --paper: the paper's soft material (E = 5e7 Pa) instead of E = 1e11 Pa
+
+Material ImpactMaterial(double e) { return g_paper ? Paper(e, 0.0) : Stiff(e, 0.0); }
+
 void Impacts() {
-  std::printf("## Impacts of the bump clump (E = 1e11 Pa, ν = 0.15, μ = 0)\n\n");
+  std::printf("## Impacts of the bump clump (E = %g Pa, ν = 0.15, μ = 0)\n\n",
+              ImpactMaterial(1.0).youngs_modulus_pa);
   std::printf(
       "| target | bump | v [m/s] | e | rule | dt [s] | steps in contact | e measured | "
       "Δe vs ref | ΔKE/KE0 vs ref | max δ/r |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
@@ -46,7 +58,7 @@ void Impacts() {
           o.wall = wall;
           o.eccentric = eccentric;
           o.speed = v;
-          o.material = Stiff(e, 0.0);
+          o.material = ImpactMaterial(e);
           o.rule = StepRule::kRayleigh;
           const ClumpImpactResult old_rule = RunClumpImpact(o);
           o.rule = StepRule::kContact;
@@ -77,11 +89,13 @@ void Impacts() {
 }
 
 void Gas(std::int64_t steps) {
-  std::printf("## Elastic clump gas (27 bump clumps, e = 1, μ = 0, E = 1e11 Pa)\n\n");
+  std::printf("## Elastic clump gas (27 bump clumps, e = 1, μ = 0, E = %g Pa)\n\n",
+              ImpactMaterial(1.0).youngs_modulus_pa);
   std::printf(
       "| rule | dt [s] | steps | simulated [s] | worst abs(E/E0 - 1) | final | CPU [s] |\n");
   std::printf("|---|---|---|---|---|---|---|\n");
   ClumpGasOptions o;
+  o.material = ImpactMaterial(1.0);
   o.rule = StepRule::kContact;
   auto t0 = std::chrono::steady_clock::now();
   const ClumpGasResult n = RunClumpGas(o, steps);
@@ -111,11 +125,12 @@ void Boundary() {
       "measured |\n");
   std::printf("|---|---|---|\n");
   ClumpGasOptions g;
+  g.material = ImpactMaterial(1.0);
   const TimeStepChoice base = ChooseTimeStep(ClumpGasScene(g)).value();
   const double t_crit = base.contact.critical_step;
   ClumpImpactOptions io;
   io.speed = 10.0;
-  io.material = Stiff(0.9, 0.0);
+  io.material = ImpactMaterial(0.9);
   const TimeStepChoice ibase = ChooseTimeStep(ClumpImpactScene(io)).value();
   for (double k : {0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0}) {
     g.rule = StepRule::kGiven;
@@ -144,22 +159,49 @@ void Boundary() {
               ibase.contact.critical_step);
 }
 
-void Library(const std::string& path) {
-  StatusOr<std::vector<ShapeTemplate>> lib = ReadTemplateLibrary(path);
+// Templates of every SH file in `dir` with the paper's filling (max_spheres 0: no cap).
+StatusOr<std::vector<ShapeTemplate>> BuildTemplates(const std::string& dir, int max_spheres) {
+  std::vector<std::string> files;
+  for (const auto& e : std::filesystem::directory_iterator(dir)) {
+    if (e.path().extension() == ".dat") files.push_back(e.path().string());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<ShapeTemplate> out;
+  ShapeTemplateOptions options;
+  options.filling.max_spheres = max_spheres;
+  for (const std::string& f : files) {
+    StatusOr<ShSurface> surface = ReadNistShFile(f);
+    if (!surface.ok()) return surface.status();
+    StatusOr<ShapeTemplate> t = BuildShapeTemplate(
+        *surface, std::filesystem::path(f).stem().string(), f, options);
+    if (!t.ok()) return t.status();
+    out.push_back(std::move(*t));
+  }
+  return out;
+}
+
+double g_stress = 100e3;       // --stress [Pa]
+double g_restitution = 0.3;    // --restitution
+
+void Library(const std::string& path, int max_spheres) {
+  StatusOr<std::vector<ShapeTemplate>> lib =
+      std::filesystem::is_directory(path) ? BuildTemplates(path, max_spheres)
+                                          : ReadTemplateLibrary(path);
   if (!lib.ok()) {
     std::fprintf(stderr, "%s\n", lib.status().message().c_str());
     std::exit(1);
   }
-  const Material paper{"paper_sand", 5e7, 0.15, 0.3, 0.4, 0.0};
+  const Material paper{"paper_sand", 5e7, 0.15, g_restitution, 0.4, 0.0};
   const double density = 2600.0, r_eq = 0.5e-3;
   // The specimen stage's load (engine/scenes/specimen.cc): 2 (wall + servo + fall over 60 mm),
   // target stress 100 kPa.
   ContactLoad load;
   load.impact_speed = 2.0 * (0.1 + 0.05 + std::sqrt(2.0 * 9.81 * 60e-3));
-  load.stress = 100e3;
+  load.stress = g_stress;
   load.wall_materials = {0};
-  std::printf("## Specimen step for %s (r_eq = 0.5 mm, paper material, %.3g m/s, 100 kPa)\n\n",
-              path.c_str(), load.impact_speed);
+  std::printf("## Specimen step for %s, max spheres %d (r_eq = 0.5 mm, paper material, e = %g, "
+              "%.3g m/s, %.3g Pa)\n\n",
+              path.c_str(), max_spheres, g_restitution, load.impact_speed, load.stress);
   std::printf(
       "| template | members | smallest r/r_eq | 0.1 t_R [s] | 0.1 t_crit [s] | ratio | "
       "limiting contact |\n|---|---|---|---|---|---|---|\n");
@@ -216,11 +258,20 @@ int main(int argc, char** argv) {
   std::int64_t gas_steps = 100000;
   std::vector<std::string> libraries;
   bool only_library = false;
+  int max_spheres = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--gas-steps") && i + 1 < argc) {
       gas_steps = std::atoll(argv[++i]);
     } else if (!std::strcmp(argv[i], "--library") && i + 1 < argc) {
       libraries.emplace_back(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--max-spheres") && i + 1 < argc) {
+      max_spheres = std::atoi(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--stress") && i + 1 < argc) {
+      g_stress = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--restitution") && i + 1 < argc) {
+      g_restitution = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--paper")) {
+      g_paper = true;
     } else if (!std::strcmp(argv[i], "--only-library")) {
       only_library = true;
     } else {
@@ -230,7 +281,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  for (const std::string& l : libraries) Library(l);
+  for (const std::string& l : libraries) Library(l, max_spheres);
   if (only_library) return 0;
   Impacts();
   Gas(gas_steps);
