@@ -3,7 +3,7 @@
 //
 //   bench_accuracy_clump_time_step [--gas-steps N] [--library LIB.h5|SH_DIR ...]
 //                                  [--max-spheres N] [--only-library] [--paper]
-//                                  [--stress PA] [--restitution E]
+//                                  [--stress PA] [--restitution E] [--only-boundary]
 //   e.g. --library data/nist-sand-sh/MA106A-1-fine --only-library        (built-in filling)
 //        --library data/nist-sand-sh/MA106A-1-fine --max-spheres 30 --only-library
 //
@@ -118,20 +118,32 @@ void Gas(std::int64_t steps) {
   std::printf("gas step chosen: %s\n\n", n.choice.Describe().c_str());
 }
 
+// value with `digits` significant digits, or why the run stopped.
+std::string Cell(const Status& st, int digits, double value) {
+  char b[96];
+  if (st.ok()) {
+    std::snprintf(b, sizeof b, "%.*g", digits, value);
+  } else {
+    std::snprintf(b, sizeof b, "stopped: %.50s", st.message().c_str());
+  }
+  return b;
+}
+
 void Boundary() {
   std::printf("## Stability boundary: steps of k t_crit\n\n");
-  std::printf(
-      "| k | gas: worst abs(E/E0 - 1) over 0.02 s·(t_crit/…) | 10 m/s wall impact e = 0.9: e "
-      "measured |\n");
-  std::printf("|---|---|---|\n");
+  std::printf("| k | gas: worst abs(E/E0 - 1) | 10 m/s eccentric wall impact, e = 0.9: e | "
+              "same, e = 0.3: e |\n|---|---|---|---|\n");
   ClumpGasOptions g;
   g.material = ImpactMaterial(1.0);
-  const TimeStepChoice base = ChooseTimeStep(ClumpGasScene(g)).value();
-  const double t_crit = base.contact.critical_step;
+  const double t_crit = ChooseTimeStep(ClumpGasScene(g)).value().contact.critical_step;
   ClumpImpactOptions io;
   io.speed = 10.0;
   io.material = ImpactMaterial(0.9);
-  const TimeStepChoice ibase = ChooseTimeStep(ClumpImpactScene(io)).value();
+  const double t_io = ChooseTimeStep(ClumpImpactScene(io)).value().contact.critical_step;
+  ClumpImpactOptions damped = io;
+  damped.material = ImpactMaterial(0.3);
+  const double t_damped =
+      ChooseTimeStep(ClumpImpactScene(damped)).value().contact.critical_step;
   for (double k : {0.1, 0.2, 0.3, 0.5, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0}) {
     g.rule = StepRule::kGiven;
     g.time_step = k * t_crit;
@@ -139,24 +151,18 @@ void Boundary() {
     const auto steps = static_cast<std::int64_t>(std::llround(20000 * 0.1 / k));
     const ClumpGasResult r = RunClumpGas(g, steps, 1);
     io.rule = StepRule::kGiven;
-    io.time_step = k * ibase.contact.critical_step;
+    io.time_step = k * t_io;
     const ClumpImpactResult ir = RunClumpImpact(io);
-    std::printf("| %g | %s | %s |\n", k,
-                r.status.ok() ? ([&] {
-                  static char b[64];
-                  std::snprintf(b, sizeof b, "%.2e", r.worst_energy_error);
-                  return b;
-                })()
-                              : ("stopped: " + r.status.message().substr(0, 60)).c_str(),
-                ir.status.ok() ? ([&] {
-                  static char b2[64];
-                  std::snprintf(b2, sizeof b2, "%.4f", ir.restitution);
-                  return b2;
-                })()
-                               : ("stopped: " + ir.status.message().substr(0, 60)).c_str());
+    damped.rule = StepRule::kGiven;
+    damped.time_step = k * t_damped;
+    const ClumpImpactResult dr = RunClumpImpact(damped);
+    std::printf("| %g | %s | %s | %s |\n", k,
+                Cell(r.status, 3, r.worst_energy_error).c_str(),
+                Cell(ir.status, 4, ir.restitution).c_str(),
+                Cell(dr.status, 4, dr.restitution).c_str());
   }
-  std::printf("\ngas t_crit = %.4g s; impact t_crit = %.4g s\n\n", t_crit,
-              ibase.contact.critical_step);
+  std::printf("\ngas t_crit = %.4g s; impact t_crit = %.4g s (e = 0.9), %.4g s (e = 0.3)\n\n",
+              t_crit, t_io, t_damped);
 }
 
 // Templates of every SH file in `dir` with the paper's filling (max_spheres 0: no cap).
@@ -257,7 +263,7 @@ void Library(const std::string& path, int max_spheres) {
 int main(int argc, char** argv) {
   std::int64_t gas_steps = 100000;
   std::vector<std::string> libraries;
-  bool only_library = false;
+  bool only_library = false, only_boundary = false;
   int max_spheres = 0;
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--gas-steps") && i + 1 < argc) {
@@ -270,6 +276,8 @@ int main(int argc, char** argv) {
       g_stress = std::atof(argv[++i]);
     } else if (!std::strcmp(argv[i], "--restitution") && i + 1 < argc) {
       g_restitution = std::atof(argv[++i]);
+    } else if (!std::strcmp(argv[i], "--only-boundary")) {
+      only_boundary = true;
     } else if (!std::strcmp(argv[i], "--paper")) {
       g_paper = true;
     } else if (!std::strcmp(argv[i], "--only-library")) {
@@ -283,8 +291,10 @@ int main(int argc, char** argv) {
   }
   for (const std::string& l : libraries) Library(l, max_spheres);
   if (only_library) return 0;
-  Impacts();
-  Gas(gas_steps);
+  if (!only_boundary) {
+    Impacts();
+    Gas(gas_steps);
+  }
   Boundary();
   return 0;
 }
