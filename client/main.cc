@@ -46,6 +46,7 @@ void PrintSummary(const char* what, const graindem::RunSummary& s, const std::st
       s.rayleigh_time, s.simulated_time, s.kinetic_energy_initial, s.kinetic_energy_final,
       s.wall_seconds, s.sphere_steps_per_second, s.kernel.c_str(), out.empty() ? "" : " -> ",
       out.c_str());
+  if (!s.time_step_rule.empty()) std::printf("  time step: %s\n", s.time_step_rule.c_str());
 }
 
 // `run --local` of a laboratory job spec, with the built-in templates and `libraries`.
@@ -99,6 +100,7 @@ int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::stri
               graindem::v1::JobKind_Name(job.kind).c_str(),
               graindem::client::LabResultText(done).c_str(), static_cast<long long>(r->steps),
               r->simulated_time_s, r->wall_seconds, output.c_str());
+  if (!r->time_step_rule.empty()) std::printf("  time step: %s\n", r->time_step_rule.c_str());
   return 0;
 }
 

@@ -136,6 +136,7 @@ void PrintJob(const v1::Job& j) {
                 r.sha256_hex().c_str(), r.bodies(), static_cast<long long>(r.steps()),
                 r.simulated_time_s(), r.kinetic_energy_final_j(), r.compute_time_s());
     if (j.kind() != v1::JOB_KIND_SCENE) std::printf("  figures: %s\n", LabResultText(j).c_str());
+    if (!r.time_step_rule().empty()) std::printf("  time step: %s\n", r.time_step_rule().c_str());
   }
 }
 

@@ -630,6 +630,7 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   info.set_compute_time_s(s.wall_seconds);
   info.set_bodies(s.bodies);
   info.set_walls(s.walls);
+  info.set_time_step_rule(s.time_step_rule);
   return info;
 }
 
@@ -658,6 +659,7 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   info.set_void_ratio(r->void_ratio);
   info.set_peak_friction_angle_deg(r->peak_friction_angle_deg);
   info.set_residual_friction_angle_deg(r->residual_friction_angle_deg);
+  info.set_time_step_rule(r->time_step_rule);
   return info;
 }
 

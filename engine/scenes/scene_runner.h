@@ -26,6 +26,7 @@ struct RunSummary {
   double sphere_steps_per_second = 0.0;  // member spheres × steps / wall time
   std::int64_t neighbor_rebuilds = 0;
   std::string kernel;
+  std::string time_step_rule;  // TimeStepChoice::Describe(): the step and what limits it
 };
 
 // What a result file records about the scene (time step, clump types of the bodies, the input).

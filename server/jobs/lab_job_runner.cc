@@ -107,6 +107,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     sum.bodies = static_cast<int>(sp->bodies.size());
     sum.walls = static_cast<int>(sp->walls.size());
     sum.void_ratio = sp->state.void_ratio;
+    sum.time_step_rule = sp->run.time_step_rule;
     written = WriteSpecimenFile(o.output_path, sp.value());
   } else if (job.kind == v1::JOB_KIND_SHEAR_TEST) {
     Specimen specimen;
@@ -141,6 +142,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     sum.void_ratio = r->initial_void_ratio;
     sum.peak_friction_angle_deg = r->peak_friction_angle_deg;
     sum.residual_friction_angle_deg = r->residual_friction_angle_deg;
+    sum.time_step_rule = r->time_step_rule;
     written = WriteShearResultFile(o.output_path, r.value());
   } else if (job.kind == v1::JOB_KIND_CAMPAIGN) {
     CampaignOptions co = job.campaign;
@@ -182,6 +184,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     if (!r->tests.empty()) sum.void_ratio = r->tests.front().specimen.void_ratio;
     sum.peak_friction_angle_deg = r->peak_fit.friction_angle_deg;
     sum.residual_friction_angle_deg = r->residual_fit.friction_angle_deg;
+    if (!r->tests.empty()) sum.time_step_rule = r->tests.back().shear.time_step_rule;
     written = WriteCampaignFile(o.output_path, r.value());
   } else {
     return InvalidArgument("spec: not a laboratory job kind");

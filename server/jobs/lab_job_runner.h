@@ -59,6 +59,7 @@ struct LabJobSummary {
   double void_ratio = 0.0;                  // specimen (or first test)
   double peak_friction_angle_deg = 0.0;     // shear test: atan(τ_peak/σn); campaign: fit
   double residual_friction_angle_deg = 0.0;
+  std::string time_step_rule;  // the last stage's TimeStepChoice::Describe()
 };
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);

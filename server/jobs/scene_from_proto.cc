@@ -156,6 +156,12 @@ StatusOr<SceneDescription> SceneFromProto(const v1::Scene& in) {
   out.time_step = in.time_step().dt_s();
   out.rayleigh_fraction = in.time_step().rayleigh_fraction();
   out.force_time_step = in.time_step().force();
+  if (!in.time_step().rule().empty()) {
+    auto rule = ParseTimeStepRule(in.time_step().rule(), "time_step.rule");
+    if (!rule.ok()) return rule.status();
+    out.time_step_rule = rule.value();
+  }
+  out.contact_fraction = in.time_step().contact_fraction();
   out.duration = in.duration_s();
   out.output.timeseries_interval = in.output().timeseries_interval_s();
   out.output.trajectory_interval = in.output().trajectory_interval_s();

@@ -118,7 +118,10 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
   summary.walls = static_cast<Index>(world.walls().size());
   summary.time_step = dt->time_step;
   summary.rayleigh_time = dt->rayleigh_time;
-  summary.rayleigh_fraction = dt->fraction;
+  // Under the contact rule dt->fraction is of t_crit; the summary keeps the step / t_R.
+  summary.rayleigh_fraction =
+      dt->rule == TimeStepRule::kRayleigh ? dt->fraction : dt->time_step / dt->rayleigh_time;
+  summary.time_step_rule = dt->Describe();
   summary.kernel = world.kernel_name();
 
   const auto start = Clock::now();

@@ -143,6 +143,41 @@ TEST(SceneJson, BadClumpTypesAreRejectedNamingTheProblem) {
   }
 }
 
+// time_step.rule selects the contact rule for the clumps (docs/engine.md); an unknown rule is
+// refused naming the field and the allowed values.
+TEST(SceneJson, TheTimeStepRuleIsReadAndAnUnknownOneRefused) {
+  std::ifstream in(kClumpExample);
+  std::string json((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string from = R"("duration_s": 0.05)";
+  ASSERT_NE(json.find(from), std::string::npos);
+  auto convert = [&](const std::string& time_step) {
+    std::string j = json;
+    j.replace(j.find(from), from.size(), from + R"(, "time_step": )" + time_step);
+    auto proto = ParseSceneJson(j);
+    return proto.ok() ? SceneFromProto(proto.value()) : StatusOr<SceneDescription>(proto.status());
+  };
+  auto contact = convert(R"({"rule": "contact", "contact_fraction": 0.2})");
+  ASSERT_TRUE(contact.ok()) << contact.status().message();
+  EXPECT_EQ(contact->time_step_rule, TimeStepRule::kContact);
+  EXPECT_EQ(contact->contact_fraction, 0.2);
+  auto dt = ChooseTimeStep(contact.value());
+  ASSERT_TRUE(dt.ok()) << dt.status().message();
+  EXPECT_EQ(dt->rule, TimeStepRule::kContact);
+  EXPECT_NE(dt->Describe().find("contact rule"), std::string::npos) << dt->Describe();
+  auto plain = convert("{}");
+  ASSERT_TRUE(plain.ok());
+  EXPECT_EQ(plain->time_step_rule, TimeStepRule::kRayleigh);
+  auto bad = convert(R"({"rule": "fast"})");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_NE(bad.status().message().find("time_step.rule = 'fast'"), std::string::npos)
+      << bad.status().message();
+  auto fraction = convert(R"({"rule": "contact", "contact_fraction": 0.5})");
+  ASSERT_FALSE(fraction.ok());
+  EXPECT_NE(fraction.status().message().find("time_step.contact_fraction = 0.5"),
+            std::string::npos)
+      << fraction.status().message();
+}
+
 TEST(SceneJson, MissingFileIsNotFound) {
   auto scene = LoadSceneFile("/nonexistent/scene.json");
   ASSERT_FALSE(scene.ok());
