@@ -176,15 +176,20 @@ Status ValidateScene(const SceneDescription& scene) {
 
 namespace {
 
-// The largest relative normal speed of an impact the scene can produce: two bodies, each at the
-// largest initial speed (rotation included) plus the fall over the scene's extent, against each
-// other, or one against the fastest wall.
-double SceneImpactSpeed(const SceneDescription& scene) {
-  double v = 0.0;
+// The speeds a scene starts with: the fastest body (rotation included: ω × its reach), the
+// fastest wall, and a free fall across the scene's extent.
+struct SceneSpeeds {
+  double body = 0.0;  // [m/s]
+  double wall = 0.0;
+  double fall = 0.0;
+};
+
+SceneSpeeds MeasureSceneSpeeds(const SceneDescription& scene) {
+  SceneSpeeds s;
   Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
   Vec3 hi = -lo;
   for (const SphereSpec& b : scene.spheres) {
-    v = std::max(v, b.velocity.norm() + b.angular_velocity.norm() * b.radius);
+    s.body = std::max(s.body, b.velocity.norm() + b.angular_velocity.norm() * b.radius);
     lo = lo.cwiseMin(b.position);
     hi = hi.cwiseMax(b.position);
   }
@@ -194,15 +199,22 @@ double SceneImpactSpeed(const SceneDescription& scene) {
     for (size_t m = 0; m < t.member_offsets.size(); ++m) {
       reach = std::max(reach, t.member_offsets[m].norm() + t.member_radii[m]);
     }
-    v = std::max(v, k.velocity.norm() + k.angular_velocity.norm() * reach);
+    s.body = std::max(s.body, k.velocity.norm() + k.angular_velocity.norm() * reach);
     lo = lo.cwiseMin(k.position);
     hi = hi.cwiseMax(k.position);
   }
-  double v_wall = 0.0;
-  for (const Wall& w : scene.walls) v_wall = std::max(v_wall, w.velocity.norm());
+  for (const Wall& w : scene.walls) s.wall = std::max(s.wall, w.velocity.norm());
   const double extent = scene.spheres.empty() && scene.clumps.empty() ? 0.0 : (hi - lo).norm();
-  const double fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
-  return 2.0 * (v + fall) + v_wall;
+  s.fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
+  return s;
+}
+
+// The largest relative normal speed of an impact the scene can produce: two bodies, each at the
+// largest initial speed (rotation included) plus the fall over the scene's extent, against each
+// other, or one against the fastest wall.
+double SceneImpactSpeed(const SceneDescription& scene) {
+  const SceneSpeeds s = MeasureSceneSpeeds(scene);
+  return 2.0 * (s.body + s.fall) + s.wall;
 }
 
 }  // namespace
@@ -299,28 +311,8 @@ StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
 
 double ChooseSpeedLimit(const SceneDescription& scene) {
   if (scene.max_speed > 0.0) return scene.max_speed;
-  double v = 0.0;
-  Vec3 lo = Vec3::Constant(std::numeric_limits<double>::max());
-  Vec3 hi = -lo;
-  for (const SphereSpec& b : scene.spheres) {
-    v = std::max(v, b.velocity.norm() + b.angular_velocity.norm() * b.radius);
-    lo = lo.cwiseMin(b.position);
-    hi = hi.cwiseMax(b.position);
-  }
-  for (const ClumpSpec& k : scene.clumps) {
-    double reach = 0.0;
-    const ClumpType& t = scene.clump_types[static_cast<size_t>(k.type)];
-    for (size_t m = 0; m < t.member_offsets.size(); ++m) {
-      reach = std::max(reach, t.member_offsets[m].norm() + t.member_radii[m]);
-    }
-    v = std::max(v, k.velocity.norm() + k.angular_velocity.norm() * reach);
-    lo = lo.cwiseMin(k.position);
-    hi = hi.cwiseMax(k.position);
-  }
-  for (const Wall& w : scene.walls) v = std::max(v, w.velocity.norm());
-  const double extent = scene.spheres.empty() && scene.clumps.empty() ? 0.0 : (hi - lo).norm();
-  const double fall = std::sqrt(2.0 * scene.gravity.norm() * extent);
-  return 10.0 * (v + fall) + 1.0;
+  const SceneSpeeds s = MeasureSceneSpeeds(scene);
+  return 10.0 * (std::max(s.body, s.wall) + s.fall) + 1.0;
 }
 
 StatusOr<World> BuildWorld(const SceneDescription& scene) {

@@ -43,7 +43,7 @@ Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeT
   };
   auto only = [&](bool given, const char* name, const char* method) -> Status {
     if (!given) return Status::Ok();
-    return InvalidArgument(f + name + " applies only to method \"" + method + "\"");
+    return InvalidArgument(f + name + ": applies only to method \"" + method + "\"");
   };
   if (paper) {
     SphereFillingParameters& p = o->filling;
