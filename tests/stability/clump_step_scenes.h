@@ -120,23 +120,25 @@ inline double KineticEnergy(const World& w) {
   return w.TranslationalKineticEnergy() + w.RotationalKineticEnergy();
 }
 
+// The scene's World and the step it chose (the rule's report), or the reason there is none.
+inline StatusOr<World> BuildSceneWorld(const SceneDescription& scene, TimeStepChoice* choice) {
+  StatusOr<TimeStepChoice> chosen = ChooseTimeStep(scene);
+  if (!chosen.ok()) return chosen.status();
+  *choice = *chosen;
+  return BuildWorld(scene);
+}
+
 // Runs the impact until the first contact has ended; measures the normal restitution at the
 // contact point (the relative velocity of the two contacting surface points along the normal).
 inline ClumpImpactResult RunClumpImpact(const ClumpImpactOptions& o) {
   ClumpImpactResult r;
   const SceneDescription scene = ClumpImpactScene(o);
-  StatusOr<TimeStepChoice> choice = ChooseTimeStep(scene);
-  if (!choice.ok()) {
-    r.status = choice.status();
-    return r;
-  }
-  r.choice = *choice;
-  r.time_step = choice->time_step;
-  StatusOr<World> built = BuildWorld(scene);
+  StatusOr<World> built = BuildSceneWorld(scene, &r.choice);
   if (!built.ok()) {
     r.status = built.status();
     return r;
   }
+  r.time_step = r.choice.time_step;
   World& w = *built;
   const Index bump = o.eccentric ? kEccentricBump : kCentralBump;
   const Vec3 n = Vec3::UnitZ();  // contact normal, from the lower surface to the upper
@@ -237,18 +239,12 @@ inline ClumpGasResult RunClumpGas(const ClumpGasOptions& o, std::int64_t steps,
                                   std::int64_t sample = 10) {
   ClumpGasResult r;
   const SceneDescription scene = ClumpGasScene(o);
-  StatusOr<TimeStepChoice> choice = ChooseTimeStep(scene);
-  if (!choice.ok()) {
-    r.status = choice.status();
-    return r;
-  }
-  r.choice = *choice;
-  r.time_step = choice->time_step;
-  StatusOr<World> built = BuildWorld(scene);
+  StatusOr<World> built = BuildSceneWorld(scene, &r.choice);
   if (!built.ok()) {
     r.status = built.status();
     return r;
   }
+  r.time_step = r.choice.time_step;
   World& w = *built;
   const double e0 = TotalEnergy(w);
   for (std::int64_t s = 0; s < steps; ++s) {
