@@ -7,6 +7,7 @@ add_library(graindem_engine
   physics/clump_members.cc
   physics/wall_contacts.cc
   physics/contact_kernels.cc
+  physics/contact_batch.cc
   physics/stability_guards.cc
   physics/world.cc
   physics/world_state.cc
@@ -37,6 +38,14 @@ add_library(graindem_engine
   io/xdmf.cc
 )
 target_compile_options(graindem_engine PRIVATE -fno-math-errno)
+# The batched contact law for AVX2, chosen at run time (engine/physics/contact_batch.h); the
+# rest of the build targets the generic instruction set. No fused multiply-add: the lanes must
+# give the scalar law's numbers bit for bit.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64|amd64")
+  target_sources(graindem_engine PRIVATE physics/contact_batch_avx2.cc)
+  set_source_files_properties(physics/contact_batch_avx2.cc PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-ffp-contract=off")
+endif()
 target_link_libraries(graindem_engine
   PUBLIC Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)

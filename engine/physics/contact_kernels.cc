@@ -7,6 +7,7 @@
 #include <cmath>
 #include <utility>
 
+#include "engine/physics/contact_batch.h"
 #include "engine/physics/parallel.h"
 
 namespace graindem {
@@ -16,6 +17,19 @@ void PairContacts::Resize(Index pairs) {
   force.resize(p);
   torque_j.resize(p);
   touching.assign(p, 1);
+}
+
+double* ContactBatchScratch::Reserve(Index contacts, Index spheres) {
+  const Index lanes = kBatchLanes;
+  const Index needed = (contacts + lanes - 1) / lanes * lanes;
+  if (needed > stride) stride = needed + needed / 4 + lanes - (needed + needed / 4) % lanes;
+  const size_t doubles = static_cast<size_t>(stride) * kBatchFields + 4;
+  if (storage.size() < doubles) storage.resize(doubles);
+  if (pair.size() < static_cast<size_t>(stride)) pair.resize(static_cast<size_t>(stride));
+  if (start.size() < static_cast<size_t>(spheres) + 1) start.resize(static_cast<size_t>(spheres) + 1);
+  // Align the first field to 32 bytes (every field then is: stride is a multiple of 4).
+  const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
+  return storage.data() + ((32 - address % 32) % 32) / sizeof(double);
 }
 
 namespace {
@@ -60,6 +74,80 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   int deep = 0;
+  // The batched law (contact_batch.h) where the CPU has it; bitwise the same numbers.
+  const ContactBatchLaw batch_law = SelectContactBatchLaw(kFriction, kRolling, kLimitForce);
+  if (batch_law != nullptr) a.pairs->batch.resize(static_cast<size_t>(omp_get_max_threads()));
+
+  // The law for one listed pair k of sphere i that touches (rsq < radsum²): returns its force on
+  // i and torque on i, and buffers the j side.
+  // (`deep` is passed in: inside the parallel loop it is each thread's reduction copy.)
+  auto pair_law = [&](Index i, Index k, Index j, const Vec3& delta, double rsq, double radsum,
+                      Vec3& f, Vec3& t, int& deep_out) {
+    const double ri = rad[i];
+    const double r = std::sqrt(rsq);
+    const double overlap = radsum - r;
+    if (overlap >= std::min(limit[i], limit[j])) deep_out = 1;
+    ContactGeometry g;
+    g.normal = delta / r;
+    g.overlap = overlap;
+    g.r_eff = ri * rad[j] / radsum;
+    g.m_eff = m[i] * m[j] / (m[i] + m[j]);
+    g.arm_i = ri - 0.5 * overlap;
+    g.arm_j = rad[j] - 0.5 * overlap;
+    const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+    const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+        g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
+    f += cf.force_i;
+    t += cf.torque_i;
+    pair_force[k] = cf.force_i;
+    pair_torque_j[k] = cf.torque_j;
+    touching[k] = 1;
+  };
+  // A listed pair whose spheres are apart: clear its history once (most listed pairs stay apart
+  // for many steps; the flag saves rewriting their buffers every step).
+  auto separate = [&](Index k) {
+    if (touching[k]) {
+      pair_force[k].setZero();
+      pair_torque_j[k].setZero();
+      if constexpr (kFriction) shear[k].setZero();
+      touching[k] = 0;
+    }
+  };
+  // Sphere i's candidate walls, summed after its pairs.
+  auto wall_law = [&](Index i, Index blk, Vec3& f, Vec3& t, int& deep_out) {
+    const Vec3& xi = x[i];
+    const double ri = rad[i];
+    for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
+      const Index wi = cand[c];
+      const Wall& wall = walls[static_cast<size_t>(wi)];
+      const size_t slot = wc.slot(i, wi);
+      const auto touch = TouchWall(wall, xi, ri);
+      if (!touch) {
+        if (wall_touching[slot]) {
+          if constexpr (kFriction) wall_shear[slot].setZero();
+          wall_contact_force[slot].setZero();
+          wall_touching[slot] = 0;
+        }
+        continue;
+      }
+      wall_touching[slot] = 1;
+      ContactGeometry g;
+      g.normal = touch->normal;
+      g.overlap = ri - touch->distance;
+      if (g.overlap >= limit[i]) deep_out = 1;
+      g.r_eff = ri;
+      g.m_eff = m[i];
+      g.arm_i = ri - 0.5 * g.overlap;
+      g.arm_j = 0.0;
+      const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
+      const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+          g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
+      wall_contact_force[slot] = cf.force_i;
+      block_wall_force[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
+      f += cf.force_i;
+      t += cf.torque_i;
+    }
+  };
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
   {
@@ -67,77 +155,84 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
 #pragma omp for schedule(static) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
+      const Index s_begin = blk * kContactBlock;
       const Index s_end = std::min(n, (blk + 1) * kContactBlock);
-      for (Index i = blk * kContactBlock; i < s_end; ++i) {
-        Vec3 f = zero, t = zero;
+      if (batch_law == nullptr) {
+        for (Index i = s_begin; i < s_end; ++i) {
+          Vec3 f = zero, t = zero;
+          const Vec3 xi = x[i];
+          const double ri = rad[i];
+          for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+            const Index j = partner[k];
+            const Vec3 delta = xi - x[j];
+            const double rsq = delta.squaredNorm();
+            const double radsum = ri + rad[j];
+            if (rsq >= radsum * radsum) {
+              separate(k);
+              continue;
+            }
+            pair_law(i, k, j, delta, rsq, radsum, f, t, deep);
+          }
+          wall_law(i, blk, f, t, deep);
+          force[i] = f;
+          torque[i] = t;
+        }
+        continue;
+      }
+      // Batched: gather the block's touching pairs field by field, evaluate the law for all of
+      // them, then sum per sphere in pair order as above.
+      ContactBatchScratch& b = a.pairs->batch[static_cast<size_t>(omp_get_thread_num())];
+      double* fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
+      const Index stride = b.stride;
+      Index count = 0;
+      for (Index i = s_begin; i < s_end; ++i) {
+        b.start[static_cast<size_t>(i - s_begin)] = count;
         const Vec3 xi = x[i];
         const double ri = rad[i];
-        const double limit_i = limit[i];
         for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
           const Index j = partner[k];
           const Vec3 delta = xi - x[j];
           const double rsq = delta.squaredNorm();
           const double radsum = ri + rad[j];
           if (rsq >= radsum * radsum) {
-            // Separated: clear the history once (most listed pairs stay apart for many steps;
-            // the flag saves rewriting their buffers every step).
-            if (touching[k]) {
-              pair_force[k].setZero();
-              pair_torque_j[k].setZero();
-              if constexpr (kFriction) shear[k].setZero();
-              touching[k] = 0;
-            }
+            separate(k);
             continue;
           }
-          const double r = std::sqrt(rsq);
-          const double overlap = radsum - r;
-          if (overlap >= std::min(limit_i, limit[j])) deep = 1;
-          ContactGeometry g;
-          g.normal = delta / r;
-          g.overlap = overlap;
-          g.r_eff = ri * rad[j] / radsum;
-          g.m_eff = m[i] * m[j] / (m[i] + m[j]);
-          g.arm_i = ri - 0.5 * overlap;
-          g.arm_j = rad[j] - 0.5 * overlap;
-          const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
-          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
-              g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
-          f += cf.force_i;
-          t += cf.torque_i;
-          pair_force[k] = cf.force_i;
-          pair_torque_j[k] = cf.torque_j;
+          const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
+          const Vec3 vr = v[i] - v[j];
+          const double values[kBatchSx + 3] = {
+              delta.x(), delta.y(), delta.z(), rsq, ri, rad[j], m[i], m[j],
+              vr.x(), vr.y(), vr.z(), w[i].x(), w[i].y(), w[i].z(), w[j].x(), w[j].y(), w[j].z(),
+              pc.y_eff, pc.g_eff, pc.beta, pc.sqrt_st_over_sn, pc.friction, pc.rolling_friction,
+              std::min(limit[i], limit[j]), shear[k].x(), shear[k].y(), shear[k].z()};
+          for (int f = 0; f < kBatchSx + 3; ++f) fields[f * stride + count] = values[f];
+          b.pair[static_cast<size_t>(count)] = k;
+          ++count;
+        }
+      }
+      b.start[static_cast<size_t>(s_end - s_begin)] = count;
+      if (count > 0) {
+        // Lanes past the count: copies of the last contact, computed and ignored.
+        for (Index c = count; c % kBatchLanes != 0; ++c) {
+          for (int f = 0; f < kBatchSx + 3; ++f) fields[f * stride + c] = fields[f * stride + count - 1];
+        }
+        if (batch_law(fields, stride, count, dt, update_shear)) deep = 1;
+      }
+      auto out = [&](int f, Index c) { return fields[f * stride + c]; };
+      for (Index i = s_begin; i < s_end; ++i) {
+        Vec3 f = zero, t = zero;
+        const Index c_end = b.start[static_cast<size_t>(i - s_begin + 1)];
+        for (Index c = b.start[static_cast<size_t>(i - s_begin)]; c < c_end; ++c) {
+          const Index k = b.pair[static_cast<size_t>(c)];
+          const Vec3 fi(out(kBatchFx, c), out(kBatchFy, c), out(kBatchFz, c));
+          f += fi;
+          t += Vec3(out(kBatchTix, c), out(kBatchTiy, c), out(kBatchTiz, c));
+          pair_force[k] = fi;
+          pair_torque_j[k] = Vec3(out(kBatchTjx, c), out(kBatchTjy, c), out(kBatchTjz, c));
+          if constexpr (kFriction) shear[k] = Vec3(out(kBatchSx, c), out(kBatchSy, c), out(kBatchSz, c));
           touching[k] = 1;
         }
-        for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
-          const Index wi = cand[c];
-          const Wall& wall = walls[static_cast<size_t>(wi)];
-          const size_t slot = wc.slot(i, wi);
-          const auto touch = TouchWall(wall, xi, ri);
-          if (!touch) {
-            if (wall_touching[slot]) {
-              if constexpr (kFriction) wall_shear[slot].setZero();
-              wall_contact_force[slot].setZero();
-              wall_touching[slot] = 0;
-            }
-            continue;
-          }
-          wall_touching[slot] = 1;
-          ContactGeometry g;
-          g.normal = touch->normal;
-          g.overlap = ri - touch->distance;
-          if (g.overlap >= limit_i) deep = 1;
-          g.r_eff = ri;
-          g.m_eff = m[i];
-          g.arm_i = ri - 0.5 * g.overlap;
-          g.arm_j = 0.0;
-          const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
-          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
-              g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
-          wall_contact_force[slot] = cf.force_i;
-          block_wall_force[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
-          f += cf.force_i;
-          t += cf.torque_i;
-        }
+        wall_law(i, blk, f, t, deep);
         force[i] = f;
         torque[i] = t;
       }

@@ -28,11 +28,23 @@ namespace graindem {
 // Spheres per block of the first pass (see the order of summation above).
 inline constexpr Index kContactBlock = 256;
 
+// One thread's batch of touching pairs for the batched law (contact_batch.h): the fields, the
+// listed pair of each contact and, per sphere of the block, where its contacts start.
+struct ContactBatchScratch {
+  std::vector<double> storage;
+  std::vector<Index> pair;
+  std::vector<Index> start;
+  Index stride = 0;
+  // Room for `contacts` contacts of `spheres` spheres; returns the fields, 32-byte aligned.
+  double* Reserve(Index contacts, Index spheres);
+};
+
 // Per listed pair: the j side of its force (force on i, torque on j), valid where touching.
 struct PairContacts {
   std::vector<Vec3> force;
   std::vector<Vec3> torque_j;
   std::vector<std::uint8_t> touching;
+  std::vector<ContactBatchScratch> batch;  // one per thread
   // After a neighbour rebuild every slot may hold history or force from before: the next force
   // computation clears those that are not in contact.
   void Resize(Index pairs);

@@ -6,6 +6,7 @@
 #include <cstring>
 #include <random>
 
+#include "engine/physics/contact_batch.h"
 #include "engine/physics/time_step.h"
 #include "engine/scenes/scene.h"
 #include "engine/scenes/sphere_bed.h"
@@ -135,6 +136,79 @@ INSTANTIATE_TEST_SUITE_P(Kernels, Specialisation,
                                            KernelCase{"no_gravity", 0.4, false, false},
                                            KernelCase{"frictionless_no_gravity", 0.0, false, false},
                                            KernelCase{"no_rolling", 0.4, true, true}),
+                         [](const auto& p) { return std::string(p.param.name); });
+
+// The batched (SIMD) contact law gives the scalar law's numbers bit for bit
+// (engine/physics/contact_batch.h), for every combination of terms, with two threads.
+struct BatchCase {
+  const char* name;
+  double friction;
+  double rolling_friction;
+  bool limit_force;
+};
+
+class BatchedLaw : public ::testing::TestWithParam<BatchCase> {};
+
+TEST_P(BatchedLaw, BitwiseEqualsScalarLaw) {
+  ForceScalarContacts(false);
+  if (std::strcmp(ContactInstructionSet(), "scalar") == 0) {
+    GTEST_SKIP() << "this CPU has no AVX2: only the scalar contact law runs here";
+  }
+  const BatchCase c = GetParam();
+  SphereBedOptions o;  // a lattice with gaps of 0.1–0.2 mm: many collisions at once
+  o.count = 1000;
+  o.diameter_min = 1.9e-3;
+  o.box_x = o.box_y = 20e-3;
+  SceneDescription scene = MakeSphereBed(o);
+  scene.materials[0].friction = c.friction;
+  scene.materials[0].rolling_friction = c.rolling_friction;
+  scene.rolling_resistance = c.rolling_friction > 0.0;
+  scene.limit_force = c.limit_force;
+  std::mt19937 rng(5);
+  std::normal_distribution<double> n01(0.0, 0.3);
+  for (SphereSpec& s : scene.spheres) {
+    s.velocity = Vec3(n01(rng), n01(rng), n01(rng) - 0.5);
+    s.angular_velocity = Vec3(n01(rng), n01(rng), n01(rng)) * 100.0;
+  }
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  size_t contact_samples = 0;
+  auto run = [&](bool scalar) {
+    ForceScalarContacts(scalar);
+    auto world = BuildWorld(scene);
+    EXPECT_TRUE(world.ok());
+    for (int i = 0; i < 1000; ++i) {
+      EXPECT_TRUE(world->Step().ok());
+      if (i % 100 == 0) contact_samples += world->Contacts().size();
+    }
+    return std::move(*world);
+  };
+  World scalar = run(true);
+  World batched = run(false);
+  ForceScalarContacts(false);
+  omp_set_num_threads(threads);
+  const auto& a = scalar.bodies();
+  const auto& b = batched.bodies();
+  for (Index i = 0; i < a.size(); ++i) {
+    ASSERT_EQ(a.position[i], b.position[i]) << "body " << i;
+    ASSERT_EQ(a.velocity[i], b.velocity[i]) << "body " << i;
+    ASSERT_EQ(a.angular_velocity[i], b.angular_velocity[i]) << "body " << i;
+  }
+  const auto ca = scalar.Contacts();
+  const auto cb = batched.Contacts();
+  ASSERT_EQ(ca.size(), cb.size());
+  EXPECT_GT(contact_samples, 2000u) << contact_samples;  // the comparison covers many contacts
+  for (size_t k = 0; k < ca.size(); ++k) {
+    ASSERT_EQ(ca[k].normal_force, cb[k].normal_force) << "contact " << k;
+    ASSERT_EQ(ca[k].tangential_force, cb[k].tangential_force) << "contact " << k;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Kernels, BatchedLaw,
+                         ::testing::Values(BatchCase{"friction", 0.4, 0.0, false},
+                                           BatchCase{"frictionless", 0.0, 0.0, false},
+                                           BatchCase{"rolling", 0.4, 0.1, false},
+                                           BatchCase{"limit_force_rolling", 0.4, 0.1, true}),
                          [](const auto& p) { return std::string(p.param.name); });
 
 TEST(NeighborList, MatchesBruteForcePairsWithinSkin) {
