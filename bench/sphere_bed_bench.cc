@@ -5,12 +5,17 @@
 //
 //   bench_sphere_bed [--spheres N] [--steps N] [--settle-steps N] [--work DIR]
 //                    [--phase all|falling|settled] [--no-liggghts] [--threads N] [--skin M]
+//                    [--isa both|scalar|avx2]
+//
+// graindem is timed on each contact-law path (engine/physics/contact_batch.h: the AVX2 batch
+// and the scalar law, bitwise the same results) where the CPU has it; wall and CPU seconds.
 //
 // The settled state is cached in WORK/settled_<N>_<steps>.bin and reused by later runs.
 // Two phases are timed: "falling" (the first steps from the loose lattice: few contacts) and
 // "settled" (a bed prepared by settling under gravity: ~6 contacts per sphere, the state of a
 // specimen). The settling preparation itself is not timed.
 #include <omp.h>
+#include <time.h>
 
 #include <chrono>
 #include <cstdint>
@@ -22,6 +27,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/physics/contact_batch.h"
 #include "engine/physics/time_step.h"
 #include "engine/scenes/sphere_bed.h"
 #include "tests/support/liggghts_driver.h"
@@ -35,9 +41,18 @@ struct Timing {
   std::string what;
   double sphere_steps_per_second = 0.0;
   double seconds = 0.0;
+  double cpu_seconds = 0.0;  // all threads of the process
 };
 
-Timing TimeGraindem(const SceneDescription& scene, long long steps, int threads, double skin) {
+double ProcessCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+Timing TimeGraindem(const SceneDescription& scene, long long steps, int threads, double skin,
+                    bool scalar) {
+  graindem::ForceScalarContacts(scalar);
   omp_set_num_threads(threads);
   SceneDescription s = scene;
   s.neighbor_skin = skin;
@@ -49,11 +64,13 @@ Timing TimeGraindem(const SceneDescription& scene, long long steps, int threads,
   world->UpdateNeighbors();
   world->ComputeForces();
   const auto t0 = std::chrono::steady_clock::now();
+  const double cpu0 = ProcessCpuSeconds();
   for (long long i = 0; i < steps; ++i) {
     if (!world->Step().ok()) std::exit(1);
   }
   const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Timing t;
+  t.cpu_seconds = ProcessCpuSeconds() - cpu0;
   // What the force pass walks per sphere: listed pairs (half list) and those touching.
   const double n = static_cast<double>(world->bodies().size());
   const auto records = world->Contacts();
@@ -64,7 +81,8 @@ Timing TimeGraindem(const SceneDescription& scene, long long steps, int threads,
                 static_cast<double>(world->neighbors().pair_count()) / n,
                 static_cast<double>(pair_contacts) / n,
                 static_cast<double>(static_cast<std::int64_t>(records.size()) - pair_contacts) / n);
-  t.what = "graindem, " + std::to_string(threads) + " thread(s), skin " +
+  t.what = std::string("graindem ") + graindem::ContactInstructionSet() + ", " +
+           std::to_string(threads) + " thread(s), skin " +
            std::to_string(skin * 1e3).substr(0, 4) + " mm" + pairs;
   t.seconds = sec;
   t.sphere_steps_per_second = static_cast<double>(steps) * world->bodies().size() / sec;
@@ -96,8 +114,8 @@ void Report(const char* phase, const std::vector<Timing>& ours, const std::vecto
   double best_ours = 0.0, best_theirs = 0.0;
   std::printf("\n== %s ==\n", phase);
   for (const Timing& t : ours) {
-    std::printf("  %-44s %10.3e sphere-steps/s  (%.2f s)\n", t.what.c_str(),
-                t.sphere_steps_per_second, t.seconds);
+    std::printf("  %-44s %10.3e sphere-steps/s  (%.2f s, %.2f CPU s)\n", t.what.c_str(),
+                t.sphere_steps_per_second, t.seconds, t.cpu_seconds);
     best_ours = std::max(best_ours, t.sphere_steps_per_second);
   }
   for (const Timing& t : theirs) {
@@ -119,6 +137,7 @@ int main(int argc, char** argv) {
   bool no_liggghts = false;
   int only_threads = 0;
   double only_skin = 0.0;
+  std::string isa = "both";
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--no-liggghts")) no_liggghts = true;
   }
@@ -130,7 +149,12 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--steps")) steps = std::atoll(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--settle-steps")) settle_steps = std::atoll(argv[i + 1]);
     else if (!std::strcmp(argv[i], "--work")) work = argv[i + 1];
+    else if (!std::strcmp(argv[i], "--isa")) isa = argv[i + 1];
   }
+  std::vector<bool> paths;  // force scalar?
+  const bool has_avx2 = std::strcmp(graindem::ContactInstructionSet(), "avx2") == 0;
+  if (isa != "scalar" && has_avx2) paths.push_back(false);
+  if (isa != "avx2" || !has_avx2) paths.push_back(true);
   graindem::SphereBedOptions o;
   o.count = spheres;
   o.box_x = 25e-3;
@@ -149,7 +173,9 @@ int main(int argc, char** argv) {
     std::vector<Timing> ours, theirs;
     const int t_lo = only_threads > 0 ? only_threads : 1, t_hi = only_threads > 0 ? only_threads : cores;
     for (int threads = t_lo; threads <= t_hi; ++threads) {
-      for (double skin : skins) ours.push_back(TimeGraindem(s, steps, threads, skin));
+      for (double skin : skins) {
+        for (bool scalar : paths) ours.push_back(TimeGraindem(s, steps, threads, skin, scalar));
+      }
     }
     if (have_liggghts) {
       for (int ranks = t_lo; ranks <= t_hi; ++ranks) {

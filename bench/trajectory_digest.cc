@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "engine/physics/contact_batch.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/direct_shear.h"
 #include "engine/scenes/specimen.h"
@@ -123,6 +124,8 @@ World ClumpBed(const SceneDescription& scene) {
 }  // namespace
 
 int main() {
+  // The same digests on either contact-law path (GRAINDEM_CONTACT_ISA=scalar forces the scalar one).
+  std::printf("contact law: %s\n", graindem::ContactInstructionSet());
   {
     auto world = BuildWorld(Bed(1500));
     Report("spheres+friction", *world, 4000);

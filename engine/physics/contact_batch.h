@@ -39,9 +39,11 @@ enum ContactBatchField : int {
 inline constexpr std::int32_t kBatchLanes = 4;
 
 // Evaluates the law for contacts [0, count) of the batch at `fields` (field f starts at
-// fields + f * stride). Returns true when some contact overlapped by at least its limit.
+// fields + f * stride). `uniform`, when not null, holds the six pair coefficients shared by every
+// contact (in field order, kBatchYEff … kBatchMuR: one material for all spheres), and those
+// fields are not read. Returns true when some contact overlapped by at least its limit.
 using ContactBatchLaw = bool (*)(double* fields, std::int32_t stride, std::int32_t count,
-                                 double dt, bool update_shear);
+                                 const double* uniform, double dt, bool update_shear);
 
 // The AVX2 law for these terms, or null when the CPU lacks AVX2 or the scalar path is forced.
 ContactBatchLaw SelectContactBatchLaw(bool friction, bool rolling, bool limit_force);

@@ -26,15 +26,19 @@ inline V NotEqual(V a, V b) { return _mm256_cmp_pd(a, b, _CMP_NEQ_UQ); }
 
 constexpr double kSqrtFiveSixths = 0.91287092917527685576161630466800355658790782499663875;
 
-template <bool kFriction, bool kRolling, bool kLimitForce>
-bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count, double dt,
-                       bool update_shear) {
+template <bool kFriction, bool kRolling, bool kLimitForce, bool kUniform>
+bool HertzMindlinLanes(double* fields, std::int32_t stride, std::int32_t count,
+                       const double* uniform, double dt, bool update_shear) {
   auto field = [&](int f) { return fields + static_cast<long>(f) * stride; };
   const V zero = Splat(0.0), vdt = Splat(dt);
   V deep = zero;
   for (std::int32_t c = 0; c < count; c += kBatchLanes) {
     auto in = [&](int f) { return Load(field(f) + c); };
     auto out = [&](int f, V v) { Store(field(f) + c, v); };
+    auto coef = [&](int f) {
+      if constexpr (kUniform) return Splat(uniform[f - kBatchYEff]);
+      else return in(f);
+    };
     // Geometry (contact_kernels.cc): normal, overlap, R*, m*, lever arms.
     const V r = Sqrt(in(kBatchRsq));
     const V radi = in(kBatchRadI), radj = in(kBatchRadJ);
@@ -50,11 +54,11 @@ bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count, 
     // The law (hertz_mindlin.h).
     const V vrx = in(kBatchVx), vry = in(kBatchVy), vrz = in(kBatchVz);
     const V vn = vrx * nx + vry * ny + vrz * nz;
-    const V y_eff = in(kBatchYEff);
+    const V y_eff = coef(kBatchYEff);
     const V sqrtval = Sqrt(r_eff * overlap);
     const V sn = Splat(2.0) * y_eff * sqrtval;
     const V kn = Splat(4.0 / 3.0) * y_eff * sqrtval;
-    const V gamma_n = Splat(-2.0 * kSqrtFiveSixths) * in(kBatchBeta) * Sqrt(sn * m_eff);
+    const V gamma_n = Splat(-2.0 * kSqrtFiveSixths) * coef(kBatchBeta) * Sqrt(sn * m_eff);
     V fn = kn * overlap - gamma_n * vn;
     if constexpr (kLimitForce) fn = Select(Less(fn, zero), zero, fn);
     V fx = fn * nx, fy = fn * ny, fz = fn * nz;
@@ -79,18 +83,18 @@ bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count, 
         sy -= rsht * ny;
         sz -= rsht * nz;
       }
-      const V kt = Splat(8.0) * in(kBatchGEff) * sqrtval;
+      const V kt = Splat(8.0) * coef(kBatchGEff) * sqrtval;
       const V shear_mag = Sqrt(sx * sx + sy * sy + sz * sz);
       V ftx = -kt * sx, fty = -kt * sy, ftz = -kt * sz;
       const V ft_shear = kt * shear_mag;
-      const V ft_friction = in(kBatchMu) * Abs(fn);
+      const V ft_friction = coef(kBatchMu) * Abs(fn);
       const V sliding = Greater(ft_shear, ft_friction);
       // Sliding with history: Ft scaled to μ|Fn| and the history to match; sliding without
       // history: Ft = 0; sticking: tangential damping.
       const V slide_scaled = _mm256_and_pd(sliding, NotEqual(shear_mag, zero));
       const V slide_zero = _mm256_andnot_pd(NotEqual(shear_mag, zero), sliding);
       const V ratio = ft_friction / ft_shear;
-      const V gamma_t = gamma_n * in(kBatchStSn);
+      const V gamma_t = gamma_n * coef(kBatchStSn);
       const V sx_ftx = ftx * ratio, sx_fty = fty * ratio, sx_ftz = ftz * ratio;
       sx = Select(slide_scaled, -sx_ftx / kt, sx);
       sy = Select(slide_scaled, -sx_fty / kt, sy);
@@ -119,7 +123,7 @@ bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count, 
       const V wx = wix - wjx, wy = wiy - wjy, wz = wiz - wjz;
       const V w_mag = Sqrt(wx * wx + wy * wy + wz * wz);
       const V rolling = Greater(w_mag, zero);
-      const V scale = in(kBatchMuR) * kn * overlap * r_eff / w_mag;
+      const V scale = coef(kBatchMuR) * kn * overlap * r_eff / w_mag;
       V rx = scale * wx, ry = scale * wy, rz = scale * wz;
       const V along = rx * nx + ry * ny + rz * nz;
       rx -= along * nx;
@@ -143,6 +147,16 @@ bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count, 
     out(kBatchTjz, tjz);
   }
   return Any(deep);
+}
+
+template <bool kFriction, bool kRolling, bool kLimitForce>
+bool HertzMindlinBatch(double* fields, std::int32_t stride, std::int32_t count,
+                       const double* uniform, double dt, bool update_shear) {
+  return uniform != nullptr
+             ? HertzMindlinLanes<kFriction, kRolling, kLimitForce, true>(fields, stride, count,
+                                                                         uniform, dt, update_shear)
+             : HertzMindlinLanes<kFriction, kRolling, kLimitForce, false>(fields, stride, count,
+                                                                          uniform, dt, update_shear);
 }
 
 }  // namespace

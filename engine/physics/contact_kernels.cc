@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cstddef>
 #include <cmath>
 #include <utility>
 
@@ -31,6 +32,14 @@ double* ContactBatchScratch::Reserve(Index contacts, Index spheres) {
   const auto address = reinterpret_cast<std::uintptr_t>(storage.data());
   return storage.data() + ((32 - address % 32) % 32) / sizeof(double);
 }
+
+// The batched law reads a PairCoefficients as six doubles in field order.
+static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
+              offsetof(PairCoefficients, beta) == 2 * sizeof(double) &&
+              offsetof(PairCoefficients, sqrt_st_over_sn) == 3 * sizeof(double) &&
+              offsetof(PairCoefficients, friction) == 4 * sizeof(double) &&
+              offsetof(PairCoefficients, rolling_friction) == 5 * sizeof(double) &&
+              kBatchMuR - kBatchYEff == 5);
 
 namespace {
 
@@ -76,6 +85,10 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   int deep = 0;
   // The batched law (contact_batch.h) where the CPU has it; bitwise the same numbers.
   const ContactBatchLaw batch_law = SelectContactBatchLaw(kFriction, kRolling, kLimitForce);
+  // One material for every sphere: the six coefficients are not gathered per contact.
+  const double* uniform =
+      a.one_material >= 0 ? &materials.pair(a.one_material, a.one_material).y_eff : nullptr;
+  const int gathered = uniform != nullptr ? kBatchYEff : kBatchSx + 3;
   if (batch_law != nullptr) a.pairs->batch.resize(static_cast<size_t>(omp_get_max_threads()));
 
   // The law for one listed pair k of sphere i that touches (rsq < radsum²): returns its force on
@@ -198,14 +211,21 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
             separate(k);
             continue;
           }
-          const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
           const Vec3 vr = v[i] - v[j];
-          const double values[kBatchSx + 3] = {
+          const double values[kBatchYEff] = {
               delta.x(), delta.y(), delta.z(), rsq, ri, rad[j], m[i], m[j],
-              vr.x(), vr.y(), vr.z(), w[i].x(), w[i].y(), w[i].z(), w[j].x(), w[j].y(), w[j].z(),
-              pc.y_eff, pc.g_eff, pc.beta, pc.sqrt_st_over_sn, pc.friction, pc.rolling_friction,
-              std::min(limit[i], limit[j]), shear[k].x(), shear[k].y(), shear[k].z()};
-          for (int f = 0; f < kBatchSx + 3; ++f) fields[f * stride + count] = values[f];
+              vr.x(), vr.y(), vr.z(), w[i].x(), w[i].y(), w[i].z(), w[j].x(), w[j].y(), w[j].z()};
+          for (int f = 0; f < kBatchYEff; ++f) fields[f * stride + count] = values[f];
+          if (uniform == nullptr) {
+            const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
+            const double coefficients[6] = {pc.y_eff, pc.g_eff, pc.beta, pc.sqrt_st_over_sn,
+                                            pc.friction, pc.rolling_friction};
+            for (int f = 0; f < 6; ++f) fields[(kBatchYEff + f) * stride + count] = coefficients[f];
+          }
+          fields[kBatchLimit * stride + count] = std::min(limit[i], limit[j]);
+          fields[kBatchSx * stride + count] = shear[k].x();
+          fields[kBatchSy * stride + count] = shear[k].y();
+          fields[kBatchSz * stride + count] = shear[k].z();
           b.pair[static_cast<size_t>(count)] = k;
           ++count;
         }
@@ -214,9 +234,11 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
       if (count > 0) {
         // Lanes past the count: copies of the last contact, computed and ignored.
         for (Index c = count; c % kBatchLanes != 0; ++c) {
-          for (int f = 0; f < kBatchSx + 3; ++f) fields[f * stride + c] = fields[f * stride + count - 1];
+          for (int f = 0; f < kBatchSx + 3; ++f) {
+            if (f < gathered || f >= kBatchLimit) fields[f * stride + c] = fields[f * stride + count - 1];
+          }
         }
-        if (batch_law(fields, stride, count, dt, update_shear)) deep = 1;
+        if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
       }
       auto out = [&](int f, Index c) { return fields[f * stride + c]; };
       for (Index i = s_begin; i < s_end; ++i) {

@@ -61,6 +61,7 @@ struct ContactKernelArgs {
   const double* radius = nullptr;         // [m]
   const double* overlap_limit = nullptr;  // overlap at which a contact is not resolved [m]
   const Index* material = nullptr;
+  Index one_material = -1;  // the material of every sphere, or −1 when they differ
   const MaterialTable* materials = nullptr;
   const std::vector<Wall>* walls = nullptr;
   NeighborList* neighbors = nullptr;  // pairs and their tangential history

@@ -32,6 +32,10 @@ World::World(MaterialTable materials, Bodies bodies, MemberSpheres members, std:
     clump_members_ = ClumpMembers(bodies_, members_);
     max_displacement2_ = clump_members_.Update(bodies_, members_, nullptr);
   }
+  one_material_ = members_.size() > 0 ? members_.material[0] : -1;
+  for (Index m : members_.material) {
+    if (m != one_material_) one_material_ = -1;
+  }
   double r_min = std::numeric_limits<double>::max();
   for (double r : members_.radius) r_min = std::min(r_min, r);
   max_step_travel_ = members_.size() > 0 ? 0.5 * r_min : std::numeric_limits<double>::max();
@@ -108,6 +112,7 @@ ContactKernelArgs World::KernelArgs() {
   a.radius = members_.radius.data();
   a.overlap_limit = overlap_limits();
   a.material = members_.material.data();
+  a.one_material = one_material_;
   a.materials = &materials_;
   a.walls = &walls_;
   a.neighbors = &neighbors_;

@@ -104,6 +104,7 @@ class World {
   StepClock clock() const { return {step_, time_}; }
 
   MaterialTable materials_;
+  Index one_material_ = -1;  // the material of every member sphere, or −1 when they differ
   Bodies bodies_;
   MemberSpheres members_;
   std::vector<Wall> walls_;

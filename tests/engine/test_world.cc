@@ -145,6 +145,7 @@ struct BatchCase {
   double friction;
   double rolling_friction;
   bool limit_force;
+  bool two_materials = false;  // every other sphere of a second material (no shared coefficients)
 };
 
 class BatchedLaw : public ::testing::TestWithParam<BatchCase> {};
@@ -164,6 +165,15 @@ TEST_P(BatchedLaw, BitwiseEqualsScalarLaw) {
   scene.materials[0].rolling_friction = c.rolling_friction;
   scene.rolling_resistance = c.rolling_friction > 0.0;
   scene.limit_force = c.limit_force;
+  if (c.two_materials) {
+    Material stiff = scene.materials[0];
+    stiff.name = "stiff";
+    stiff.youngs_modulus_pa *= 3.0;
+    stiff.restitution = 0.6;
+    stiff.friction = 0.25;
+    scene.materials.push_back(stiff);
+    for (size_t s = 0; s < scene.spheres.size(); s += 2) scene.spheres[s].material = 1;
+  }
   std::mt19937 rng(5);
   std::normal_distribution<double> n01(0.0, 0.3);
   for (SphereSpec& s : scene.spheres) {
@@ -208,7 +218,8 @@ INSTANTIATE_TEST_SUITE_P(Kernels, BatchedLaw,
                          ::testing::Values(BatchCase{"friction", 0.4, 0.0, false},
                                            BatchCase{"frictionless", 0.0, 0.0, false},
                                            BatchCase{"rolling", 0.4, 0.1, false},
-                                           BatchCase{"limit_force_rolling", 0.4, 0.1, true}),
+                                           BatchCase{"limit_force_rolling", 0.4, 0.1, true},
+                                           BatchCase{"two_materials", 0.4, 0.1, false, true}),
                          [](const auto& p) { return std::string(p.param.name); });
 
 TEST(NeighborList, MatchesBruteForcePairsWithinSkin) {
