@@ -202,7 +202,7 @@ int main(int argc, char** argv) {
     SceneDescription prep = scene;
     auto dt = graindem::ChooseTimeStep(prep);
     prep.time_step = 0.25 * dt->rayleigh_time;
-    omp_set_num_threads(cores);
+    omp_set_num_threads(only_threads > 0 ? only_threads : cores);
     auto world = graindem::BuildWorld(prep);
     const auto t0 = std::chrono::steady_clock::now();
     for (long long i = 0; i < settle_steps; ++i) {

@@ -83,42 +83,163 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   int deep = 0;
-  // The batched law (contact_batch.h) where the CPU has it; bitwise the same numbers.
-  const ContactBatchLaw batch_law = SelectContactBatchLaw(kFriction, kRolling, kLimitForce);
+
+#pragma omp parallel if (n_pairs + n > kParallelThreshold)
+  {
+    // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
+    //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
+#pragma omp for schedule(static) reduction(| : deep)
+    for (Index blk = 0; blk < n_blocks; ++blk) {
+      const Index s_end = std::min(n, (blk + 1) * kContactBlock);
+      for (Index i = blk * kContactBlock; i < s_end; ++i) {
+        Vec3 f = zero, t = zero;
+        const Vec3 xi = x[i];
+        const double ri = rad[i];
+        const double limit_i = limit[i];
+        for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+          const Index j = partner[k];
+          const Vec3 delta = xi - x[j];
+          const double rsq = delta.squaredNorm();
+          const double radsum = ri + rad[j];
+          if (rsq >= radsum * radsum) {
+            // Separated: clear the history once (most listed pairs stay apart for many steps;
+            // the flag saves rewriting their buffers every step).
+            if (touching[k]) {
+              pair_force[k].setZero();
+              pair_torque_j[k].setZero();
+              if constexpr (kFriction) shear[k].setZero();
+              touching[k] = 0;
+            }
+            continue;
+          }
+          const double r = std::sqrt(rsq);
+          const double overlap = radsum - r;
+          if (overlap >= std::min(limit_i, limit[j])) deep = 1;
+          ContactGeometry g;
+          g.normal = delta / r;
+          g.overlap = overlap;
+          g.r_eff = ri * rad[j] / radsum;
+          g.m_eff = m[i] * m[j] / (m[i] + m[j]);
+          g.arm_i = ri - 0.5 * overlap;
+          g.arm_j = rad[j] - 0.5 * overlap;
+          const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
+          f += cf.force_i;
+          t += cf.torque_i;
+          pair_force[k] = cf.force_i;
+          pair_torque_j[k] = cf.torque_j;
+          touching[k] = 1;
+        }
+        for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
+          const Index wi = cand[c];
+          const Wall& wall = walls[static_cast<size_t>(wi)];
+          const size_t slot = wc.slot(i, wi);
+          const auto touch = TouchWall(wall, xi, ri);
+          if (!touch) {
+            if (wall_touching[slot]) {
+              if constexpr (kFriction) wall_shear[slot].setZero();
+              wall_contact_force[slot].setZero();
+              wall_touching[slot] = 0;
+            }
+            continue;
+          }
+          wall_touching[slot] = 1;
+          ContactGeometry g;
+          g.normal = touch->normal;
+          g.overlap = ri - touch->distance;
+          if (g.overlap >= limit_i) deep = 1;
+          g.r_eff = ri;
+          g.m_eff = m[i];
+          g.arm_i = ri - 0.5 * g.overlap;
+          g.arm_j = 0.0;
+          const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
+          const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
+              g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
+          wall_contact_force[slot] = cf.force_i;
+          block_wall_force[static_cast<size_t>(blk * nw + wi)] -= cf.force_i;
+          f += cf.force_i;
+          t += cf.torque_i;
+        }
+        force[i] = f;
+        torque[i] = t;
+      }
+    }
+
+    // 2. The j side of every pair, gathered per sphere in pair order; gravity.
+#pragma omp for schedule(static)
+    for (Index s = 0; s < n; ++s) {
+      Vec3 f = force[s], t = torque[s];
+      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
+        const Index k = col_pair[c];
+        if (!touching[k]) continue;
+        f -= pair_force[k];
+        t += pair_torque_j[k];
+      }
+      if constexpr (kGravity) f += m[s] * gravity;
+      force[s] = f;
+      torque[s] = t;
+    }
+  }
+  wc.FinishWallForces(n_blocks);
+  return deep != 0;
+}
+
+// The same pass with the pair law batched in SIMD lanes (contact_batch.h): bitwise the same
+// numbers as ComputeContactForces, which stays the scalar reference (and is kept apart, not
+// merged with this one, so its code is exactly what it was).
+template <ContactTerms kTerms, bool kGravity>
+bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
+  const ContactBatchLaw batch_law = SelectContactBatchLaw(kTerms.friction, kTerms.rolling,
+                                                          kTerms.limit_force);
+  if (batch_law == nullptr) return ComputeContactForces<kTerms, kGravity>(a);  // forced scalar
+  constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
+                 kLimitForce = kTerms.limit_force;
+  const double dt = a.dt;
+  const bool update_shear = a.update_shear;
+  const Index n = a.spheres;
+  NeighborList& neighbors = *a.neighbors;
+  const Index n_pairs = neighbors.pair_count();
+  const Vec3* x = a.position;
+  const Vec3* v = a.velocity;
+  const Vec3* w = a.angular_velocity;
+  const double* m = a.mass;
+  const double* rad = a.radius;
+  const double* limit = a.overlap_limit;
+  const Index* mat = a.material;
+  const MaterialTable& materials = *a.materials;
+  const std::vector<Wall>& walls = *a.walls;
+  const Index* row_start = neighbors.row_start().data();
+  const Index* partner = neighbors.partner().data();
+  const Index* col_start = neighbors.col_start().data();
+  const Index* col_pair = neighbors.col_pair().data();
+  Vec3* shear = neighbors.shear().data();
+  std::uint8_t* touching = a.pairs->touching.data();
+  Vec3* pair_force = a.pairs->force.data();
+  Vec3* pair_torque_j = a.pairs->torque_j.data();
+  WallContacts& wc = *a.wall_contacts;
+  const Index* cand_start = wc.candidate_start();
+  const Index* cand = wc.candidates();
+  Vec3* wall_shear = wc.shear();
+  Vec3* wall_contact_force = wc.contact_force();
+  std::uint8_t* wall_touching = wc.touching();
+  Vec3* force = a.force;
+  Vec3* torque = a.torque;
+  const Vec3 gravity = a.gravity;
+  const Vec3 zero = Vec3::Zero();
+  const Index nw = wc.walls();
+  const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
+  Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
+  int deep = 0;
   // One material for every sphere: the six coefficients are not gathered per contact.
   const double* uniform =
       a.one_material >= 0 ? &materials.pair(a.one_material, a.one_material).y_eff : nullptr;
   const int gathered = uniform != nullptr ? kBatchYEff : kBatchSx + 3;
-  if (batch_law != nullptr) a.pairs->batch.resize(static_cast<size_t>(omp_get_max_threads()));
+  a.pairs->batch.resize(static_cast<size_t>(omp_get_max_threads()));
 
-  // The law for one listed pair k of sphere i that touches (rsq < radsum²): returns its force on
-  // i and torque on i, and buffers the j side.
-  // (`deep` is passed in: inside the parallel loop it is each thread's reduction copy.)
-  auto pair_law = [&](Index i, Index k, Index j, const Vec3& delta, double rsq, double radsum,
-                      Vec3& f, Vec3& t, int& deep_out) {
-    const double ri = rad[i];
-    const double r = std::sqrt(rsq);
-    const double overlap = radsum - r;
-    if (overlap >= std::min(limit[i], limit[j])) deep_out = 1;
-    ContactGeometry g;
-    g.normal = delta / r;
-    g.overlap = overlap;
-    g.r_eff = ri * rad[j] / radsum;
-    g.m_eff = m[i] * m[j] / (m[i] + m[j]);
-    g.arm_i = ri - 0.5 * overlap;
-    g.arm_j = rad[j] - 0.5 * overlap;
-    const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
-    const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
-        g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
-    f += cf.force_i;
-    t += cf.torque_i;
-    pair_force[k] = cf.force_i;
-    pair_torque_j[k] = cf.torque_j;
-    touching[k] = 1;
-  };
   // A listed pair whose spheres are apart: clear its history once (most listed pairs stay apart
   // for many steps; the flag saves rewriting their buffers every step).
-  auto separate = [&](Index k) {
+  auto separate = [&](Index k) __attribute__((always_inline)) {
     if (touching[k]) {
       pair_force[k].setZero();
       pair_torque_j[k].setZero();
@@ -126,8 +247,10 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
       touching[k] = 0;
     }
   };
-  // Sphere i's candidate walls, summed after its pairs.
-  auto wall_law = [&](Index i, Index blk, Vec3& f, Vec3& t, int& deep_out) {
+  // Sphere i's candidate walls, summed after its pairs. (`deep` is passed in: inside the
+  // parallel loop it is each thread's reduction copy.)
+  auto wall_law = [&](Index i, Index blk, Vec3& f, Vec3& t, int& deep_out)
+                      __attribute__((always_inline)) {
     const Vec3& xi = x[i];
     const double ri = rad[i];
     for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
@@ -170,38 +293,20 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
     for (Index blk = 0; blk < n_blocks; ++blk) {
       const Index s_begin = blk * kContactBlock;
       const Index s_end = std::min(n, (blk + 1) * kContactBlock);
-      if (batch_law == nullptr) {
-        for (Index i = s_begin; i < s_end; ++i) {
-          Vec3 f = zero, t = zero;
-          const Vec3 xi = x[i];
-          const double ri = rad[i];
-          for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
-            const Index j = partner[k];
-            const Vec3 delta = xi - x[j];
-            const double rsq = delta.squaredNorm();
-            const double radsum = ri + rad[j];
-            if (rsq >= radsum * radsum) {
-              separate(k);
-              continue;
-            }
-            pair_law(i, k, j, delta, rsq, radsum, f, t, deep);
-          }
-          wall_law(i, blk, f, t, deep);
-          force[i] = f;
-          torque[i] = t;
-        }
-        continue;
-      }
-      // Batched: gather the block's touching pairs field by field, evaluate the law for all of
-      // them, then sum per sphere in pair order as above.
+      // One block of spheres [s_begin, s_end): gather its touching pairs field by field, evaluate
+      // the law for all of them, then sum per sphere in pair order as the scalar kernel does.
       ContactBatchScratch& b = a.pairs->batch[static_cast<size_t>(omp_get_thread_num())];
-      double* fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
+      double* const fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
       const Index stride = b.stride;
+      double* F[kBatchFields];
+      for (int f = 0; f < kBatchFields; ++f) F[f] = fields + static_cast<std::ptrdiff_t>(f) * stride;
+      Index* const batch_pair = b.pair.data();
+      Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
       Index count = 0;
       for (Index i = s_begin; i < s_end; ++i) {
-        b.start[static_cast<size_t>(i - s_begin)] = count;
-        const Vec3 xi = x[i];
-        const double ri = rad[i];
+        batch_start[i - s_begin] = count;
+        const Vec3 xi = x[i], vi = v[i], wi = w[i];
+        const double ri = rad[i], mi = m[i], limit_i = limit[i];
         for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
           const Index j = partner[k];
           const Vec3 delta = xi - x[j];
@@ -211,47 +316,63 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
             separate(k);
             continue;
           }
-          const Vec3 vr = v[i] - v[j];
-          const double values[kBatchYEff] = {
-              delta.x(), delta.y(), delta.z(), rsq, ri, rad[j], m[i], m[j],
-              vr.x(), vr.y(), vr.z(), w[i].x(), w[i].y(), w[i].z(), w[j].x(), w[j].y(), w[j].z()};
-          for (int f = 0; f < kBatchYEff; ++f) fields[f * stride + count] = values[f];
+          const Vec3 vr = vi - v[j];
+          const Vec3& wj = w[j];
+          const Vec3& sk = shear[k];
+          F[kBatchDx][count] = delta.x();
+          F[kBatchDy][count] = delta.y();
+          F[kBatchDz][count] = delta.z();
+          F[kBatchRsq][count] = rsq;
+          F[kBatchRadI][count] = ri;
+          F[kBatchRadJ][count] = rad[j];
+          F[kBatchMassI][count] = mi;
+          F[kBatchMassJ][count] = m[j];
+          F[kBatchVx][count] = vr.x();
+          F[kBatchVy][count] = vr.y();
+          F[kBatchVz][count] = vr.z();
+          F[kBatchWix][count] = wi.x();
+          F[kBatchWiy][count] = wi.y();
+          F[kBatchWiz][count] = wi.z();
+          F[kBatchWjx][count] = wj.x();
+          F[kBatchWjy][count] = wj.y();
+          F[kBatchWjz][count] = wj.z();
           if (uniform == nullptr) {
             const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
-            const double coefficients[6] = {pc.y_eff, pc.g_eff, pc.beta, pc.sqrt_st_over_sn,
-                                            pc.friction, pc.rolling_friction};
-            for (int f = 0; f < 6; ++f) fields[(kBatchYEff + f) * stride + count] = coefficients[f];
+            F[kBatchYEff][count] = pc.y_eff;
+            F[kBatchGEff][count] = pc.g_eff;
+            F[kBatchBeta][count] = pc.beta;
+            F[kBatchStSn][count] = pc.sqrt_st_over_sn;
+            F[kBatchMu][count] = pc.friction;
+            F[kBatchMuR][count] = pc.rolling_friction;
           }
-          fields[kBatchLimit * stride + count] = std::min(limit[i], limit[j]);
-          fields[kBatchSx * stride + count] = shear[k].x();
-          fields[kBatchSy * stride + count] = shear[k].y();
-          fields[kBatchSz * stride + count] = shear[k].z();
-          b.pair[static_cast<size_t>(count)] = k;
+          F[kBatchLimit][count] = std::min(limit_i, limit[j]);
+          F[kBatchSx][count] = sk.x();
+          F[kBatchSy][count] = sk.y();
+          F[kBatchSz][count] = sk.z();
+          batch_pair[count] = k;
           ++count;
         }
       }
-      b.start[static_cast<size_t>(s_end - s_begin)] = count;
+      batch_start[s_end - s_begin] = count;
       if (count > 0) {
         // Lanes past the count: copies of the last contact, computed and ignored.
         for (Index c = count; c % kBatchLanes != 0; ++c) {
-          for (int f = 0; f < kBatchSx + 3; ++f) {
-            if (f < gathered || f >= kBatchLimit) fields[f * stride + c] = fields[f * stride + count - 1];
+          for (int f = 0; f <= kBatchSz; ++f) {
+            if (f < gathered || f >= kBatchLimit) F[f][c] = F[f][count - 1];
           }
         }
         if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
       }
-      auto out = [&](int f, Index c) { return fields[f * stride + c]; };
       for (Index i = s_begin; i < s_end; ++i) {
         Vec3 f = zero, t = zero;
-        const Index c_end = b.start[static_cast<size_t>(i - s_begin + 1)];
-        for (Index c = b.start[static_cast<size_t>(i - s_begin)]; c < c_end; ++c) {
-          const Index k = b.pair[static_cast<size_t>(c)];
-          const Vec3 fi(out(kBatchFx, c), out(kBatchFy, c), out(kBatchFz, c));
+        for (Index c = batch_start[i - s_begin]; c < batch_start[i - s_begin + 1]; ++c) {
+          const Index k = batch_pair[c];
+          const Vec3 fi(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
           f += fi;
-          t += Vec3(out(kBatchTix, c), out(kBatchTiy, c), out(kBatchTiz, c));
+          t += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
           pair_force[k] = fi;
-          pair_torque_j[k] = Vec3(out(kBatchTjx, c), out(kBatchTjy, c), out(kBatchTjz, c));
-          if constexpr (kFriction) shear[k] = Vec3(out(kBatchSx, c), out(kBatchSy, c), out(kBatchSz, c));
+          pair_torque_j[k] = Vec3(F[kBatchTjx][c], F[kBatchTjy][c], F[kBatchTjz][c]);
+          if constexpr (kFriction) shear[k] = Vec3(F[kBatchSx][c], F[kBatchSy][c], F[kBatchSz][c]);
           touching[k] = 1;
         }
         wall_law(i, blk, f, t, deep);
@@ -279,29 +400,32 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   return deep != 0;
 }
 
-// Bits of a table index: friction, rolling, limit_force, gravity.
+// Bits of a table index: friction, rolling, limit_force, gravity, batched law.
 constexpr ContactTerms TermsOf(unsigned bits) {
   return ContactTerms{(bits & 1u) != 0, (bits & 2u) != 0, (bits & 4u) != 0};
 }
 
-constexpr unsigned TableIndex(ContactTerms t, bool gravity) {
+constexpr unsigned TableIndex(ContactTerms t, bool gravity, bool batched) {
   return (t.friction ? 1u : 0u) | (t.rolling ? 2u : 0u) | (t.limit_force ? 4u : 0u) |
-         (gravity ? 8u : 0u);
+         (gravity ? 8u : 0u) | (batched ? 16u : 0u);
 }
 
 template <unsigned... kBits>
 constexpr std::array<ContactKernel, sizeof...(kBits)> MakeKernelTable(
     std::integer_sequence<unsigned, kBits...>) {
-  return {&ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0>...};
+  return {((kBits & 16u) != 0 ? &ComputeContactForcesBatched<TermsOf(kBits), (kBits & 8u) != 0>
+                              : &ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0>)...};
 }
 
-// Every combination of ContactTerms × gravity, instantiated once.
-constexpr auto kKernelTable = MakeKernelTable(std::make_integer_sequence<unsigned, 16>{});
+// Every combination of ContactTerms × gravity × law path, instantiated once.
+constexpr auto kKernelTable = MakeKernelTable(std::make_integer_sequence<unsigned, 32>{});
 
 }  // namespace
 
 ContactKernel SelectContactKernel(ContactTerms terms, bool gravity) {
-  return kKernelTable[TableIndex(terms, gravity)];
+  const bool batched =
+      SelectContactBatchLaw(terms.friction, terms.rolling, terms.limit_force) != nullptr;
+  return kKernelTable[TableIndex(terms, gravity, batched)];
 }
 
 std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity) {
