@@ -29,12 +29,13 @@ constexpr double kSqrtFiveSixths = 0.9128709291752768557616163046680035565879078
 template <bool kFriction, bool kRolling, bool kLimitForce, bool kUniform>
 bool HertzMindlinLanes(double* fields, std::int32_t stride, std::int32_t count,
                        const double* uniform, double dt, bool update_shear) {
-  auto field = [&](int f) { return fields + static_cast<long>(f) * stride; };
+  double* field[kBatchFields];
+  for (int f = 0; f < kBatchFields; ++f) field[f] = fields + static_cast<long>(f) * stride;
   const V zero = Splat(0.0), vdt = Splat(dt);
   V deep = zero;
   for (std::int32_t c = 0; c < count; c += kBatchLanes) {
-    auto in = [&](int f) { return Load(field(f) + c); };
-    auto out = [&](int f, V v) { Store(field(f) + c, v); };
+    auto in = [&](int f) { return Load(field[f] + c); };
+    auto out = [&](int f, V v) { Store(field[f] + c, v); };
     auto coef = [&](int f) {
       if constexpr (kUniform) return Splat(uniform[f - kBatchYEff]);
       else return in(f);
