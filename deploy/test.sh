@@ -9,6 +9,10 @@ deploy/install-deps.sh
 jobs=$(nproc)
 
 deploy/build.sh build -DGRAINDEM_WERROR=ON
+# ctest runs $jobs tests at once, each with OpenMP threads: more threads than cores, where
+# spinning OpenMP barriers burn whole time slices waiting for a thread that is not running
+# (a two-thread test ran 10× slower on a loaded 2-core machine). Waiting threads sleep instead.
+export OMP_WAIT_POLICY="${OMP_WAIT_POLICY:-passive}"
 ctest --test-dir build --output-on-failure -j "$jobs"
 
 # Sanitizers: engine and its tests only (no gRPC), optimised so the physics tests stay quick.
