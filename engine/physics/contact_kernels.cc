@@ -185,6 +185,10 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   return deep != 0;
 }
 
+// Spheres per batch of the batched pass: ~2–5 touching pairs each × 40 fields × 8 bytes, so a
+// batch of 32 spheres (≈ 25–50 kB) stays in the first- and second-level caches.
+constexpr Index kBatchSpheres = 32;
+
 // The same pass with the pair law batched in SIMD lanes (contact_batch.h): bitwise the same
 // numbers as ComputeContactForces, which stays the scalar reference (and is kept apart, not
 // merged with this one, so its code is exactly what it was).
@@ -291,93 +295,97 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
 #pragma omp for schedule(static) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
-      const Index s_begin = blk * kContactBlock;
-      const Index s_end = std::min(n, (blk + 1) * kContactBlock);
-      // One block of spheres [s_begin, s_end): gather its touching pairs field by field, evaluate
-      // the law for all of them, then sum per sphere in pair order as the scalar kernel does.
-      ContactBatchScratch& b = a.pairs->batch[static_cast<size_t>(omp_get_thread_num())];
-      double* const fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
-      const Index stride = b.stride;
-      double* F[kBatchFields];
-      for (int f = 0; f < kBatchFields; ++f) F[f] = fields + static_cast<std::ptrdiff_t>(f) * stride;
-      Index* const batch_pair = b.pair.data();
-      Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
-      Index count = 0;
-      for (Index i = s_begin; i < s_end; ++i) {
-        batch_start[i - s_begin] = count;
-        const Vec3 xi = x[i], vi = v[i], wi = w[i];
-        const double ri = rad[i], mi = m[i], limit_i = limit[i];
-        for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
-          const Index j = partner[k];
-          const Vec3 delta = xi - x[j];
-          const double rsq = delta.squaredNorm();
-          const double radsum = ri + rad[j];
-          if (rsq >= radsum * radsum) {
-            separate(k);
-            continue;
-          }
-          const Vec3 vr = vi - v[j];
-          const Vec3& wj = w[j];
-          const Vec3& sk = shear[k];
-          F[kBatchDx][count] = delta.x();
-          F[kBatchDy][count] = delta.y();
-          F[kBatchDz][count] = delta.z();
-          F[kBatchRsq][count] = rsq;
-          F[kBatchRadI][count] = ri;
-          F[kBatchRadJ][count] = rad[j];
-          F[kBatchMassI][count] = mi;
-          F[kBatchMassJ][count] = m[j];
-          F[kBatchVx][count] = vr.x();
-          F[kBatchVy][count] = vr.y();
-          F[kBatchVz][count] = vr.z();
-          F[kBatchWix][count] = wi.x();
-          F[kBatchWiy][count] = wi.y();
-          F[kBatchWiz][count] = wi.z();
-          F[kBatchWjx][count] = wj.x();
-          F[kBatchWjy][count] = wj.y();
-          F[kBatchWjz][count] = wj.z();
-          if (uniform == nullptr) {
-            const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
-            F[kBatchYEff][count] = pc.y_eff;
-            F[kBatchGEff][count] = pc.g_eff;
-            F[kBatchBeta][count] = pc.beta;
-            F[kBatchStSn][count] = pc.sqrt_st_over_sn;
-            F[kBatchMu][count] = pc.friction;
-            F[kBatchMuR][count] = pc.rolling_friction;
-          }
-          F[kBatchLimit][count] = std::min(limit_i, limit[j]);
-          F[kBatchSx][count] = sk.x();
-          F[kBatchSy][count] = sk.y();
-          F[kBatchSz][count] = sk.z();
-          batch_pair[count] = k;
-          ++count;
-        }
-      }
-      batch_start[s_end - s_begin] = count;
-      if (count > 0) {
-        // Lanes past the count: copies of the last contact, computed and ignored.
-        for (Index c = count; c % kBatchLanes != 0; ++c) {
-          for (int f = 0; f <= kBatchSz; ++f) {
-            if (f < gathered || f >= kBatchLimit) F[f][c] = F[f][count - 1];
+      const Index blk_begin = blk * kContactBlock;
+      const Index blk_end = std::min(n, (blk + 1) * kContactBlock);
+      // In chunks of kBatchSpheres spheres, so the batch stays in the first-level cache.
+      for (Index s_begin = blk_begin; s_begin < blk_end; s_begin += kBatchSpheres) {
+        const Index s_end = std::min(blk_end, s_begin + kBatchSpheres);
+        // Spheres [s_begin, s_end): gather their touching pairs field by field, evaluate the law
+        // for all of them, then sum per sphere in pair order as the scalar kernel does.
+        ContactBatchScratch& b = a.pairs->batch[static_cast<size_t>(omp_get_thread_num())];
+        double* const fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
+        const Index stride = b.stride;
+        double* F[kBatchFields];
+        for (int f = 0; f < kBatchFields; ++f) F[f] = fields + static_cast<std::ptrdiff_t>(f) * stride;
+        Index* const batch_pair = b.pair.data();
+        Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
+        Index count = 0;
+        for (Index i = s_begin; i < s_end; ++i) {
+          batch_start[i - s_begin] = count;
+          const Vec3 xi = x[i], vi = v[i], wi = w[i];
+          const double ri = rad[i], mi = m[i], limit_i = limit[i];
+          for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+            const Index j = partner[k];
+            const Vec3 delta = xi - x[j];
+            const double rsq = delta.squaredNorm();
+            const double radsum = ri + rad[j];
+            if (rsq >= radsum * radsum) {
+              separate(k);
+              continue;
+            }
+            const Vec3 vr = vi - v[j];
+            const Vec3& wj = w[j];
+            const Vec3& sk = shear[k];
+            F[kBatchDx][count] = delta.x();
+            F[kBatchDy][count] = delta.y();
+            F[kBatchDz][count] = delta.z();
+            F[kBatchRsq][count] = rsq;
+            F[kBatchRadI][count] = ri;
+            F[kBatchRadJ][count] = rad[j];
+            F[kBatchMassI][count] = mi;
+            F[kBatchMassJ][count] = m[j];
+            F[kBatchVx][count] = vr.x();
+            F[kBatchVy][count] = vr.y();
+            F[kBatchVz][count] = vr.z();
+            F[kBatchWix][count] = wi.x();
+            F[kBatchWiy][count] = wi.y();
+            F[kBatchWiz][count] = wi.z();
+            F[kBatchWjx][count] = wj.x();
+            F[kBatchWjy][count] = wj.y();
+            F[kBatchWjz][count] = wj.z();
+            if (uniform == nullptr) {
+              const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
+              F[kBatchYEff][count] = pc.y_eff;
+              F[kBatchGEff][count] = pc.g_eff;
+              F[kBatchBeta][count] = pc.beta;
+              F[kBatchStSn][count] = pc.sqrt_st_over_sn;
+              F[kBatchMu][count] = pc.friction;
+              F[kBatchMuR][count] = pc.rolling_friction;
+            }
+            F[kBatchLimit][count] = std::min(limit_i, limit[j]);
+            F[kBatchSx][count] = sk.x();
+            F[kBatchSy][count] = sk.y();
+            F[kBatchSz][count] = sk.z();
+            batch_pair[count] = k;
+            ++count;
           }
         }
-        if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
-      }
-      for (Index i = s_begin; i < s_end; ++i) {
-        Vec3 f = zero, t = zero;
-        for (Index c = batch_start[i - s_begin]; c < batch_start[i - s_begin + 1]; ++c) {
-          const Index k = batch_pair[c];
-          const Vec3 fi(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
-          f += fi;
-          t += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
-          pair_force[k] = fi;
-          pair_torque_j[k] = Vec3(F[kBatchTjx][c], F[kBatchTjy][c], F[kBatchTjz][c]);
-          if constexpr (kFriction) shear[k] = Vec3(F[kBatchSx][c], F[kBatchSy][c], F[kBatchSz][c]);
-          touching[k] = 1;
+        batch_start[s_end - s_begin] = count;
+        if (count > 0) {
+          // Lanes past the count: copies of the last contact, computed and ignored.
+          for (Index c = count; c % kBatchLanes != 0; ++c) {
+            for (int f = 0; f <= kBatchSz; ++f) {
+              if (f < gathered || f >= kBatchLimit) F[f][c] = F[f][count - 1];
+            }
+          }
+          if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
         }
-        wall_law(i, blk, f, t, deep);
-        force[i] = f;
-        torque[i] = t;
+        for (Index i = s_begin; i < s_end; ++i) {
+          Vec3 f = zero, t = zero;
+          for (Index c = batch_start[i - s_begin]; c < batch_start[i - s_begin + 1]; ++c) {
+            const Index k = batch_pair[c];
+            const Vec3 fi(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
+            f += fi;
+            t += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
+            pair_force[k] = fi;
+            pair_torque_j[k] = Vec3(F[kBatchTjx][c], F[kBatchTjy][c], F[kBatchTjz][c]);
+            if constexpr (kFriction) shear[k] = Vec3(F[kBatchSx][c], F[kBatchSy][c], F[kBatchSz][c]);
+            touching[k] = 1;
+          }
+          wall_law(i, blk, f, t, deep);
+          force[i] = f;
+          torque[i] = t;
+        }
       }
     }
 
