@@ -254,6 +254,78 @@ TEST(NeighborList, MatchesBruteForcePairsWithinSkin) {
   EXPECT_EQ(transposed, listed.size());
 }
 
+// Clump members: the broad phase on bodies' bounding spheres must list exactly the brute-force
+// pairs of different bodies, for any thread count, including a body whose members are not
+// consecutive (two runs) and free spheres among the clumps.
+TEST(NeighborList, BodyBroadPhaseListsExactlyThePairsOfDifferentBodies) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Vec3> x;
+  std::vector<double> r;
+  std::vector<Index> body;
+  Index b = 0;
+  for (int c = 0; c < 300; ++c, ++b) {
+    const Vec3 centre(0.012 * u(rng), 0.012 * u(rng), 0.012 * u(rng));
+    const int members = c % 7 == 0 ? 1 : 2 + c % 12;  // free spheres among clumps
+    for (int m = 0; m < members; ++m) {
+      x.push_back(centre + 0.8e-3 * Vec3(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5));
+      r.push_back(0.1e-3 + 0.4e-3 * u(rng));
+      body.push_back(b);
+    }
+  }
+  body[body.size() - 1] = 0;  // a member of body 0 far from its first run
+  const Index n = static_cast<Index>(x.size());
+  const double skin = 0.1e-3;
+  std::vector<std::pair<Index, Index>> brute;
+  for (Index i = 0; i < n; ++i) {
+    for (Index j = i + 1; j < n; ++j) {
+      const double cut = r[i] + r[j] + skin;
+      if (body[i] != body[j] && (x[i] - x[j]).squaredNorm() < cut * cut) brute.emplace_back(i, j);
+    }
+  }
+  ASSERT_GT(brute.size(), 1000u);
+  for (int threads : {1, 2, 3}) {
+    omp_set_num_threads(threads);
+    NeighborList list;
+    list.Build(x.data(), r.data(), body.data(), n, skin);
+    std::vector<std::pair<Index, Index>> listed;
+    for (Index k = 0; k < list.pair_count(); ++k) {
+      listed.emplace_back(list.first()[k], list.partner()[k]);
+    }
+    EXPECT_EQ(listed, brute) << threads << " threads";
+    size_t transposed = 0;
+    for (Index s = 0; s < n; ++s) transposed += list.col_start()[s + 1] - list.col_start()[s];
+    EXPECT_EQ(transposed, listed.size());
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+// The tangential history of a member pair survives a rebuild on the body broad phase.
+TEST(NeighborList, BodyBroadPhaseCarriesTangentialHistory) {
+  // Two 2-member bodies side by side and a third far away that comes close.
+  std::vector<Vec3> x = {Vec3(0, 0, 0),      Vec3(1e-3, 0, 0), Vec3(2.95e-3, 0, 0),
+                         Vec3(3.95e-3, 0, 0), Vec3(0, 9e-3, 0), Vec3(1e-3, 9e-3, 0)};
+  std::vector<double> r(6, 1e-3);
+  std::vector<Index> body = {0, 0, 1, 1, 2, 2};
+  NeighborList list;
+  list.Build(x.data(), r.data(), body.data(), 6, 0.1e-3);
+  ASSERT_EQ(list.pair_count(), 1);  // member 1 – member 2
+  ASSERT_EQ(list.first()[0], 1);
+  ASSERT_EQ(list.partner()[0], 2);
+  list.shear()[0] = Vec3(1, 2, 3);
+  x[4] = Vec3(0, 1.95e-3, 0);  // body 2 arrives above body 0
+  x[5] = Vec3(1e-3, 1.95e-3, 0);
+  list.Build(x.data(), r.data(), body.data(), 6, 0.1e-3);
+  std::vector<std::pair<Index, Index>> listed;
+  for (Index k = 0; k < list.pair_count(); ++k) {
+    listed.emplace_back(list.first()[k], list.partner()[k]);
+    if (list.first()[k] == 1 && list.partner()[k] == 2) EXPECT_EQ(list.shear()[k], Vec3(1, 2, 3));
+    else EXPECT_EQ(list.shear()[k], Vec3::Zero());
+  }
+  const std::vector<std::pair<Index, Index>> expected = {{0, 4}, {1, 2}, {1, 5}};
+  EXPECT_EQ(listed, expected);
+}
+
 TEST(NeighborList, RebuildCarriesTangentialHistoryOfSurvivingPairs) {
   std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(1.9e-3, 0, 0), Vec3(0, 1.9e-3, 0)};
   std::vector<double> r = {1e-3, 1e-3, 1e-3};
