@@ -24,6 +24,8 @@ target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_shape grainde
 if(TARGET graindem_shape)
   add_executable(bench_clump_bed clump_bed_bench.cc)
   target_link_libraries(bench_clump_bed PRIVATE graindem_engine graindem_shape graindem_warnings)
+  add_executable(bench_clump_cost_ratio clump_cost_ratio.cc)
+  target_link_libraries(bench_clump_cost_ratio PRIVATE graindem_engine graindem_shape graindem_warnings)
 endif()
 
 if(TARGET graindem_shape)

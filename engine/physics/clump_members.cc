@@ -17,10 +17,12 @@ ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
   body_mass_.resize(nm);
   for (size_t m = 0; m < nm; ++m) body_mass_[m] = bodies.mass[members.body[m]];
   overlap_limit_.assign(nm, 0.0);
+  reach_.assign(static_cast<size_t>(bodies.size()), 0.0);
   for (Index b = 0; b < bodies.size(); ++b) {
     double largest = 0.0;
     for (Index m = bodies.first_member[b]; m < bodies.first_member[b + 1]; ++m) {
       largest = std::max(largest, members.radius[m]);
+      reach_[b] = std::max(reach_[b], members.offset[m].norm());
     }
     for (Index m = bodies.first_member[b]; m < bodies.first_member[b + 1]; ++m) {
       overlap_limit_[m] = largest;
@@ -29,26 +31,51 @@ ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
 }
 
 double ClumpMembers::Update(const Bodies& bodies, const MemberSpheres& members,
-                            const Vec3* reference) {
+                            bool has_reference) {
   const Index n = bodies.size();
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     const Mat3 rot = bodies.orientation[b].toRotationMatrix();  // once per body, not member
-    const Vec3& xb = bodies.position[b];
-    const Vec3& vb = bodies.velocity[b];
-    const Vec3& wb = bodies.angular_velocity[b];
-    for (Index m = bodies.first_member[b]; m < bodies.first_member[b + 1]; ++m) {
-      const Vec3 arm = rot * members.offset[m];
-      position_[m] = xb + arm;
-      velocity_[m] = vb + wb.cross(arm);
-      omega_[m] = wb;
-      if (reference != nullptr) {
-        worst = std::max(worst, (position_[m] - reference[m]).squaredNorm());
-      }
+    const Vec3 xb = bodies.position[b];
+    const Vec3 vb = bodies.velocity[b];
+    const Vec3 wb = bodies.angular_velocity[b];
+    // Scalar components in registers (the same operations in the same order as rot * offset
+    // and wb × arm): the loop is the member pass of every step.
+    const double r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2), r10 = rot(1, 0),
+                 r11 = rot(1, 1), r12 = rot(1, 2), r20 = rot(2, 0), r21 = rot(2, 1),
+                 r22 = rot(2, 2);
+    const double wx = wb.x(), wy = wb.y(), wz = wb.z();
+    const Vec3* offset = members.offset.data();
+    Vec3* position = position_.data();
+    Vec3* velocity = velocity_.data();
+    Vec3* omega = omega_.data();
+    const Index m_end = bodies.first_member[b + 1];
+    for (Index m = bodies.first_member[b]; m < m_end; ++m) {
+      const double ox = offset[m].x(), oy = offset[m].y(), oz = offset[m].z();
+      const double ax = r00 * ox + r01 * oy + r02 * oz;
+      const double ay = r10 * ox + r11 * oy + r12 * oz;
+      const double az = r20 * ox + r21 * oy + r22 * oz;
+      position[m] = Vec3(xb.x() + ax, xb.y() + ay, xb.z() + az);
+      velocity[m] = Vec3(vb.x() + (wy * az - wz * ay), vb.y() + (wz * ax - wx * az),
+                         vb.z() + (wx * ay - wy * ax));
+      omega[m] = wb;
+    }
+    if (has_reference) {
+      // Largest move of a point at unit distance from the centre: |R − R0| = 2 sin(θ/2), θ the
+      // angle of q0⁻¹ q.
+      const Quat dq = reference_orientation_[b].conjugate() * bodies.orientation[b];
+      const double chord = 2.0 * dq.vec().norm() / dq.norm();
+      const double d = (xb - reference_position_[b]).norm() + chord * reach_[b];
+      worst = std::max(worst, d * d);
     }
   }
-  return reference != nullptr ? worst : std::numeric_limits<double>::infinity();
+  return has_reference ? worst : std::numeric_limits<double>::infinity();
+}
+
+void ClumpMembers::SetReference(const Bodies& bodies) {
+  reference_position_.assign(bodies.position.begin(), bodies.position.end());
+  reference_orientation_.assign(bodies.orientation.begin(), bodies.orientation.end());
 }
 
 void ClumpMembers::ReduceForces(Bodies& bodies, const Vec3& gravity) const {

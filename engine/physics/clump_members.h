@@ -15,10 +15,16 @@ class ClumpMembers {
   ClumpMembers() = default;
   ClumpMembers(const Bodies& bodies, const MemberSpheres& members);
 
-  // Member positions, velocities and angular velocities from the bodies. Returns the largest
-  // squared displacement of a member from `reference` (positions at the last neighbour build),
-  // or +∞ when there is no reference yet.
-  double Update(const Bodies& bodies, const MemberSpheres& members, const Vec3* reference);
+  // Member positions, velocities and angular velocities from the bodies. Returns a bound on the
+  // largest squared displacement of a member since SetReference (the last neighbour build), or
+  // +∞ when there is no reference yet. The bound is per body, |Δx_b| + 2 sin(θ/2) a_b (θ the
+  // body's rotation since the reference, a_b its farthest member centre): it never
+  // underestimates a member's displacement, and it costs one test per body instead of a read of
+  // the reference and a test per member. A larger bound only rebuilds the list sooner, which
+  // changes no result (the forces do not depend on when the list was built).
+  double Update(const Bodies& bodies, const MemberSpheres& members, bool has_reference);
+  // Records the body poses that the next Update measures displacements from.
+  void SetReference(const Bodies& bodies);
   // Body force and torque = Σ member forces, Σ (arm × force + member torque), plus the weight.
   void ReduceForces(Bodies& bodies, const Vec3& gravity) const;
 
@@ -36,6 +42,9 @@ class ClumpMembers {
  private:
   std::vector<Vec3> position_, velocity_, omega_, force_, torque_;
   std::vector<double> body_mass_, overlap_limit_;
+  std::vector<double> reach_;  // per body: largest |member offset| [m]
+  std::vector<Vec3> reference_position_;
+  std::vector<Quat> reference_orientation_;
 };
 
 }  // namespace graindem

@@ -30,7 +30,7 @@ World::World(MaterialTable materials, Bodies bodies, MemberSpheres members, std:
                                                   bodies_.angular_velocity[b]);
     }
     clump_members_ = ClumpMembers(bodies_, members_);
-    max_displacement2_ = clump_members_.Update(bodies_, members_, nullptr);
+    max_displacement2_ = clump_members_.Update(bodies_, members_, false);
   }
   one_material_ = members_.size() > 0 ? members_.material[0] : -1;
   for (Index m : members_.material) {
@@ -73,8 +73,7 @@ void World::InitialIntegrate() {
   const double dt = settings_.time_step;
   if (clumps_) {
     InitialIntegrateClumps(bodies_, angular_momentum_, dt);
-    max_displacement2_ = clump_members_.Update(
-        bodies_, members_, neighbors_.built() ? neighbors_.reference_position().data() : nullptr);
+    max_displacement2_ = clump_members_.Update(bodies_, members_, neighbors_.built());
   } else {
     max_displacement2_ =
         InitialIntegrateSpheres(bodies_, dt, neighbors_.reference_position().data());
@@ -96,6 +95,7 @@ void World::UpdateNeighbors() {
   const Vec3* xs = sphere_positions();
   neighbors_.Build(xs, members_.radius.data(), clumps_ ? members_.body.data() : nullptr,
                    members_.size(), skin);
+  if (clumps_) clump_members_.SetReference(bodies_);
   max_displacement2_ = 0.0;
   pairs_.Resize(neighbors_.pair_count());
   wall_contacts_.Rebuild(walls_, xs, members_.radius.data(), skin);

@@ -65,7 +65,7 @@ Status World::ImportState(const WorldState& s) {
   }
   max_displacement2_ = std::numeric_limits<double>::infinity();  // force a rebuild
   neighbors_ = NeighborList();
-  if (clumps_) max_displacement2_ = clump_members_.Update(bodies_, members_, nullptr);
+  if (clumps_) max_displacement2_ = clump_members_.Update(bodies_, members_, false);
   UpdateNeighbors();
   auto& shear = neighbors_.shear();
   std::fill(shear.begin(), shear.end(), Vec3::Zero());
