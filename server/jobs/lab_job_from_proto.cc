@@ -76,6 +76,24 @@ Status PresetConflict(v1::Accuracy a, const std::string& prefix, const char* kno
                          " sets " + what_it_sets + ") or " + knob + ", not both");
 }
 
+// time_step_rule ("" → the engine's default) and contact_fraction (0 → default; (0, 0.3]).
+Status TimeStepRuleFromProto(const std::string& rule, double contact_fraction,
+                             const std::string& prefix, TimeStepRule& rule_out,
+                             double& fraction_out) {
+  if (!rule.empty()) {
+    StatusOr<TimeStepRule> r = ParseTimeStepRule(rule, prefix + "time_step_rule");
+    if (!r.ok()) return r.status();
+    rule_out = r.value();
+  }
+  if (contact_fraction > kMaxContactFraction) {
+    return InvalidArgument(prefix + "contact_fraction = " + Num(contact_fraction) +
+                           " is outside the allowed range (0, " + Num(kMaxContactFraction) +
+                           "] (0 → " + Num(kDefaultContactFraction) + ")");
+  }
+  fraction_out = contact_fraction;
+  return Status::Ok();
+}
+
 Vec3 Moments(const v1::ShapeTemplate& t) {
   return Vec3(t.principal_moment_1_m5(), t.principal_moment_2_m5(), t.principal_moment_3_m5());
 }
@@ -98,7 +116,8 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
        {spec.target_stress_pa(), "target_stress_pa", "Pa"},
        {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
        {spec.wall_speed_m_s(), "wall_speed_m_s", "m/s"},
-       {spec.max_time_s(), "max_time_s", "s"}},
+       {spec.max_time_s(), "max_time_s", "s"},
+       {spec.contact_fraction(), "contact_fraction", ""}},
       f);
   if (!checked.ok()) return checked;
   if (spec.particle_count() < 0) {
@@ -126,6 +145,11 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
     o.rayleigh_fraction = p->rayleigh_fraction;
   }
   Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
+  if (Status s = TimeStepRuleFromProto(spec.time_step_rule(), spec.contact_fraction(), f,
+                                       o.time_step_rule, o.contact_fraction);
+      !s.ok()) {
+    return s;
+  }
   Set(spec.wall_speed_m_s(), o.consolidation.wall_speed_m_s);
   Set(spec.max_time_s(), o.consolidation.max_time_s);
   if (spec.seed() != 0) o.seed = spec.seed();
@@ -181,7 +205,8 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
        {spec.shear_velocity_m_s(), "shear_velocity_m_s", "m/s"},
        {spec.max_shear_ratio(), "max_shear_ratio", ""},
        {spec.rayleigh_fraction(), "rayleigh_fraction", ""},
-       {spec.residual_from_ratio(), "residual_from_ratio", ""}},
+       {spec.residual_from_ratio(), "residual_from_ratio", ""},
+       {spec.contact_fraction(), "contact_fraction", ""}},
       f);
   if (!checked.ok()) return checked;
   Set(spec.normal_stress_pa(), o.normal_stress_pa);
@@ -212,6 +237,11 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
     return InvalidArgument(f + "rayleigh_fraction = " + Num(o.rayleigh_fraction) +
                            " is outside the allowed range (0, 0.2] for a shear test (the peak "
                            "shear stress is 6 % low at 0.25 and 38 % low at 0.3)");
+  }
+  if (Status s = TimeStepRuleFromProto(spec.time_step_rule(), spec.contact_fraction(), f,
+                                       o.time_step_rule, o.contact_fraction);
+      !s.ok()) {
+    return s;
   }
   if (spec.has_friction()) o.friction = spec.friction();
   if (spec.has_wall_friction()) o.wall_friction = spec.wall_friction();

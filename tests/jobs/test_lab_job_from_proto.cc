@@ -116,6 +116,42 @@ TEST(PresetConflict, SpecimenTimeStepIsRefusedNamingBothFields) {
                 "to 0.1) or rayleigh_fraction, not both");
 }
 
+TEST(TimeStepRuleField, SpecimenAndShearTakeTheRuleAndFraction) {
+  v1::SpecimenSpec spec;
+  auto d = SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates);
+  ASSERT_TRUE(d.ok()) << d.status().message();
+  EXPECT_EQ(d->time_step_rule, TimeStepRule::kRayleigh);  // "" → the engine's default
+  spec.set_time_step_rule("auto");
+  spec.set_contact_fraction(0.2);
+  auto o = SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates);
+  ASSERT_TRUE(o.ok()) << o.status().message();
+  EXPECT_EQ(o->time_step_rule, TimeStepRule::kAuto);
+  EXPECT_DOUBLE_EQ(o->contact_fraction, 0.2);
+  v1::ShearOptions shear;
+  shear.set_time_step_rule("contact");
+  auto s = ShearOptionsFromProto(shear, "spec.shear_test.shear");
+  ASSERT_TRUE(s.ok()) << s.status().message();
+  EXPECT_EQ(s->time_step_rule, TimeStepRule::kContact);
+  EXPECT_EQ(s->contact_fraction, 0.0);  // 0 → kDefaultContactFraction
+}
+
+TEST(TimeStepRuleField, UnknownRuleAndFractionOutOfRangeAreRefusedNamingTheField) {
+  v1::SpecimenSpec spec;
+  spec.set_time_step_rule("smallest");
+  ExpectInvalid(SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates).status(),
+                "spec.specimen.time_step_rule = 'smallest' is not a time-step rule; allowed: "
+                "'rayleigh', 'contact', 'auto'");
+  v1::ShearOptions shear;
+  shear.set_contact_fraction(0.5);
+  ExpectInvalid(ShearOptionsFromProto(shear, "spec.shear_test.shear").status(),
+                "spec.shear_test.shear.contact_fraction = 0.5 is outside the allowed range (0, "
+                "0.3] (0 → 0.1)");
+  shear.set_contact_fraction(-0.1);
+  ExpectInvalid(ShearOptionsFromProto(shear, "spec.shear_test.shear").status(),
+                "spec.shear_test.shear.contact_fraction = -0.1 is outside the allowed range [0, "
+                "inf)  (0 → default)");
+}
+
 TEST(PresetConflict, CampaignPartsAreNamedByTheirPath) {
   v1::CampaignSpec spec;
   spec.mutable_shear()->set_accuracy(v1::ACCURACY_FAST);
