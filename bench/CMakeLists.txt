@@ -2,6 +2,11 @@
 if(TARGET graindem_liggghts_driver)
   add_executable(bench_sphere_bed sphere_bed_bench.cc)
   target_link_libraries(bench_sphere_bed PRIVATE graindem_liggghts_driver graindem_warnings)
+  if(TARGET graindem_shape)
+    add_executable(bench_multisphere multisphere_bench.cc)
+    target_link_libraries(bench_multisphere PRIVATE graindem_liggghts_driver graindem_shape
+                                                    graindem_warnings)
+  endif()
 endif()
 
 # Shape pipeline: OMCM Table 1 on real sand, Monte Carlo vs quasi-Monte Carlo time to accuracy.
@@ -26,6 +31,8 @@ if(TARGET graindem_shape)
   target_link_libraries(bench_clump_bed PRIVATE graindem_engine graindem_shape graindem_warnings)
   add_executable(bench_clump_cost_ratio clump_cost_ratio.cc)
   target_link_libraries(bench_clump_cost_ratio PRIVATE graindem_engine graindem_shape graindem_warnings)
+  add_executable(bench_clump_shear_convergence clump_shear_convergence.cc)
+  target_link_libraries(bench_clump_shear_convergence PRIVATE graindem_engine graindem_shape graindem_warnings)
 endif()
 
 if(TARGET graindem_shape)

@@ -332,10 +332,12 @@ int main(int argc, char** argv) {
     sp.density = density;
     sphere_scene.spheres.push_back(sp);
   }
-  std::printf("# %d particles of %zu templates from %s (%s filling, max %d spheres): %.1f members "
-              "per clump; one thread, %lld timed steps\n",
-              clumps, shapes.size(), library.c_str(), method.c_str(), max_spheres,
-              members_sum / clumps, steps);
+  const std::string filling =
+      folder ? method + " filling, max " + std::to_string(max_spheres) + " spheres" : "read as is";
+  std::printf("# %d particles of %zu templates from %s (%s): %.1f members per clump; one thread, "
+              "%lld timed steps\n",
+              clumps, shapes.size(), library.c_str(), filling.c_str(), members_sum / clumps,
+              steps);
   Cost sphere;
   if (only != "clumps") {
     const WorldState settled = Settle(sphere_scene, work + "/spheres_" + tag + ".bin");
