@@ -14,6 +14,7 @@
 #include "server/page_token.h"
 #include "server/service_status.h"
 #include "server/sha256.h"
+#include "server/store/atomic_file.h"
 
 namespace graindem::server {
 
@@ -80,7 +81,10 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
     : store_(std::move(store)), options_(std::move(options)) {
   std::vector<std::string> problems;
   std::vector<v1::Job> stored = store_.LoadAll(&problems);
-  for (const std::string& p : problems) spdlog::error("job store: {}", p);
+  for (const std::string& p : problems) {
+    spdlog::error("job store: {}", p);
+    if (p.rfind("error: jobs/", 0) == 0) ++quarantined_records_;
+  }
   if (log != nullptr) log->insert(log->end(), problems.begin(), problems.end());
   std::sort(stored.begin(), stored.end(), [](const v1::Job& a, const v1::Job& b) {
     return NewerFirst(b, a);  // oldest first: the queue order
@@ -105,6 +109,7 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
         }
         spdlog::error("{}: quarantined after {} attempts that each ended with the server down",
                       job.name(), job.attempts());
+        ++quarantined_jobs_;
         if (log != nullptr) log->push_back(job.name() + ": quarantined (FAILED)");
       }
     }
@@ -128,10 +133,44 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
 JobManager::~JobManager() { Shutdown(); }
 
 void JobManager::Start() {
+  const Status probe = store_.ProbeWritable();  // ready from the start only if it can be written
   std::lock_guard lock(mu_);
   if (!workers_.empty() || stopping_) return;
+  store_writable_ = probe.ok();
+  store_problem_ = probe.ok() ? "" : probe.message();
+  if (!probe.ok()) spdlog::error("job store: cannot be written ({}); not ready until it can", probe.message());
   for (int k = 0; k < std::max(1, options_.workers); ++k) {
     workers_.emplace_back([this] { WorkerLoop(); });
+  }
+  prober_ = std::thread([this] { ProbeLoop(); });
+}
+
+void JobManager::ProbeStoreSoon() {
+  {
+    std::lock_guard lock(mu_);
+    probe_now_ = true;
+  }
+  probe_cv_.notify_all();
+}
+
+void JobManager::ProbeLoop() {
+  const auto interval = std::chrono::duration<double>(std::max(0.01, options_.store_probe_interval_s));
+  std::unique_lock lock(mu_);
+  while (!stopping_) {
+    probe_now_ = false;
+    lock.unlock();
+    const Status s = store_.ProbeWritable();
+    lock.lock();
+    if (s.ok() != store_writable_) {
+      if (s.ok()) {
+        spdlog::info("job store: writable again; ready");
+      } else {
+        spdlog::error("job store: cannot be written ({}); not ready until it can", s.message());
+      }
+    }
+    store_writable_ = s.ok();
+    store_problem_ = s.ok() ? "" : s.message();
+    probe_cv_.wait_for(lock, interval, [this] { return stopping_ || probe_now_; });
   }
 }
 
@@ -143,10 +182,12 @@ void JobManager::Shutdown() {
   }
   interrupt_ = true;
   cv_.notify_all();
+  probe_cv_.notify_all();
   for (std::thread& t : workers_) {
     if (t.joinable()) t.join();
   }
   workers_.clear();
+  if (prober_.joinable()) prober_.join();
 }
 
 JobManager::Stats JobManager::stats() const {
@@ -158,6 +199,10 @@ JobManager::Stats JobManager::stats() const {
   }
   s.queue_length = static_cast<int>(queue_.size());
   s.accepting = accepting_ && !stopping_ && !workers_.empty();
+  s.store_writable = store_writable_;
+  s.store_problem = store_problem_;
+  s.quarantined_records = quarantined_records_;
+  s.quarantined_jobs = quarantined_jobs_;
   return s;
 }
 
@@ -179,7 +224,9 @@ Status JobManager::SaveEntry(Entry& entry) {
     std::lock_guard lock(mu_);
     copy = entry.job;
   }
-  return store_.Save(copy);
+  Status s = store_.Save(copy);
+  if (!s.ok()) ProbeStoreSoon();  // readiness follows a failed save at once
+  return s;
 }
 
 JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* status) const {
@@ -527,6 +574,12 @@ void JobManager::RunJob(Entry& entry) {
       status = {grpc::StatusCode::INTERNAL, std::string("the job stopped on an error: ") + e.what()};
     }
   }
+  if (status.error_code() == grpc::StatusCode::INTERNAL &&
+      store::DiskNearlyFull(store_.JobDir(id))) {
+    // A writer that cannot tell (HDF5 reports no errno): the disk is what ran out.
+    status = {grpc::StatusCode::RESOURCE_EXHAUSTED,
+              status.error_message() + " (the disk holding the job store is full)"};
+  }
   if (status.error_code() == grpc::StatusCode::UNAVAILABLE && interrupt_) {
     // Drained: stays RUNNING on disk with its checkpoint, and resumes after the restart.
     {
@@ -723,7 +776,10 @@ Status JobManager::InstallTemplates(const std::string& job_name,
   for (const ShapeTemplate* t : todo) {
     const std::string path = options_.created_templates_dir + "/" + t->name + ".h5";
     const std::string tmp = path + ".tmp";
-    if (Status s = WriteTemplateLibrary(tmp, {*t}); !s.ok()) return s;
+    if (Status s = WriteTemplateLibrary(tmp, {*t}); !s.ok()) {
+      std::filesystem::remove(tmp, ec);
+      return s;
+    }
     if (Status moved = RenameDurably(tmp, path); !moved.ok()) {
       std::filesystem::remove(tmp, ec);
       return {moved.code(), "cannot install " + path + ": " + moved.message()};

@@ -39,6 +39,9 @@ struct JobManagerOptions {
   // A job found RUNNING at start-up after this many attempts crashed the server each time: it
   // is marked FAILED (quarantined) instead of being run again.
   int max_attempts = 3;
+  // Wall-clock time between probes of the store's writability (a 4 KiB durable write in the
+  // data dir) [s]; a failed save probes at once. While a probe fails the server is not ready.
+  double store_probe_interval_s = 5.0;
   ProblemLimits limits;
   // Specimen templates and template jobs; null → plain spheres only, no template jobs.
   TemplateCatalog* catalog = nullptr;
@@ -79,6 +82,11 @@ class JobManager {
     int queue_length = 0;                       // jobs waiting for a worker
     int watchers = 0;                           // open WatchJob streams
     bool accepting = false;                     // started and not shutting down
+    bool store_writable = true;                 // the last store probe succeeded
+    std::string store_problem;                  // why not, when not
+    int quarantined_records = 0;  // job folders set aside at start (unreadable, no record)
+    int quarantined_jobs = 0;     // jobs failed at start after --max-attempts crashed runs
+    bool ready() const { return accepting && store_writable; }
   };
   Stats stats() const;
 
@@ -91,6 +99,9 @@ class JobManager {
   };
 
   void WorkerLoop();
+  // Probes the store every store_probe_interval_s, and at once when ProbeStoreSoon is called.
+  void ProbeLoop();
+  void ProbeStoreSoon();
   void RunJob(Entry& entry);
   // Updates the job's progress with `fill` and publishes it (and a force-chain snapshot where a
   // watcher is due for one).
@@ -119,6 +130,13 @@ class JobManager {
   std::atomic<bool> interrupt_{false};
   std::uint64_t id_counter_ = 0;
   std::vector<std::thread> workers_;
+  std::thread prober_;
+  std::condition_variable probe_cv_;
+  bool probe_now_ = false;  // under mu_
+  bool store_writable_ = true;  // under mu_
+  std::string store_problem_;   // under mu_
+  int quarantined_records_ = 0;
+  int quarantined_jobs_ = 0;
 };
 
 // A job as shown to watchers and lists: everything but the (possibly large) spec.

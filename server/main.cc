@@ -61,6 +61,10 @@ int main(int argc, char** argv) {
                  "runs of a job that each ended with the server down, after which it is "
                  "quarantined as FAILED")
       ->check(CLI::Range(1, 1000));
+  app.add_option("--store-probe-interval", jobs.store_probe_interval_s,
+                 "wall-clock time between checks that the job store can be written (a 4 KiB "
+                 "durable write in --data-dir); not ready while it cannot [s]")
+      ->check(CLI::Range(0.01, 3600.0));
   app.add_option("--max-message-bytes", max_message_bytes, "largest request message [bytes]")
       ->check(CLI::Range(4096, 1 << 30));
   app.add_option("--read-chunk-bytes", read_chunk_bytes, "ReadResult chunk size [bytes]")
@@ -185,7 +189,8 @@ int main(int argc, char** argv) {
   // the job manager accepts jobs, after the templates were read (readiness).
   server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", false);
   manager.Start();
-  server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", manager.stats().accepting);
+  bool ready = manager.stats().ready();
+  server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", ready);
   server->GetHealthCheckService()->SetServingStatus("graindem.v1.Templates", true);
   graindem::server::http::OpsServer ops(manager, catalog, rejected);
   if (!metrics_listen.empty()) {
@@ -215,7 +220,14 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
-  while (!g_stop) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  while (!g_stop) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // Readiness follows the store: NOT_SERVING while it cannot be written.
+    if (const bool now = manager.stats().ready(); now != ready && !g_stop) {
+      ready = now;
+      server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", ready);
+    }
+  }
   spdlog::info("draining: running jobs checkpoint and resume after a restart");
   server->GetHealthCheckService()->Shutdown();  // every service NOT_SERVING from now on
   manager.Shutdown();

@@ -115,8 +115,16 @@ std::string StatusCodeName(grpc::StatusCode code) {
 std::string RenderMetrics(const MetricsInput& in) {
   std::ostringstream o;
   Header(o, "graindem_ready", "gauge",
-         "1 when the server accepts jobs (workers started, not draining), else 0");
+         "1 when the server accepts jobs (workers started, not draining, store writable), else 0");
   o << "graindem_ready " << (in.ready ? 1 : 0) << '\n';
+  Header(o, "graindem_store_writable", "gauge",
+         "1 when the last probe of the job store (a 4 KiB durable write) succeeded, else 0");
+  o << "graindem_store_writable " << (in.stats.store_writable ? 1 : 0) << '\n';
+  Header(o, "graindem_quarantined_total", "counter",
+         "set aside at this start: job folders that could not be read back (what=\"record\") "
+         "and jobs failed after --max-attempts crashed runs (what=\"job\")");
+  o << "graindem_quarantined_total{what=\"record\"} " << in.stats.quarantined_records << '\n';
+  o << "graindem_quarantined_total{what=\"job\"} " << in.stats.quarantined_jobs << '\n';
   Header(o, "graindem_workers", "gauge", "jobs run at the same time (--workers)");
   o << "graindem_workers " << in.workers << '\n';
   Header(o, "graindem_engine_threads", "gauge", "engine threads per job (--engine-threads)");

@@ -78,7 +78,7 @@ std::string OpsServer::MetricsText() const {
   in.templates = catalog_.size();
   in.workers = jobs_.options().workers;
   in.engine_threads = jobs_.options().engine_threads;
-  in.ready = in.stats.accepting;
+  in.ready = in.stats.ready();
   in.rejected = rejected_.Snapshot();
   return RenderMetrics(in);
 }
@@ -108,6 +108,21 @@ StatusOr<int> OpsServer::Start(const std::string& listen) {
   http_->Get("/v1/jobs", [this](const httplib::Request&, httplib::Response& res) {
     res.set_header("Cache-Control", "no-store");
     res.set_content(JobsJson(), "application/json");
+  });
+  // Probes for load balancers and Kubernetes: open, and they say nothing about the jobs.
+  http_->Get("/healthz", [](const httplib::Request&, httplib::Response& res) {
+    res.set_content("ok\n", "text/plain");
+  });
+  http_->Get("/readyz", [this](const httplib::Request&, httplib::Response& res) {
+    const JobManager::Stats st = jobs_.stats();
+    if (st.ready()) {
+      res.set_content("ready\n", "text/plain");
+      return;
+    }
+    res.status = 503;
+    res.set_content(!st.accepting ? "not ready: not accepting jobs (starting or draining)\n"
+                                  : "not ready: the job store cannot be written\n",
+                    "text/plain");
   });
   http_->Get("/", [](const httplib::Request&, httplib::Response& res) {
     res.set_content(DashboardHtml(), "text/html; charset=utf-8");

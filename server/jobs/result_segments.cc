@@ -85,7 +85,11 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
   std::error_code ec;
   std::filesystem::copy_file(segments.front(), tmp,
                              std::filesystem::copy_options::overwrite_existing, ec);
-  if (ec) return Internal("result: cannot copy '" + segments.front() + "': " + ec.message());
+  if (ec) {
+    const std::string why = ec.message();
+    std::filesystem::remove(tmp, ec);  // nothing half-written stays behind
+    return Internal("result: cannot copy '" + segments.front() + "': " + why);
+  }
   H5::Exception::dontPrint();
   try {
     H5::H5File base(tmp, H5F_ACC_RDWR);
@@ -132,7 +136,10 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
     std::filesystem::remove(tmp, ec);
     return Internal("result: merging segments: HDF5 error: " + e.getDetailMsg());
   }
-  if (Status s = store::RenameDurably(tmp, output); !s.ok()) return s;
+  if (Status s = store::RenameDurably(tmp, output); !s.ok()) {
+    std::filesystem::remove(tmp, ec);
+    return s;
+  }
   return WriteXdmfSidecar(output);  // the ParaView sidecar of the merged file
 }
 

@@ -296,7 +296,11 @@ StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
   }
   if (Status s = stopped(); !s.ok()) return s;
   const std::string tmp = options.output_path + ".tmp";
-  if (Status s = WriteTemplateLibrary(tmp, summary.templates); !s.ok()) return s;
+  if (Status s = WriteTemplateLibrary(tmp, summary.templates); !s.ok()) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);  // nothing half-written stays behind
+    return s;
+  }
   if (Status moved = RenameDurably(tmp, options.output_path); !moved.ok()) {
     std::error_code ec;
     std::filesystem::remove(tmp, ec);

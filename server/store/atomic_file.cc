@@ -1,6 +1,7 @@
 #include "server/store/atomic_file.h"
 
 #include <fcntl.h>
+#include <sys/statvfs.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -51,6 +52,15 @@ Status WriteFileAtomically(const std::string& path, const std::string& content) 
     return why;
   }
   return SyncPath(ParentOf(path));
+}
+
+bool DiskNearlyFull(const std::string& path, std::uint64_t min_free_bytes) {
+  std::filesystem::path p(path);
+  std::error_code ec;
+  while (!p.empty() && !std::filesystem::exists(p, ec)) p = p.parent_path();
+  struct statvfs v {};
+  if (::statvfs(p.empty() ? "." : p.c_str(), &v) != 0) return false;
+  return static_cast<std::uint64_t>(v.f_bavail) * v.f_frsize < min_free_bytes;
 }
 
 StatusOr<std::string> ReadWholeFile(const std::string& path) {

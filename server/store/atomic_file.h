@@ -3,6 +3,7 @@
 // target holds either the old or the new content, never a mix.
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include "engine/core/status.h"
@@ -16,5 +17,8 @@ Status WriteFileAtomically(const std::string& path, const std::string& content);
 using graindem::RenameDurably;
 using graindem::SyncPath;
 StatusOr<std::string> ReadWholeFile(const std::string& path);
+// True when the file system holding `path` (or its nearest existing parent) has less than
+// `min_free_bytes` available: a failed write there is taken for a full disk.
+bool DiskNearlyFull(const std::string& path, std::uint64_t min_free_bytes = 1 << 20);
 
 }  // namespace graindem::store

@@ -33,13 +33,25 @@ Status JobStore::Save(const v1::Job& job) const {
   if (ec) return Internal("job store: cannot create '" + JobDir(id) + "': " + ec.message());
   std::string bytes;
   if (!job.SerializeToString(&bytes)) return Internal("job store: cannot serialise " + job.name());
-  if (Status s = WriteFileAtomically(JobDir(id) + "/job.pb", bytes); !s.ok()) return s;
+  if (Status s = WriteFileAtomically(JobDir(id) + "/job.pb", bytes); !s.ok()) {
+    if (created) fs::remove_all(JobDir(id), ec);  // no empty folder of a job never accepted
+    return s;
+  }
   // A new folder's entry must be durable too.
   return created ? SyncPath(jobs_dir_) : Status::Ok();
 }
 
 std::string JobStore::QuarantineDir() const {
   return fs::path(jobs_dir_).parent_path().string() + "/quarantine";
+}
+
+Status JobStore::ProbeWritable() const {
+  const std::string probe = fs::path(jobs_dir_).parent_path().string() + "/.store-probe";
+  if (Status s = WriteFileAtomically(probe, std::string(4096, 'p')); !s.ok()) return s;
+  std::error_code ec;
+  fs::remove(probe, ec);
+  if (ec) return Internal("job store: cannot remove '" + probe + "': " + ec.message());
+  return Status::Ok();
 }
 
 bool JobStore::HasFolder(const std::string& job_id) const {

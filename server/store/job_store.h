@@ -25,6 +25,10 @@ class JobStore {
   std::vector<v1::Job> LoadAll(std::vector<std::string>* problems) const;
   bool HasFolder(const std::string& job_id) const;
   std::string QuarantineDir() const;
+  // A small durable write (4 KiB, temp + fsync + rename + folder fsync) and removal of
+  // `<data-dir>/.store-probe`: OK when the store can take a job record now; the error otherwise
+  // (RESOURCE_EXHAUSTED on a full disk).
+  Status ProbeWritable() const;
 
   std::string JobDir(const std::string& job_id) const;
   std::string ResultPath(const std::string& job_id) const;

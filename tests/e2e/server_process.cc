@@ -22,10 +22,6 @@ namespace fs = std::filesystem;
 const std::string kServer = std::string(GRAINDEM_BINARY_DIR) + "/graindemd";
 const std::string kClient = std::string(GRAINDEM_BINARY_DIR) + "/graindem";
 
-std::shared_ptr<grpc::Channel> Channel(const std::string& address) {
-  return grpc::CreateChannel(address, grpc::InsecureChannelCredentials());
-}
-
 }  // namespace
 
 ServerProcess::ServerProcess(std::string data_dir, std::vector<std::string> extra_args)
@@ -37,8 +33,9 @@ bool ServerProcess::Start() {
   fs::create_directories(data_dir_);
   const std::string port_file = data_dir_ + "/port";
   fs::remove(port_file);
-  std::vector<std::string> args = {kServer, "--listen", "127.0.0.1:0", "--data-dir", data_dir_,
-                                   "--port-file", port_file};
+  std::vector<std::string> args = prefix_;
+  args.insert(args.end(), {kServer, "--listen", listen_, "--data-dir",
+                           store_dir_.empty() ? data_dir_ : store_dir_, "--port-file", port_file});
   args.insert(args.end(), extra_args_.begin(), extra_args_.end());
   const std::string log_path = data_dir_ + "/server.log";
   pid_ = fork();
@@ -52,7 +49,7 @@ bool ServerProcess::Start() {
     std::vector<char*> argv;
     for (std::string& a : args) argv.push_back(a.data());
     argv.push_back(nullptr);
-    execv(argv[0], argv.data());
+    execvp(argv[0], argv.data());
     _exit(127);
   }
   if (pid_ < 0) return false;
@@ -67,7 +64,7 @@ bool ServerProcess::Start() {
     int port = 0;
     if (in >> port && port > 0) {
       address_ = "127.0.0.1:" + std::to_string(port);
-      auto channel = Channel(address_);
+      auto channel = Channel();
       if (channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(5))) {
         return true;
       }
@@ -108,11 +105,15 @@ std::string ServerProcess::log() const {
   return s.str();
 }
 
+std::shared_ptr<grpc::Channel> ServerProcess::Channel() const {
+  return grpc::CreateChannel(address_, credentials_ ? credentials_ : grpc::InsecureChannelCredentials());
+}
+
 std::unique_ptr<v1::Jobs::Stub> ServerProcess::Jobs() const {
-  return v1::Jobs::NewStub(Channel(address_));
+  return v1::Jobs::NewStub(Channel());
 }
 std::unique_ptr<v1::Templates::Stub> ServerProcess::Templates() const {
-  return v1::Templates::NewStub(Channel(address_));
+  return v1::Templates::NewStub(Channel());
 }
 
 CliResult RunClient(const std::string& args) { return RunCommand(kClient + " " + args); }

@@ -9,6 +9,8 @@
 #include <string>
 #include <vector>
 
+#include <grpcpp/grpcpp.h>
+
 #include "graindem/v1/jobs.grpc.pb.h"
 #include "graindem/v1/templates.grpc.pb.h"
 #include "tests/support/run_command.h"
@@ -22,6 +24,14 @@ class ServerProcess {
   ServerProcess(const ServerProcess&) = delete;
   ServerProcess& operator=(const ServerProcess&) = delete;
 
+  // Before Start: run graindemd through this command (e.g. unshare … sh -c '… exec "$0" "$@"'),
+  // keep the job store in `store_dir` instead of the data dir (the port file and log stay in
+  // the data dir), listen on `listen` (default 127.0.0.1:0; the tests connect to loopback), and
+  // connect with these credentials (default insecure).
+  void SetCommandPrefix(std::vector<std::string> prefix) { prefix_ = std::move(prefix); }
+  void SetStoreDir(std::string store_dir) { store_dir_ = std::move(store_dir); }
+  void SetListen(std::string listen) { listen_ = std::move(listen); }
+  void SetCredentials(std::shared_ptr<grpc::ChannelCredentials> c) { credentials_ = std::move(c); }
   // Starts and waits (≤ 10 s) until the health service answers. False on failure.
   bool Start();
   void Kill();            // SIGKILL, then reap
@@ -34,8 +44,14 @@ class ServerProcess {
   std::unique_ptr<v1::Templates::Stub> Templates() const;
 
  private:
+  std::shared_ptr<grpc::Channel> Channel() const;
+
   std::string data_dir_;
   std::vector<std::string> extra_args_;
+  std::vector<std::string> prefix_;
+  std::string store_dir_;
+  std::string listen_ = "127.0.0.1:0";
+  std::shared_ptr<grpc::ChannelCredentials> credentials_;
   std::string address_;
   pid_t pid_ = -1;
 };

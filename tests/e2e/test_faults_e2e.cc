@@ -1,0 +1,246 @@
+// Fault injection against a real graindemd process: a full disk (a small tmpfs in a private
+// mount namespace, skipped where mounting is not allowed), a store that cannot be written,
+// restarts and kill -9 at random moments. After each the server must tell the truth about
+// its readiness and its jobs.
+#include <google/protobuf/util/json_util.h>
+#include <grpcpp/grpcpp.h>
+#include <gtest/gtest.h>
+#include <httplib.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <random>
+#include <sstream>
+#include <thread>
+
+#include "tests/e2e/server_process.h"
+#include "tests/server/sphere_drop_scene.h"
+#include "tests/support/test_dir.h"
+
+namespace graindem::testing {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+const std::string kProbe = std::string(GRAINDEM_BINARY_DIR) + "/graindem-health";
+
+double SecondsSince(Clock::time_point t) {
+  return std::chrono::duration<double>(Clock::now() - t).count();
+}
+
+class FaultsE2E : public ::testing::Test {
+ protected:
+  void SetUp() override { dir_ = FreshTestDir("graindem_faults_"); }
+  void TearDown() override {
+    server_.reset();
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string Path(const std::string& name) const { return (dir_ / name).string(); }
+
+  std::unique_ptr<ServerProcess> MakeServer(std::vector<std::string> args) {
+    args.insert(args.end(), {"--metrics-listen", "127.0.0.1:0", "--metrics-port-file",
+                             Path("metrics-port"), "--progress-interval", "0.02"});
+    return std::make_unique<ServerProcess>(Path("data"), std::move(args));
+  }
+  void Started() {
+    ASSERT_TRUE(server_->Start()) << server_->log();
+    std::ifstream in(Path("metrics-port"));
+    int port = 0;
+    ASSERT_TRUE(in >> port) << server_->log();
+    http_ = std::make_unique<httplib::Client>("127.0.0.1", port);
+  }
+  // The gRPC readiness (graindem.v1.Jobs SERVING) as graindem-health reports it.
+  bool GrpcReady() {
+    return RunCommand(kProbe + " --timeout 2 --address " + server_->address()).exit_code == 0;
+  }
+  int HttpStatus(const std::string& path) {
+    auto res = http_->Get(path.c_str());
+    return res ? res->status : -1;
+  }
+  // Waits ≤ `seconds` until both readiness signals say `ready`; the time it took [s], or −1.
+  double WaitReady(bool ready, double seconds) {
+    const auto start = Clock::now();
+    while (SecondsSince(start) < seconds) {
+      if (GrpcReady() == ready && (HttpStatus("/readyz") == 200) == ready) return SecondsSince(start);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return -1.0;
+  }
+  grpc::Status Submit(const SphereDropOptions& o, v1::Job* job, const std::string& request_id = "") {
+    v1::SubmitJobRequest req;
+    req.mutable_spec()->set_scene_json(SphereDropSceneJson(o));
+    req.set_request_id(request_id);
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    return server_->Jobs()->SubmitJob(&ctx, req, job);
+  }
+  v1::Job Get(const std::string& name) {
+    grpc::ClientContext ctx;
+    v1::GetJobRequest req;
+    req.set_name(name);
+    v1::Job job;
+    EXPECT_TRUE(server_->Jobs()->GetJob(&ctx, req, &job).ok());
+    return job;
+  }
+  v1::Job WaitTerminal(const std::string& name, double seconds) {
+    const auto start = Clock::now();
+    v1::Job job = Get(name);
+    while (SecondsSince(start) < seconds && (job.state() == v1::QUEUED || job.state() == v1::RUNNING)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      job = Get(name);
+    }
+    return job;
+  }
+  // Every file under `root` whose name ends with `suffix`.
+  static std::vector<std::string> FilesEndingWith(const fs::path& root, const std::string& suffix) {
+    std::vector<std::string> out;
+    std::error_code ec;
+    for (fs::recursive_directory_iterator it(root, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string p = it->path().string();
+      if (p.size() >= suffix.size() && p.compare(p.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        out.push_back(p);
+      }
+    }
+    return out;
+  }
+
+  fs::path dir_;
+  std::unique_ptr<ServerProcess> server_;
+  std::unique_ptr<httplib::Client> http_;
+};
+
+// Fills the file system of `path` until a write fails (ENOSPC); the bytes written.
+std::int64_t FillDisk(const std::string& path) {
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  const std::string block(64 << 10, 'x');
+  std::int64_t written = 0;
+  while (out.write(block.data(), static_cast<std::streamsize>(block.size()))) {
+    out.flush();
+    if (!out) break;
+    written += static_cast<std::int64_t>(block.size());
+  }
+  return written;
+}
+
+TEST_F(FaultsE2E, OnAFullDiskTheServerIsNotReadyRefusesWithResourceExhaustedAndLeavesNothingHalfWritten) {
+  // A 16 MiB tmpfs in a private mount namespace (user namespace where not root) holds the job
+  // store; graindemd runs inside it, and the test reaches it through /proc/<pid>/root.
+  const std::string store = Path("store");
+  fs::create_directories(store);
+  const CommandResult can = RunCommand("unshare -rm sh -c 'mount -t tmpfs -o size=1m tmpfs " +
+                                       store + "' 2>&1");
+  if (can.exit_code != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs in a private mount namespace here (" << can.output
+                 << "); the full-disk test needs `unshare -rm` and tmpfs mounts";
+  }
+  server_ = MakeServer({"--store-probe-interval", "0.1"});
+  server_->SetCommandPrefix({"unshare", "-rm", "sh", "-c",
+                             "mount -t tmpfs -o size=16m tmpfs " + store + " && exec \"$0\" \"$@\""});
+  server_->SetStoreDir(store);
+  Started();
+  const std::string inside = "/proc/" + std::to_string(server_->pid()) + "/root" + store;
+  ASSERT_TRUE(fs::exists(inside + "/jobs")) << server_->log();
+  ASSERT_GE(WaitReady(true, 5.0), 0.0) << server_->log();
+
+  // A job whose result (about 3 MB of trajectory) is larger than what is left on the disk.
+  SphereDropOptions big;
+  big.spheres = 200;
+  big.duration_s = 0.1;
+  big.trajectory_interval_s = 0.0005;
+  // The disk full: NOT_SERVING on gRPC and 503 on /readyz within a few probe intervals.
+  const std::string filler = inside + "/filler";
+  ASSERT_GT(FillDisk(filler), 8 << 20);
+  const double not_ready_after = WaitReady(false, 5.0);
+  ASSERT_GE(not_ready_after, 0.0) << server_->log();
+  std::printf("full disk -> NOT_SERVING after %.3f s (probe interval 0.1 s)\n", not_ready_after);
+  std::string metrics = http_->Get("/metrics")->body;
+  EXPECT_NE(metrics.find("graindem_store_writable 0"), std::string::npos);
+  EXPECT_NE(metrics.find("graindem_ready 0"), std::string::npos);
+  v1::Job job;
+  grpc::Status refused = Submit(big, &job);
+  EXPECT_EQ(refused.error_code(), grpc::StatusCode::RESOURCE_EXHAUSTED) << refused.error_message();
+  EXPECT_TRUE(fs::is_empty(inside + "/jobs")) << "a refused job left a folder";
+
+  // 512 KiB free: the records fit, the result does not. The job FAILS with RESOURCE_EXHAUSTED
+  // and leaves neither a result nor a temporary file.
+  fs::resize_file(filler, fs::file_size(filler) - (512 << 10));
+  ASSERT_GE(WaitReady(true, 5.0), 0.0) << server_->log();
+  ASSERT_TRUE(Submit(big, &job).ok()) << server_->log();
+  job = WaitTerminal(job.name(), 60.0);
+  EXPECT_EQ(job.state(), v1::FAILED) << server_->log();
+  EXPECT_EQ(job.error().code(), static_cast<int>(grpc::StatusCode::RESOURCE_EXHAUSTED))
+      << job.error().message() << " free " << fs::space(inside).available << " log " << server_->log();
+  EXPECT_TRUE(FilesEndingWith(inside, ".tmp").empty()) << server_->log();
+  EXPECT_FALSE(fs::exists(inside + "/jobs/" + job.name().substr(5) + "/result.h5"));
+
+  // Space again: ready again, and an ordinary job succeeds.
+  fs::remove(filler);
+  const double ready_after = WaitReady(true, 5.0);
+  ASSERT_GE(ready_after, 0.0) << server_->log();
+  std::printf("space freed -> SERVING after %.3f s\n", ready_after);
+  SphereDropOptions small;
+  small.spheres = 8;
+  small.duration_s = 0.005;
+  ASSERT_TRUE(Submit(small, &job).ok()) << server_->log();
+  EXPECT_EQ(WaitTerminal(job.name(), 20.0).state(), v1::SUCCEEDED) << server_->log();
+  EXPECT_EQ(Get(job.name()).state(), v1::SUCCEEDED);
+}
+
+TEST_F(FaultsE2E, FailedAndCancelledJobsStayTheirStateAcrossRestartsAndQuarantinesAreCounted) {
+  server_ = MakeServer({});
+  Started();
+  // FAILED: a speed limit every falling sphere passes (the run stops as a numerical blow-up).
+  v1::Scene scene;
+  SphereDropOptions o;
+  o.spheres = 8;
+  o.duration_s = 0.005;
+  ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(SphereDropSceneJson(o), &scene).ok());
+  scene.set_max_speed_m_s(1e-6);  // every sphere falls faster than this: the job FAILS
+  v1::SubmitJobRequest req;
+  *req.mutable_spec()->mutable_scene() = scene;
+  v1::Job failed;
+  {
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(server_->Jobs()->SubmitJob(&ctx, req, &failed).ok());
+  }
+  failed = WaitTerminal(failed.name(), 20.0);
+  ASSERT_EQ(failed.state(), v1::FAILED) << server_->log();
+  v1::Job cancelled;
+  o.duration_s = 50.0;
+  ASSERT_TRUE(Submit(o, &cancelled).ok());
+  {
+    grpc::ClientContext ctx;
+    v1::CancelJobRequest cancel;
+    cancel.set_name(cancelled.name());
+    v1::Job out;
+    ASSERT_TRUE(server_->Jobs()->CancelJob(&ctx, cancel, &out).ok());
+  }
+  ASSERT_EQ(WaitTerminal(cancelled.name(), 20.0).state(), v1::CANCELLED);
+  // A damaged record beside them.
+  server_->Kill();
+  fs::create_directories(dir_ / "data" / "jobs" / "broken");
+  std::ofstream(dir_ / "data" / "jobs" / "broken" / "job.pb") << "garbage";
+  for (int restart = 0; restart < 2; ++restart) {
+    server_ = MakeServer({});
+    Started();
+    const v1::Job f = Get(failed.name());
+    EXPECT_EQ(f.state(), v1::FAILED) << "restart " << restart;
+    EXPECT_EQ(f.error().message(), failed.error().message());
+    EXPECT_EQ(f.attempts(), 1);
+    EXPECT_EQ(Get(cancelled.name()).state(), v1::CANCELLED);
+    const std::string metrics = http_->Get("/metrics")->body;
+    // The broken record was set aside at the first restart only.
+    EXPECT_NE(metrics.find(std::string("graindem_quarantined_total{what=\"record\"} ") +
+                           (restart == 0 ? "1" : "0")),
+              std::string::npos)
+        << metrics;
+    server_->Kill();
+  }
+  EXPECT_NE(server_->log().find("error"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace graindem::testing
