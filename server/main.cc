@@ -87,6 +87,13 @@ int main(int argc, char** argv) {
   app.add_option("--tls-cert", tls_cert, "PEM certificate chain: serve TLS")->check(CLI::ExistingFile);
   app.add_option("--tls-key", tls_key, "PEM private key for --tls-cert")->check(CLI::ExistingFile);
   app.add_option("--port-file", port_file, "write the bound port here once listening");
+  bool allow_insecure = false;
+  app.add_flag("--allow-insecure", allow_insecure,
+               "serve a non-loopback --listen without TLS and a token, or a non-loopback "
+               "--metrics-listen without a token (only on a network you trust)");
+  std::vector<std::string> allowed_hosts;
+  app.add_option("--allowed-host", allowed_hosts,
+                 "host names (besides loopback) the HTTP endpoint answers to in the Host header");
   std::string metrics_listen, metrics_port_file;
   app.add_option("--metrics-listen", metrics_listen,
                  "address:port of the HTTP endpoint for /metrics (Prometheus), /v1/jobs (JSON) "
@@ -111,6 +118,35 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  // Secure by default: reachable from other machines only with TLS and a token.
+  {
+    std::string host;
+    int ignored = 0;
+    const bool local = listen.rfind("unix:", 0) == 0 ||
+                       (graindem::server::http::SplitHostPort(listen, &host, &ignored) &&
+                        graindem::server::IsLoopbackHost(host));
+    std::string missing;
+    if (tls_cert.empty()) missing += "--tls-cert and --tls-key";
+    if (token_file.empty()) missing += std::string(missing.empty() ? "" : ", ") + "--token-file";
+    if (!local && !missing.empty() && !allow_insecure) {
+      spdlog::error("--listen {}: not a loopback address, and without TLS and a token anyone who "
+                    "can reach it could submit, read and cancel jobs. Give {}, or "
+                    "--allow-insecure to serve it anyway on a network you trust",
+                    listen, missing);
+      return 2;
+    }
+    if (!metrics_listen.empty() && !graindem::server::IsLoopbackHost(metrics_host) &&
+        token_file.empty() && !allow_insecure) {
+      spdlog::error("--metrics-listen {}: not a loopback address, and without --token-file the job "
+                    "feed and metrics are open to anyone who can reach it. Give --token-file, or "
+                    "--allow-insecure to serve it anyway on a network you trust",
+                    metrics_listen);
+      return 2;
+    }
+    if (!local && !missing.empty()) {
+      spdlog::warn("--allow-insecure: serving {} without {}", listen, missing);
+    }
+  }
   graindem::server::BearerAuth auth;
   if (!token_file.empty()) {
     auto a = graindem::server::BearerAuth::FromFile(token_file);
@@ -172,6 +208,7 @@ int main(int argc, char** argv) {
   graindem::server::http::RejectedRequests rejected;
   {
     std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> f;
+    f.push_back(graindem::server::ReflectionGuard(auth));  // first: the others see its status
     f.push_back(rejected.InterceptorFactory());
     builder.experimental().SetInterceptorCreators(std::move(f));
   }
@@ -193,6 +230,13 @@ int main(int argc, char** argv) {
   server->GetHealthCheckService()->SetServingStatus("graindem.v1.Jobs", ready);
   server->GetHealthCheckService()->SetServingStatus("graindem.v1.Templates", true);
   graindem::server::http::OpsServer ops(manager, catalog, rejected);
+  {
+    // The metrics host itself, when it is a name or address to answer to.
+    if (!metrics_host.empty() && metrics_host != "0.0.0.0" && metrics_host != "::") {
+      allowed_hosts.push_back(metrics_host);
+    }
+    ops.SetAccess(&auth, allowed_hosts);
+  }
   if (!metrics_listen.empty()) {
     graindem::StatusOr<int> bound = ops.Start(metrics_listen);
     if (!bound.ok()) {

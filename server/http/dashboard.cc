@@ -82,7 +82,10 @@ function render(feed) {
 
 async function poll() {
   try {
-    const response = await fetch("/v1/jobs", {cache: "no-store"});
+    // A server with a token: the page was opened as /?token=..., and the feed gets it too.
+    const token = new URLSearchParams(window.location.search).get("token");
+    const headers = token ? {Authorization: "Bearer " + token} : {};
+    const response = await fetch("/v1/jobs", {cache: "no-store", headers});
     if (!response.ok) throw new Error("HTTP " + response.status);
     render(await response.json());
     polls += 1;

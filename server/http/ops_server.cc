@@ -3,6 +3,8 @@
 #include <google/protobuf/util/json_util.h>
 #include <httplib.h>
 
+#include <algorithm>
+#include <cctype>
 #include <charconv>
 
 #include "server/jobs/scene_from_proto.h"
@@ -29,6 +31,31 @@ OpsServer::OpsServer(const JobManager& jobs, const TemplateCatalog& catalog,
     : jobs_(jobs), catalog_(catalog), rejected_(rejected) {}
 
 OpsServer::~OpsServer() { Stop(); }
+
+void OpsServer::SetAccess(const BearerAuth* auth, std::vector<std::string> allowed_hosts) {
+  auth_ = auth;
+  allowed_hosts_ = std::move(allowed_hosts);
+  for (std::string& h : allowed_hosts_) {
+    for (char& c : h) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  }
+}
+
+namespace {
+
+// The host of a Host header value, lower case, without the port ("[::1]:9464" → "[::1]").
+std::string HostOf(const std::string& value) {
+  std::string h = value;
+  if (!h.empty() && h.front() == '[') {
+    const size_t close = h.find(']');
+    h = close == std::string::npos ? h : h.substr(0, close + 1);
+  } else if (const size_t colon = h.find(':'); colon != std::string::npos) {
+    h = h.substr(0, colon);
+  }
+  for (char& c : h) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return h;
+}
+
+}  // namespace
 
 std::vector<v1::Job> OpsServer::AllJobs() const {
   std::vector<v1::Job> all;
@@ -102,6 +129,30 @@ StatusOr<int> OpsServer::Start(const std::string& listen) {
                            "' is not host:port with a port in [0, 65535]");
   }
   http_ = std::make_unique<httplib::Server>();
+  http_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
+    using R = httplib::Server::HandlerResponse;
+    if (req.path == "/healthz" || req.path == "/readyz") return R::Unhandled;  // probes: open
+    const std::string asked = HostOf(req.get_header_value("Host"));
+    if (!IsLoopbackHost(asked) &&
+        std::find(allowed_hosts_.begin(), allowed_hosts_.end(), asked) == allowed_hosts_.end()) {
+      res.status = 403;
+      res.set_content("Host '" + asked + "' is not served here: loopback names and --allowed-host "
+                      "values only\n", "text/plain");
+      return R::Handled;
+    }
+    if (auth_ != nullptr && auth_->enabled()) {
+      const std::string header = req.get_header_value("Authorization");
+      const std::string query = req.has_param("token") ? "Bearer " + req.get_param_value("token") : "";
+      if (!auth_->Accepts(header.empty() ? query : header)) {
+        res.status = 401;
+        res.set_header("WWW-Authenticate", "Bearer");
+        res.set_content("authorization: this endpoint needs 'Authorization: Bearer <token>' (or "
+                        "?token=<token>)\n", "text/plain");
+        return R::Handled;
+      }
+    }
+    return R::Unhandled;
+  });
   http_->Get("/metrics", [this](const httplib::Request&, httplib::Response& res) {
     res.set_content(MetricsText(), "text/plain; version=0.0.4; charset=utf-8");
   });

@@ -5,8 +5,12 @@
 //                  protobuf's JSON mapping (state, progress, times, result, error)
 //   GET /          a static dashboard page that polls /v1/jobs and shows the job table with a
 //                  live progress bar per job
-// Nothing here can change a job; there is no authentication, so bind it to loopback or a
-// private network (docs/operations.md).
+//   GET /healthz   200 while the process runs (liveness); open
+//   GET /readyz    200 while jobs are accepted and the store can be written, else 503; open
+// Nothing here can change a job. With a token (--token-file) every other path needs
+// `Authorization: Bearer <token>` (or `?token=` for the dashboard in a browser), else 401; and
+// every other path checks the Host header against loopback names and --allowed-host, else 403
+// (DNS rebinding). Bind it to loopback unless it has a token (docs/operations.md).
 #pragma once
 
 #include <map>
@@ -18,6 +22,7 @@
 
 #include "engine/core/status.h"
 #include "graindem/v1/jobs.pb.h"
+#include "server/auth.h"
 #include "server/http/metrics.h"
 #include "server/job_manager.h"
 #include "server/template_catalog.h"
@@ -36,6 +41,10 @@ class OpsServer {
   OpsServer(const OpsServer&) = delete;
   OpsServer& operator=(const OpsServer&) = delete;
 
+ // The token every path but the probes needs (not owned; outlives the server) and the host
+  // names besides loopback that Host headers may carry. Before Start.
+  void SetAccess(const BearerAuth* auth, std::vector<std::string> allowed_hosts);
+
   // Binds "host:port" (port 0 picks a free one; "[::1]:9464" for IPv6) and serves on a
   // thread. Returns the bound port.
   StatusOr<int> Start(const std::string& listen);
@@ -52,6 +61,8 @@ class OpsServer {
   const JobManager& jobs_;
   const TemplateCatalog& catalog_;
   const RejectedRequests& rejected_;
+  const BearerAuth* auth_ = nullptr;
+  std::vector<std::string> allowed_hosts_;
   std::unique_ptr<httplib::Server> http_;
   std::thread thread_;
   mutable std::mutex cache_mu_;

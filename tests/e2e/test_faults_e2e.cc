@@ -3,11 +3,13 @@
 // restarts and kill -9 at random moments. After each the server must tell the truth about
 // its readiness and its jobs.
 #include <google/protobuf/util/json_util.h>
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 #include <httplib.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -240,6 +242,125 @@ TEST_F(FaultsE2E, FailedAndCancelledJobsStayTheirStateAcrossRestartsAndQuarantin
     server_->Kill();
   }
   EXPECT_NE(server_->log().find("error"), std::string::npos);
+}
+
+
+// --- Secure by default ---------------------------------------------------------------------
+
+const std::string kServerBinary = std::string(GRAINDEM_BINARY_DIR) + "/graindemd";
+
+TEST_F(FaultsE2E, ANonLoopbackListenWithoutTlsAndTokenIsRefusedUnlessAllowedExplicitly) {
+  const std::string data = " --data-dir " + Path("data");
+  std::ofstream(Path("token")) << "t0ken-for-the-test\n";
+  for (const std::string& args : {std::string(" --listen 0.0.0.0:0"),
+                                  " --listen 0.0.0.0:0 --token-file " + Path("token"),
+                                  std::string(" --metrics-listen 0.0.0.0:0")}) {
+    const CommandResult r = RunCommand("timeout 20 " + kServerBinary + data + args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.output;
+    EXPECT_NE(r.output.find("not a loopback address"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--allow-insecure"), std::string::npos) << r.output;
+  }
+  // Explicitly allowed: it serves, and says so.
+  server_ = std::make_unique<ServerProcess>(Path("data"), std::vector<std::string>{"--allow-insecure"});
+  server_->SetListen("0.0.0.0:0");
+  ASSERT_TRUE(server_->Start()) << server_->log();
+  EXPECT_NE(server_->log().find("--allow-insecure: serving 0.0.0.0:0 without"), std::string::npos);
+  grpc::ClientContext ctx;
+  v1::ListJobsRequest list;
+  v1::ListJobsResponse jobs;
+  EXPECT_TRUE(server_->Jobs()->ListJobs(&ctx, list, &jobs).ok());
+}
+
+// One bidirectional reflection call (list_services); the answer's bytes and the final status.
+grpc::Status ListServices(const std::shared_ptr<grpc::Channel>& channel, const std::string& token,
+                          std::string* answer) {
+  grpc::GenericStub stub(channel);
+  grpc::ClientContext ctx;
+  if (!token.empty()) ctx.AddMetadata("authorization", "Bearer " + token);
+  ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+  grpc::CompletionQueue cq;
+  auto call = stub.PrepareCall(&ctx, "/grpc.reflection.v1alpha.ServerReflection/ServerReflectionInfo", &cq);
+  void* tag = nullptr;
+  bool ok = false;
+  auto step = [&](std::intptr_t t) {
+    EXPECT_TRUE(cq.Next(&tag, &ok));
+    EXPECT_EQ(reinterpret_cast<std::intptr_t>(tag), t);
+    return ok;
+  };
+  call->StartCall(reinterpret_cast<void*>(1));
+  step(1);
+  const std::string request = std::string("\x3a\x01*", 3);  // list_services = "*"
+  grpc::Slice slice(request);
+  grpc::ByteBuffer send(&slice, 1);
+  call->Write(send, reinterpret_cast<void*>(2));
+  step(2);
+  grpc::ByteBuffer reply;
+  call->Read(&reply, reinterpret_cast<void*>(3));
+  if (step(3)) {
+    std::vector<grpc::Slice> slices;
+    (void)reply.Dump(&slices);
+    for (const grpc::Slice& sl : slices) answer->append(reinterpret_cast<const char*>(sl.begin()), sl.size());
+  }
+  call->WritesDone(reinterpret_cast<void*>(4));
+  step(4);
+  grpc::Status status;
+  call->Finish(&status, reinterpret_cast<void*>(5));
+  step(5);
+  return status;
+}
+
+TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHttpHostIsChecked) {
+  if (RunCommand("openssl version").exit_code != 0) GTEST_SKIP() << "no openssl to make a certificate";
+  const std::string cert = Path("cert.pem"), key = Path("key.pem"), token = "s3cret-t0ken-1234";
+  const CommandResult made = RunCommand(
+      "openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=localhost -keyout " + key +
+      " -out " + cert + " -addext subjectAltName=IP:127.0.0.1,DNS:localhost");
+  ASSERT_EQ(made.exit_code, 0) << made.output;
+  std::ofstream(Path("token")) << token << "\n";
+  server_ = MakeServer({"--tls-cert", cert, "--tls-key", key, "--token-file", Path("token"),
+                        "--allowed-host", "graindemd.example"});
+  server_->SetListen("0.0.0.0:0");  // not loopback: allowed, since it has TLS and a token
+  grpc::SslCredentialsOptions ssl;
+  std::ifstream pem_in(cert);
+  std::stringstream pem;
+  pem << pem_in.rdbuf();
+  ssl.pem_root_certs = pem.str();
+  server_->SetCredentials(grpc::SslCredentials(ssl));
+  Started();
+
+  // gRPC: UNAUTHENTICATED without the token, served with it (the real client, over TLS).
+  {
+    grpc::ClientContext ctx;
+    v1::ListJobsRequest list;
+    v1::ListJobsResponse jobs;
+    EXPECT_EQ(server_->Jobs()->ListJobs(&ctx, list, &jobs).error_code(),
+              grpc::StatusCode::UNAUTHENTICATED);
+  }
+  const std::string at = " --server " + server_->address() + " --tls-ca " + cert;
+  EXPECT_EQ(RunClient("list" + at).exit_code, 8);
+  EXPECT_EQ(RunClient("list" + at + " --token " + token).exit_code, 0);
+  // Health stays open (with TLS).
+  EXPECT_EQ(RunCommand(kProbe + " --address " + server_->address() + " --tls-ca " + cert).exit_code, 0);
+  // Reflection: nothing about the services without the token.
+  auto channel = grpc::CreateChannel(server_->address(), grpc::SslCredentials(ssl));
+  std::string answer;
+  EXPECT_EQ(ListServices(channel, "", &answer).error_code(), grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(answer.find("graindem.v1.Jobs"), std::string::npos) << answer;
+  answer.clear();
+  EXPECT_TRUE(ListServices(channel, token, &answer).ok());
+  EXPECT_NE(answer.find("graindem.v1.Jobs"), std::string::npos) << answer;
+
+  // HTTP: probes open; everything else needs the token and an allowed Host.
+  EXPECT_EQ(HttpStatus("/healthz"), 200);
+  EXPECT_EQ(HttpStatus("/readyz"), 200);
+  for (const char* path : {"/metrics", "/v1/jobs", "/"}) EXPECT_EQ(HttpStatus(path), 401) << path;
+  const httplib::Headers bearer = {{"Authorization", "Bearer " + token}};
+  EXPECT_EQ(http_->Get("/metrics", bearer)->status, 200);
+  EXPECT_EQ(http_->Get("/v1/jobs", {{"Authorization", "Bearer wrong"}})->status, 401);
+  EXPECT_EQ(HttpStatus("/v1/jobs?token=" + token), 200);  // the dashboard in a browser
+  EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "evil.example"}})->status, 403);
+  EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "graindemd.example:9464"}})->status, 200);
+  EXPECT_EQ(http_->Get("/readyz", {{"Host", "evil.example"}})->status, 200);  // probes: any Host
 }
 
 }  // namespace
