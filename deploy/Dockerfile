@@ -45,8 +45,15 @@ VOLUME ["/var/lib/graindemd"]
 EXPOSE 50051 9464
 STOPSIGNAL SIGTERM
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
-  CMD ["/usr/local/bin/graindem-health", "--address", "127.0.0.1:50051", "--service", "graindem.v1.Jobs"]
+  CMD ["/usr/local/bin/graindem-health", "--address", "127.0.0.1:50051", "--service", "graindem.v1.Jobs", \
+       "--tls-ca", "/etc/graindemd/tls/tls.crt", "--tls-server-name", "graindemd"]
 ENTRYPOINT ["/usr/local/bin/graindemd", "--config", "/etc/graindemd/graindemd.conf", \
             "--data-dir", "/var/lib/graindemd"]
-# In a container the ports listen on every interface (the config file keeps loopback).
-CMD ["--listen", "0.0.0.0:50051", "--metrics-listen", "0.0.0.0:9464"]
+# In a container the ports listen on every interface (the config file keeps loopback), so the
+# server needs TLS and a token (it refuses to start otherwise): mount the certificate and key at
+# /etc/graindemd/tls/tls.crt and tls.key (its names must include "graindemd") and the token at
+# /etc/graindemd/token/token, e.g. from deploy/k8s/make-secrets.sh --files DIR:
+#   docker run -v DIR/tls:/etc/graindemd/tls:ro -v DIR/token:/etc/graindemd/token:ro graindem:0.1.0
+CMD ["--listen", "0.0.0.0:50051", "--metrics-listen", "0.0.0.0:9464", \
+     "--tls-cert", "/etc/graindemd/tls/tls.crt", "--tls-key", "/etc/graindemd/tls/tls.key", \
+     "--token-file", "/etc/graindemd/token/token"]

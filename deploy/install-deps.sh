@@ -12,7 +12,7 @@ PACKAGES=(
   liggghts openmpi-bin
   libtiff-dev libcpp-httplib-dev
   gnuplot-nox chromium python3-h5py python3-numpy
-  python3-jsonschema python3-yaml
+  python3-jsonschema python3-yaml openssl util-linux
   python3-grpcio python3-protobuf python3-pandas python3-pytest python3-matplotlib
 )
 

@@ -1,9 +1,17 @@
 # graindemd on Kubernetes: one server pod (StatefulSet) with its data directory on a persistent
-# volume, a ClusterIP Service for gRPC (50051) and the operations HTTP port (9464), and gRPC
-# health probes: liveness on the server ("") and readiness on graindem.v1.Jobs, which is
-# SERVING only while the job manager accepts jobs (the template libraries are read before the
-# port opens; on SIGTERM it turns NOT_SERVING before the drain). Kubernetes >= 1.24 (gRPC
-# probes). Image: deploy/build-image.sh. Apply: kubectl apply -f deploy/k8s/graindemd.yaml
+# volume, a ClusterIP Service for gRPC (50051, TLS) and the operations HTTP port (9464), and
+# HTTP probes on the operations port: liveness on /healthz and readiness on /readyz, which is
+# 200 only while the job manager accepts jobs and the job store can be written (the template
+# libraries are read before the port opens; on SIGTERM it turns 503 before the drain). The
+# kubelet's gRPC probes speak no TLS, hence the HTTP ones; both probes stay open, every other
+# path and every gRPC call needs the token.
+# Secure by default: graindemd refuses to listen on 0.0.0.0 without TLS and a token. Make the
+# two Secrets first (a random token and a self-signed certificate for the names graindemd and
+# graindemd.<namespace>.svc; or bring your own certificate as a kubernetes.io/tls Secret):
+#   deploy/k8s/make-secrets.sh | kubectl apply -f -
+# then: kubectl apply -f deploy/k8s/graindemd.yaml. Clients: graindem --server graindemd:50051
+# --tls-ca tls.crt --token "$(cat token)". Prometheus scrapes /metrics with the same token
+# (bearer_token_file). Kubernetes >= 1.24. Image: deploy/build-image.sh.
 apiVersion: v1
 kind: ConfigMap
 metadata:
@@ -75,7 +83,9 @@ spec:
           image: graindem:0.1.0
           imagePullPolicy: IfNotPresent
           # The image's entrypoint reads /etc/graindemd/graindemd.conf (the ConfigMap below).
-          args: ["--listen", "0.0.0.0:50051", "--metrics-listen", "0.0.0.0:9464"]
+          args: ["--listen", "0.0.0.0:50051", "--metrics-listen", "0.0.0.0:9464",
+                 "--tls-cert", "/etc/graindemd/tls/tls.crt", "--tls-key", "/etc/graindemd/tls/tls.key",
+                 "--token-file", "/etc/graindemd/token/token", "--allowed-host", "graindemd"]
           ports:
             - name: grpc
               containerPort: 50051
@@ -95,36 +105,49 @@ spec:
               cpu: "2"
               memory: 2Gi
           livenessProbe:
-            grpc:
-              port: 50051
-              service: ""
+            httpGet:
+              port: metrics
+              path: /healthz
             initialDelaySeconds: 5
             periodSeconds: 10
             timeoutSeconds: 3
             failureThreshold: 6
           readinessProbe:
-            grpc:
-              port: 50051
-              service: graindem.v1.Jobs
+            httpGet:
+              port: metrics
+              path: /readyz
             periodSeconds: 5
             timeoutSeconds: 3
             failureThreshold: 2
           startupProbe:
-            grpc:
-              port: 50051
-              service: ""
+            httpGet:
+              port: metrics
+              path: /healthz
             periodSeconds: 2
             failureThreshold: 60
           volumeMounts:
             - name: data
               mountPath: /var/lib/graindemd
             - name: config
-              mountPath: /etc/graindemd
+              mountPath: /etc/graindemd/graindemd.conf
+              subPath: graindemd.conf
+              readOnly: true
+            - name: tls
+              mountPath: /etc/graindemd/tls
+              readOnly: true
+            - name: token
+              mountPath: /etc/graindemd/token
               readOnly: true
       volumes:
         - name: config
           configMap:
             name: graindemd-config
+        - name: tls
+          secret:
+            secretName: graindemd-tls
+        - name: token
+          secret:
+            secretName: graindemd-token
   volumeClaimTemplates:
     - metadata:
         name: data

@@ -45,6 +45,9 @@ int main(int argc, char** argv) {
                  "health service name: \"\" (process up) or graindem.v1.Jobs (accepting jobs)");
   app.add_option("--tls-ca", tls_ca, "PEM file of the CA that signed the server's certificate: use TLS")
       ->check(CLI::ExistingFile);
+  std::string tls_server_name;
+  app.add_option("--tls-server-name", tls_server_name,
+                 "the name the server's certificate must carry, where it is not the --address host");
   app.add_option("--timeout", timeout_s, "give up after this long [s]")->check(CLI::Range(0.1, 600.0));
   CLI11_PARSE(app, argc, argv);
 
@@ -59,7 +62,9 @@ int main(int argc, char** argv) {
     ssl.pem_root_certs = ca.value();
     credentials = grpc::SslCredentials(ssl);
   }
-  auto channel = grpc::CreateChannel(address, credentials);
+  grpc::ChannelArguments args;
+  if (!tls_server_name.empty()) args.SetSslTargetNameOverride(tls_server_name);
+  auto channel = grpc::CreateCustomChannel(address, credentials, args);
   grpc::GenericStub stub(channel);
   grpc::ClientContext context;
   context.set_deadline(std::chrono::system_clock::now() +

@@ -9,7 +9,8 @@ cross-references a schema cannot express are checked: selectors match the pod la
 target ports and gRPC probe ports name container ports, every volume mount names a volume or a
 volume claim template, ConfigMaps and claims referred to are defined in the same files, resource
 requests do not exceed limits, an Indexed Job has restartPolicy Never or OnFailure, and the
-graindemd readiness probe asks for graindem.v1.Jobs. Prints one line per problem; exit 1 if any.
+graindemd readiness probe asks for graindem.v1.Jobs (gRPC) or /readyz (HTTP), and a graindemd
+on 0.0.0.0 has TLS and a token. Secrets are made outside these files (deploy/k8s/make-secrets.sh). Prints one line per problem; exit 1 if any.
 """
 import json
 import re
@@ -55,6 +56,18 @@ def pod_checks(where, template, problems, configmaps, claims, claim_templates=()
                 problems.append(f"{where}: {probe} port {g['port']} is no container port")
         if c.get("readinessProbe", {}).get("grpc", {}).get("service", "graindem.v1.Jobs") != "graindem.v1.Jobs":
             problems.append(f"{where}: readiness must ask graindem.v1.Jobs (accepting jobs)")
+        if c.get("readinessProbe", {}).get("httpGet", {}).get("path", "/readyz") != "/readyz":
+            problems.append(f"{where}: an HTTP readiness probe must ask /readyz (accepting jobs)")
+        for probe in ("livenessProbe", "readinessProbe", "startupProbe"):
+            h = c.get(probe, {}).get("httpGet")
+            if h and h["port"] not in ports and h["port"] not in ports.values():
+                problems.append(f"{where}: {probe} port {h['port']} is no container port")
+        # Secure by default: graindemd on every interface needs TLS and a token.
+        args = c.get("args", [])
+        if "graindemd" in c["name"] and any(a.startswith("0.0.0.0") for a in args):
+            for flag in ("--tls-cert", "--tls-key", "--token-file"):
+                if flag not in args and "--allow-insecure" not in args:
+                    problems.append(f"{where}: {c['name']} listens on 0.0.0.0 without {flag}")
     return labels, ports
 
 

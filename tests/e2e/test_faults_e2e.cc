@@ -311,13 +311,15 @@ grpc::Status ListServices(const std::shared_ptr<grpc::Channel>& channel, const s
 
 TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHttpHostIsChecked) {
   if (RunCommand("openssl version").exit_code != 0) GTEST_SKIP() << "no openssl to make a certificate";
-  const std::string cert = Path("cert.pem"), key = Path("key.pem"), token = "s3cret-t0ken-1234";
-  const CommandResult made = RunCommand(
-      "openssl req -x509 -newkey rsa:2048 -nodes -days 2 -subj /CN=localhost -keyout " + key +
-      " -out " + cert + " -addext subjectAltName=IP:127.0.0.1,DNS:localhost");
+  // The certificate and token as the container and Kubernetes get them.
+  const CommandResult made = RunCommand("bash " + std::string(GRAINDEM_SOURCE_DIR) +
+                                        "/deploy/k8s/make-secrets.sh --files " + Path("secrets"));
   ASSERT_EQ(made.exit_code, 0) << made.output;
-  std::ofstream(Path("token")) << token << "\n";
-  server_ = MakeServer({"--tls-cert", cert, "--tls-key", key, "--token-file", Path("token"),
+  const std::string cert = Path("secrets/tls/tls.crt"), key = Path("secrets/tls/tls.key");
+  std::string token;
+  std::ifstream(Path("secrets/token/token")) >> token;
+  ASSERT_EQ(token.size(), 64u);
+  server_ = MakeServer({"--tls-cert", cert, "--tls-key", key, "--token-file", Path("secrets/token/token"),
                         "--allowed-host", "graindemd.example"});
   server_->SetListen("0.0.0.0:0");  // not loopback: allowed, since it has TLS and a token
   grpc::SslCredentialsOptions ssl;
@@ -341,6 +343,9 @@ TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHt
   EXPECT_EQ(RunClient("list" + at + " --token " + token).exit_code, 0);
   // Health stays open (with TLS).
   EXPECT_EQ(RunCommand(kProbe + " --address " + server_->address() + " --tls-ca " + cert).exit_code, 0);
+  // As the container's HEALTHCHECK asks (deploy/Dockerfile).
+  EXPECT_EQ(RunCommand(kProbe + " --address " + server_->address() + " --service graindem.v1.Jobs"
+                       " --tls-ca " + cert + " --tls-server-name graindemd").exit_code, 0);
   // Reflection: nothing about the services without the token.
   auto channel = grpc::CreateChannel(server_->address(), grpc::SslCredentials(ssl));
   std::string answer;
