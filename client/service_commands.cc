@@ -87,7 +87,47 @@ void Prepare(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline
   }
 }
 
+std::chrono::system_clock::time_point DeadlineIn(double seconds) {
+  return std::chrono::system_clock::now() +
+         std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
+}
+
+// A unary Jobs call, answered or given up on only at c.timeout_s from now: each try on a fresh
+// channel (no reconnect backoff left over from a server that went away) with wait_for_ready, so
+// a server that is restarting is waited for rather than reported UNAVAILABLE; an UNAVAILABLE
+// answer (the server went away during the call, or it is draining) is tried again after
+// 0.1 s, 0.2 s, … (at most 1 s) until the deadline. Only for calls that are safe to repeat.
+template <class Call>
+grpc::Status CallUntilAnswered(const ConnectionOptions& c, Call&& call) {
+  const auto deadline = DeadlineIn(c.timeout_s);
+  grpc::Status s;
+  for (int attempt = 0;; ++attempt) {
+    auto stub = Connect(c);
+    grpc::ClientContext ctx;
+    Prepare(ctx, c, false);
+    ctx.set_deadline(deadline);
+    ctx.set_wait_for_ready(true);
+    s = call(*stub, ctx);
+    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) return s;
+    const auto pause = std::chrono::milliseconds(std::min(1000, 100 << std::min(attempt, 4)));
+    if (std::chrono::system_clock::now() + pause >= deadline) return s;
+    std::this_thread::sleep_for(pause);
+  }
+}
+
+// A fresh channel that is connected, waiting ≤ c.timeout_s for the server; null when it is not
+// reachable by then.
+std::shared_ptr<grpc::Channel> ConnectedChannel(const ConnectionOptions& c) {
+  auto channel = OpenChannel(c);
+  if (!channel->WaitForConnected(DeadlineIn(c.timeout_s))) return nullptr;
+  return channel;
+}
+
 const char* StateText(v1::JobState s) { return v1::JobState_Name(s).c_str(); }
+
+bool IsTerminalState(v1::JobState s) {
+  return s == v1::SUCCEEDED || s == v1::FAILED || s == v1::CANCELLED;
+}
 
 int ExitForJob(const v1::Job& job) {
   switch (job.state()) {
@@ -157,6 +197,10 @@ std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c) {
   }
   grpc::ChannelArguments args;
   args.SetMaxReceiveMessageSize(64 << 20);
+  // A restarting server is back within a second or so: retry the connection soon.
+  args.SetInt(GRPC_ARG_INITIAL_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MIN_RECONNECT_BACKOFF_MS, 100);
+  args.SetInt(GRPC_ARG_MAX_RECONNECT_BACKOFF_MS, 1000);
   return grpc::CreateCustomChannel(c.server, creds, args);
 }
 
@@ -289,17 +333,11 @@ int ServiceCommands::Submit() const {
   }
   request.set_request_id(request_id_.empty() ? RandomRequestId() : request_id_);
   if (!job_id_.empty()) request.set_job_id(JobName(job_id_));
-  auto stub = Connect(connection_);
   v1::Job job;
-  grpc::Status s;
   // Retries of an unanswered call are safe: the request id makes them idempotent.
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    grpc::ClientContext ctx;
-    Prepare(ctx, connection_, true);
-    s = stub->SubmitJob(&ctx, request, &job);
-    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
-  }
+  grpc::Status s = CallUntilAnswered(connection_, [&](v1::Jobs::Stub& stub, grpc::ClientContext& ctx) {
+    return stub.SubmitJob(&ctx, request, &job);
+  });
   if (!s.ok()) return Report(s);
   if (connection_.json) {
     job.clear_spec();
@@ -313,13 +351,15 @@ int ServiceCommands::Submit() const {
 }
 
 int ServiceCommands::Status() const {
-  auto stub = Connect(connection_);
-  grpc::ClientContext ctx;
-  Prepare(ctx, connection_, true);
   v1::GetJobRequest request;
   request.set_name(JobName(name_));
   v1::Job job;
-  if (grpc::Status s = stub->GetJob(&ctx, request, &job); !s.ok()) return Report(s);
+  if (grpc::Status s = CallUntilAnswered(connection_, [&](v1::Jobs::Stub& stub, grpc::ClientContext& ctx) {
+        return stub.GetJob(&ctx, request, &job);
+      });
+      !s.ok()) {
+    return Report(s);
+  }
   if (connection_.json) {
     std::printf("%s\n", ToJson(job).c_str());
   } else {
@@ -348,12 +388,14 @@ int ServiceCommands::List() const {
     }
     request.add_kinds(v);
   }
-  auto stub = Connect(connection_);
   for (int page = 0; page < 100000; ++page) {
-    grpc::ClientContext ctx;
-    Prepare(ctx, connection_, true);
     v1::ListJobsResponse response;
-    if (grpc::Status s = stub->ListJobs(&ctx, request, &response); !s.ok()) return Report(s);
+    if (grpc::Status s = CallUntilAnswered(connection_, [&](v1::Jobs::Stub& stub, grpc::ClientContext& ctx) {
+          return stub.ListJobs(&ctx, request, &response);
+        });
+        !s.ok()) {
+      return Report(s);
+    }
     if (connection_.json) {
       std::printf("%s\n", ToJson(response).c_str());
     } else {
@@ -377,85 +419,110 @@ int ServiceCommands::Watch(const std::string& name) const {
 
 int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& name,
                       double force_chain_interval_s, v1::Job* final_job) {
-  auto stub = Connect(connection);
-  grpc::ClientContext ctx;
-  Prepare(ctx, connection, false);
   v1::WatchJobRequest request;
   request.set_name(name);
   request.set_force_chain_interval_s(force_chain_interval_s);
-  auto reader = stub->WatchJob(&ctx, request);
   const bool tty = !connection.json && ::isatty(STDOUT_FILENO) != 0;
   v1::JobUpdate update;
   v1::Job last;
   std::string last_line, last_where;
   std::chrono::steady_clock::time_point last_print{};
-  while (reader->Read(&update)) {
-    last = update.job();
-    const v1::Progress& p = last.progress();
-    if (connection.json) {
-      std::printf("%s\n", ToJson(update).c_str());
-    } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
-      // The time left first, then the steps and the stage's figures, cut to the terminal's
-      // width (a wrapped line would not be redrawn in place); \033[K clears the rest.
-      const int width = 20;
-      const int filled = static_cast<int>(p.fraction() * width);
-      char head[96];
-      std::snprintf(head, sizeof head, "[%s%s] %5.1f %%  ETA %s  ",
+  grpc::Status s;
+  auto last_heard = std::chrono::steady_clock::now();
+  // A stream broken by a server restart (UNAVAILABLE before the job ended) is opened again on a
+  // fresh channel once the server answers, waiting ≤ --timeout each time.
+  for (bool ended = false; !ended;) {
+    std::shared_ptr<grpc::Channel> channel = ConnectedChannel(connection);
+    if (!channel) {
+      s = {grpc::StatusCode::UNAVAILABLE, "cannot reach " + connection.server + " within " +
+                                              std::to_string(connection.timeout_s) + " s"};
+      break;
+    }
+    auto stub = v1::Jobs::NewStub(channel);
+    grpc::ClientContext ctx;
+    Prepare(ctx, connection, false);
+    auto reader = stub->WatchJob(&ctx, request);
+    while (reader->Read(&update)) {
+      last = update.job();
+      last_heard = std::chrono::steady_clock::now();
+      const v1::Progress& p = last.progress();
+      if (connection.json) {
+        std::printf("%s\n", ToJson(update).c_str());
+      } else if (tty && last.kind() != v1::JOB_KIND_SCENE) {
+        // The time left first, then the steps and the stage's figures, cut to the terminal's
+        // width (a wrapped line would not be redrawn in place); \033[K clears the rest.
+        const int width = 20;
+        const int filled = static_cast<int>(p.fraction() * width);
+        char head[96];
+        std::snprintf(head, sizeof head, "[%s%s] %5.1f %%  ETA %s  ",
+                      std::string(static_cast<size_t>(filled), '#').c_str(),
+                      std::string(static_cast<size_t>(width - filled), ' ').c_str(),
+                      100.0 * p.fraction(), DurationText(p.eta_s()).c_str());
+        const std::string steps = LabStepsText(p);
+        std::string line = head + (steps.empty() ? "" : steps + "  ") + LabProgressText(last);
+        winsize ws{};
+        const size_t columns =
+            ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 120;
+        if (line.size() >= columns) line.resize(columns - 1);
+        std::printf("\r%s\033[K", line.c_str());
+      } else if (tty) {
+        const int width = 30;
+        const int filled = static_cast<int>(p.fraction() * width);
+        std::printf("\r[%s%s] %5.1f %%  t = %.4g s  KE %.3e J  ETA %.1f s  %s   ",
                     std::string(static_cast<size_t>(filled), '#').c_str(),
                     std::string(static_cast<size_t>(width - filled), ' ').c_str(),
-                    100.0 * p.fraction(), DurationText(p.eta_s()).c_str());
-      const std::string steps = LabStepsText(p);
-      std::string line = head + (steps.empty() ? "" : steps + "  ") + LabProgressText(last);
-      winsize ws{};
-      const size_t columns =
-          ::ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 ? ws.ws_col : 120;
-      if (line.size() >= columns) line.resize(columns - 1);
-      std::printf("\r%s\033[K", line.c_str());
-    } else if (tty) {
-      const int width = 30;
-      const int filled = static_cast<int>(p.fraction() * width);
-      std::printf("\r[%s%s] %5.1f %%  t = %.4g s  KE %.3e J  ETA %.1f s  %s   ",
-                  std::string(static_cast<size_t>(filled), '#').c_str(),
-                  std::string(static_cast<size_t>(width - filled), ' ').c_str(),
-                  100.0 * p.fraction(), p.simulated_time_s(), p.kinetic_energy_j(), p.eta_s(),
-                  StateText(last.state()));
-    } else {
-      std::string line;
-      bool due = true;
-      if (last.kind() != v1::JOB_KIND_SCENE) {
-        // A laboratory job's figures change with every update: a line a second at most, and
-        // one at every change of stage, phase or state.
-        line = LabJobLine(last);
-        const std::string where = StateText(last.state()) + p.stage() + p.phase() +
-                                  std::to_string(p.test_index());
-        const auto now = std::chrono::steady_clock::now();
-        due = where != last_where || now - last_print >= std::chrono::seconds(1);
-        if (due) {
-          last_where = where;
-          last_print = now;
-        }
+                    100.0 * p.fraction(), p.simulated_time_s(), p.kinetic_energy_j(), p.eta_s(),
+                    StateText(last.state()));
       } else {
-        char b[256];
-        std::snprintf(b, sizeof(b),
-                      "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
-                      last.name().c_str(), StateText(last.state()),
-                      static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
-                      p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
-        line = b;
+        std::string line;
+        bool due = true;
+        if (last.kind() != v1::JOB_KIND_SCENE) {
+          // A laboratory job's figures change with every update: a line a second at most, and
+          // one at every change of stage, phase or state.
+          line = LabJobLine(last);
+          const std::string where = StateText(last.state()) + p.stage() + p.phase() +
+                                    std::to_string(p.test_index());
+          const auto now = std::chrono::steady_clock::now();
+          due = where != last_where || now - last_print >= std::chrono::seconds(1);
+          if (due) {
+            last_where = where;
+            last_print = now;
+          }
+        } else {
+          char b[256];
+          std::snprintf(b, sizeof(b),
+                        "%s %s step %lld/%lld t = %.6g s fraction %.3f kinetic energy %.4e J",
+                        last.name().c_str(), StateText(last.state()),
+                        static_cast<long long>(p.step()), static_cast<long long>(p.total_steps()),
+                        p.simulated_time_s(), p.fraction(), p.kinetic_energy_j());
+          line = b;
+        }
+        if (due && line != last_line) std::printf("%s\n", line.c_str());
+        if (due) last_line = line;
       }
-      if (due && line != last_line) std::printf("%s\n", line.c_str());
-      if (due) last_line = line;
+      if (update.has_force_chains() && !connection.json) {
+        const v1::ForceChainSnapshot& f = update.force_chains();
+        std::printf("%sforce chains at t = %.6g s: %d contacts, %d strong (mean normal force %.4e N)\n",
+                    tty ? "\n" : "", f.simulated_time_s(), f.contact_count(), f.strong_size(),
+                    f.mean_normal_force_n());
+      }
+      std::fflush(stdout);
     }
-    if (update.has_force_chains() && !connection.json) {
-      const v1::ForceChainSnapshot& f = update.force_chains();
-      std::printf("%sforce chains at t = %.6g s: %d contacts, %d strong (mean normal force %.4e N)\n",
-                  tty ? "\n" : "", f.simulated_time_s(), f.contact_count(), f.strong_size(),
-                  f.mean_normal_force_n());
+    s = reader->Finish();
+    // This client never cancels the stream: CANCELLED too is the server going away.
+    const bool broken = s.error_code() == grpc::StatusCode::UNAVAILABLE ||
+                        s.error_code() == grpc::StatusCode::CANCELLED;
+    const double quiet_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - last_heard).count();
+    ended = !broken || IsTerminalState(last.state()) || quiet_s > connection.timeout_s;
+    if (!ended) {
+      if (!connection.json && !tty) {
+        std::printf("%s: the server went away; waiting for it to come back\n", name.c_str());
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
     }
-    std::fflush(stdout);
   }
   if (tty) std::printf("\n");
-  grpc::Status s = reader->Finish();
   if (!s.ok()) return Report(s);
   if (!connection.json) PrintJob(last);
   if (final_job != nullptr) *final_job = last;
@@ -463,13 +530,16 @@ int WatchJobUntilDone(const ConnectionOptions& connection, const std::string& na
 }
 
 int ServiceCommands::Cancel() const {
-  auto stub = Connect(connection_);
-  grpc::ClientContext ctx;
-  Prepare(ctx, connection_, true);
   v1::CancelJobRequest request;
   request.set_name(JobName(name_));
   v1::Job job;
-  if (grpc::Status s = stub->CancelJob(&ctx, request, &job); !s.ok()) return Report(s);
+  // Repeating a cancel is harmless: a job it already ended answers FAILED_PRECONDITION.
+  if (grpc::Status s = CallUntilAnswered(connection_, [&](v1::Jobs::Stub& stub, grpc::ClientContext& ctx) {
+        return stub.CancelJob(&ctx, request, &job);
+      });
+      !s.ok()) {
+    return Report(s);
+  }
   if (connection_.json) {
     job.clear_spec();
     std::printf("%s\n", ToJson(job).c_str());
@@ -487,7 +557,6 @@ int FetchResult(const ConnectionOptions& connection, const std::string& job,
   std::error_code ec;
   std::int64_t have = fs::exists(part, ec) ? static_cast<std::int64_t>(fs::file_size(part, ec)) : 0;
   const std::int64_t resumed_at = have;
-  auto stub = Connect(connection);
   std::int64_t total = -1;
   std::string digest;
   std::int64_t fetched_now = 0;
@@ -498,6 +567,10 @@ int FetchResult(const ConnectionOptions& connection, const std::string& job,
       std::fprintf(stderr, "error: cannot write '%s'\n", part.c_str());
       return kExitOther;
     }
+    // Each try on a fresh channel, once the server answers (≤ --timeout).
+    std::shared_ptr<grpc::Channel> channel = ConnectedChannel(connection);
+    if (!channel) break;
+    auto stub = v1::Jobs::NewStub(channel);
     grpc::ClientContext ctx;
     Prepare(ctx, connection, false);
     v1::ReadResultRequest request;

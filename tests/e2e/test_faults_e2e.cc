@@ -8,7 +8,13 @@
 #include <gtest/gtest.h>
 #include <httplib.h>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <future>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -366,6 +372,79 @@ TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHt
   EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "evil.example"}})->status, 403);
   EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "graindemd.example:9464"}})->status, 200);
   EXPECT_EQ(http_->Get("/readyz", {{"Host", "evil.example"}})->status, 200);  // probes: any Host
+}
+
+
+// --- The client across a restart ------------------------------------------------------------
+
+// A loopback port free now (the restarted server must come back on the same one).
+int FreePort() {
+  const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  a.sin_port = 0;
+  ::bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
+  socklen_t n = sizeof a;
+  ::getsockname(fd, reinterpret_cast<sockaddr*>(&a), &n);
+  ::close(fd);
+  return ntohs(a.sin_port);
+}
+
+TEST_F(FaultsE2E, TheClientWaitsForAServerThatIsRestartingAndWatchFollowsTheJobAcrossIt) {
+  const std::string listen = "127.0.0.1:" + std::to_string(FreePort());
+  auto restart = [&] {
+    server_ = MakeServer({"--checkpoint-interval", "0.2"});
+    server_->SetListen(listen);
+    Started();
+  };
+  restart();
+  const std::string at = " --server " + listen + " --timeout 20";
+  SphereDropOptions o;
+  o.spheres = 64;
+  o.duration_s = 0.4;
+  v1::Job job;
+  ASSERT_TRUE(Submit(o, &job).ok());
+  // watch, started while the job runs; the server is killed and back 0.3 s later.
+  auto watch = std::async(std::launch::async, [&] { return RunClient("watch " + job.name() + at); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(400));
+  ASSERT_EQ(Get(job.name()).state(), v1::RUNNING) << "the job must outlast the kill";
+  server_->Kill();
+  const auto down = Clock::now();
+  auto status = std::async(std::launch::async, [&] { return RunClient("status " + job.name() + at); });
+  std::ofstream(Path("scene.json")) << SphereDropSceneJson(SphereDropOptions{8, 0.005});
+  auto submit = std::async(std::launch::async, [&] {
+    return RunClient("submit " + Path("scene.json") + " --request-id across-restart" + at);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  restart();
+  const CliResult st = status.get();
+  const double answered_after = SecondsSince(down);
+  EXPECT_EQ(st.exit_code, 0) << st.output;
+  EXPECT_NE(st.output.find(job.name()), std::string::npos) << st.output;
+  std::printf("status asked while the server was down: answered %.2f s after the kill "
+              "(server down 0.3 s + start)\n", answered_after);
+  const CliResult sub = submit.get();
+  EXPECT_EQ(sub.exit_code, 0) << sub.output;
+  const CliResult w = watch.get();
+  EXPECT_EQ(w.exit_code, 0) << w.output;
+  EXPECT_NE(w.output.find("SUCCEEDED"), std::string::npos) << w.output;
+  EXPECT_NE(w.output.find("the server went away"), std::string::npos) << w.output;
+  EXPECT_EQ(WaitTerminal(job.name(), 30.0).state(), v1::SUCCEEDED) << server_->log();
+  // One job for the request id, however often the submit was tried.
+  grpc::ClientContext ctx;
+  v1::ListJobsRequest list;
+  v1::ListJobsResponse all;
+  ASSERT_TRUE(server_->Jobs()->ListJobs(&ctx, list, &all).ok());
+  int with_id = 0;
+  for (const v1::Job& j : all.jobs()) with_id += j.request_id() == "across-restart" ? 1 : 0;
+  EXPECT_EQ(with_id, 1);
+  // With no server at all it gives up at --timeout with exit 7 (UNAVAILABLE).
+  server_->Kill();
+  const auto start = Clock::now();
+  const CliResult gone = RunClient("status " + job.name() + " --server " + listen + " --timeout 1");
+  EXPECT_EQ(gone.exit_code, 7) << gone.output;
+  EXPECT_LT(SecondsSince(start), 5.0);
 }
 
 }  // namespace
