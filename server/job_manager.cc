@@ -1,5 +1,7 @@
 #include "server/job_manager.h"
 
+#include <google/protobuf/io/coded_stream.h>
+#include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 #include <omp.h>
 #include <spdlog/spdlog.h>
 
@@ -625,6 +627,18 @@ void JobManager::RunJob(Entry& entry) {
 
 namespace {
 
+// SHA-256 of the spec's deterministic serialisation: what a checkpoint must have been made of.
+std::string SpecDigest(const v1::JobSpec& spec) {
+  std::string bytes;
+  {
+    google::protobuf::io::StringOutputStream raw(&bytes);
+    google::protobuf::io::CodedOutputStream out(&raw);
+    out.SetSerializationDeterministic(true);
+    spec.SerializeToCodedStream(&out);
+  }
+  return Sha256Hex(bytes);
+}
+
 // Size and digest of a finished result file.
 Status DescribeResultFile(const std::string& path, const std::string& file_name,
                           v1::ResultInfo* info) {
@@ -649,6 +663,8 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   o.cancel = &entry.cancel;
   o.interrupt = &interrupt_;
   o.work_dir = store_.WorkDir(id);
+  o.job_id = entry.job.name();
+  o.spec_digest = SpecDigest(entry.job.spec());
   o.checkpoint_interval_s = options_.checkpoint_interval_s;
   o.progress_interval_s = options_.progress_interval_s;
   o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
@@ -675,6 +691,10 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   };
   StatusOr<jobs::SceneJobResult> result = jobs::RunSceneJob(spec.scene, o);
   if (!result.ok()) return result.status();
+  if (!result->refused_checkpoint.empty()) {
+    spdlog::warn("{}: {}; it was discarded and the job ran from step 0", entry.job.name(),
+                 result->refused_checkpoint);
+  }
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, "result.h5", &info); !s.ok()) return s;
   const RunSummary& s = result->summary;

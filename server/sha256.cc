@@ -37,4 +37,17 @@ StatusOr<std::string> Sha256OfFile(const std::string& path) {
   return hex;
 }
 
+std::string Sha256Hex(const std::string& bytes) {
+  unsigned char digest[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  EVP_Digest(bytes.data(), bytes.size(), digest, &len, EVP_sha256(), nullptr);
+  std::string hex;
+  char two[3];
+  for (unsigned int k = 0; k < len; ++k) {
+    std::snprintf(two, sizeof(two), "%02x", digest[k]);
+    hex += two;
+  }
+  return hex;
+}
+
 }  // namespace graindem::server

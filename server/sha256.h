@@ -9,5 +9,7 @@
 namespace graindem::server {
 
 StatusOr<std::string> Sha256OfFile(const std::string& path);
+// SHA-256 of bytes in memory, as lowercase hex.
+std::string Sha256Hex(const std::string& bytes);
 
 }  // namespace graindem::server

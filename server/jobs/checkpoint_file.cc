@@ -11,7 +11,7 @@ namespace graindem::jobs {
 
 namespace {
 
-constexpr char kMagic[8] = {'G', 'D', 'C', 'K', 'P', 'T', '0', '1'};
+constexpr char kMagic[8] = {'G', 'D', 'C', 'K', 'P', 'T', '0', '2'};  // 02: with job id, digest
 constexpr char kTrailer[8] = {'G', 'D', 'C', 'K', 'E', 'N', 'D', '!'};
 
 class Writer {
@@ -39,6 +39,10 @@ class Writer {
     flat.reserve(4 * v.size());
     for (const Quat& q : v) flat.insert(flat.end(), {q.w(), q.x(), q.y(), q.z()});
     Array(flat);
+  }
+  void Text(const std::string& t) {
+    Value(static_cast<std::uint64_t>(t.size()));
+    out_.append(t);
   }
   void Raw(const char* p, size_t n) { out_.append(p, n); }
   std::string Take() { return std::move(out_); }
@@ -83,6 +87,13 @@ class Reader {
     }
     return true;
   }
+  bool Text(std::string& t) {
+    std::uint64_t n = 0;
+    if (!Value(n) || n > in_.size() - pos_ || n > 4096) return false;
+    t.assign(in_.data() + pos_, n);
+    pos_ += n;
+    return true;
+  }
   bool Expect(const char (&tag)[8]) {
     if (in_.size() - pos_ < 8 || std::memcmp(in_.data() + pos_, tag, 8) != 0) return false;
     pos_ += 8;
@@ -99,7 +110,7 @@ class Reader {
 template <class Io, class S>
 bool Fields(Io& io, S& c) {
   auto& s = c.state;
-  return io.Value(c.segments_committed) && io.Value(c.compute_seconds) &&
+  return io.Text(c.job_id) && io.Text(c.spec_digest) && io.Value(c.segments_committed) && io.Value(c.compute_seconds) &&
          io.Value(c.kinetic_energy_initial) && io.Value(s.time) && io.Value(s.step) &&
          io.Array(s.position) && io.Array(s.velocity) && io.Array(s.angular_velocity) &&
          io.Array(s.force) && io.Array(s.torque) && io.Array(s.orientation) &&
@@ -119,6 +130,10 @@ class ChainWriter {
   template <class V>
   bool Array(const V& v) {
     w.Array(v);
+    return true;
+  }
+  bool Text(const std::string& t) {
+    w.Text(t);
     return true;
   }
   Writer w;

@@ -1,4 +1,4 @@
-// A job checkpoint: the engine's WorldState (bit-exact continuation) plus what the job runner
+// A job checkpoint: whose it is (job id and spec digest), the engine's WorldState (bit-exact continuation) plus what the job runner
 // needs to go on from there: how many result segments are already committed, and the
 // engine time spent so far. Binary, little-endian host layout, written atomically; a file from
 // another build or a torn file is rejected (DATA_LOSS) rather than half-read.
@@ -13,6 +13,10 @@
 namespace graindem::jobs {
 
 struct Checkpoint {
+  // Whose it is: the job's name (jobs/{id}) and a digest of its spec. A checkpoint found in a
+  // work folder is taken only by the job and spec that wrote it.
+  std::string job_id;
+  std::string spec_digest;
   WorldState state;
   std::int32_t segments_committed = 0;  // result segments 0 … n−1 are complete on disk
   double compute_seconds = 0.0;         // engine wall-clock time before this checkpoint [s]

@@ -86,6 +86,19 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
     std::filesystem::create_directories(options.work_dir, ec);
     if (ec) return Internal("work folder '" + options.work_dir + "': " + ec.message());
     StatusOr<Checkpoint> saved = ReadCheckpointFile(CheckpointPath(options.work_dir));
+    if (saved.ok() && (saved->job_id != options.job_id || saved->spec_digest != options.spec_digest)) {
+      // Another job's (or another spec's) state must never continue as this one's.
+      result.refused_checkpoint =
+          saved->job_id != options.job_id
+              ? "the checkpoint in the work folder is of '" + saved->job_id + "', not '" + options.job_id + "'"
+              : "the checkpoint in the work folder is of another spec (digest " +
+                    saved->spec_digest.substr(0, 12) + "…, this job's " +
+                    options.spec_digest.substr(0, 12) + "…)";
+      std::filesystem::remove_all(options.work_dir, ec);
+      std::filesystem::create_directories(options.work_dir, ec);
+      if (ec) return Internal("work folder '" + options.work_dir + "': " + ec.message());
+      saved = NotFound("refused");
+    }
     if (saved.ok()) {
       if (Status s = world.ImportState(saved->state); !s.ok()) {
         return Status(StatusCode::kDataLoss, "checkpoint does not fit the scene: " + s.message());
@@ -177,6 +190,8 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
       writer.reset();
     }
     Checkpoint c;
+    c.job_id = options.job_id;
+    c.spec_digest = options.spec_digest;
     c.state = wd.ExportState();
     c.segments_committed = progress_state.segments_committed + (with_file ? 1 : 0);
     c.compute_seconds = progress_state.compute_seconds + SecondsSince(segment_start);

@@ -38,6 +38,10 @@ struct SceneJobOptions {
   // Set → write a checkpoint and stop with UNAVAILABLE (the job resumes later).
   const std::atomic<bool>* interrupt = nullptr;
   std::string work_dir;                 // checkpoints and result segments; empty → none
+  // Written into every checkpoint; a checkpoint in work_dir with another job id or spec digest
+  // is refused (the work folder is cleared and the run starts from step 0).
+  std::string job_id;
+  std::string spec_digest;
   double checkpoint_interval_s = 30.0;  // wall clock between checkpoints [s]; ≤ 0 → only on interrupt
   double progress_interval_s = 0.02;    // at most one progress call per this wall time [s]
   // Called at time-series samples (at most once per progress_interval_s, and always at the
@@ -51,6 +55,7 @@ struct SceneJobResult {
   RunSummary summary;
   bool resumed = false;          // continued from a checkpoint
   std::int64_t resumed_from_step = 0;
+  std::string refused_checkpoint;  // why a checkpoint found was not taken; empty if none was
 };
 
 StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene, const SceneJobOptions& options);

@@ -120,6 +120,54 @@ TEST_F(SceneJobRunner, InterruptedAndResumedRunsEqualAnUninterruptedOne) {
   EXPECT_EQ(testing::CompareResultFiles(plain.output_path, job.output_path), "");
 }
 
+TEST_F(SceneJobRunner, ACheckpointOfAnotherJobOrSpecIsRefusedAndTheRunStartsOver) {
+  SceneJobOptions plain;
+  plain.output_path = Path("plain.h5");
+  plain.scene_json = json_;
+  auto reference = RunSceneJob(scene_, plain);
+  ASSERT_TRUE(reference.ok()) << reference.status().message();
+
+  SceneJobOptions job;
+  job.scene_json = json_;
+  job.work_dir = Path("work");
+  job.job_id = "jobs/first";
+  job.spec_digest = "digest-of-the-first-spec";
+  job.checkpoint_interval_s = 0.0;
+  job.progress_interval_s = 0.0;
+  std::atomic<bool> interrupt{false};
+  job.interrupt = &interrupt;
+  job.progress = [&](const World& w, const SceneJobProgress& p) {
+    if (w.step_count() >= p.total_steps / 2) interrupt = true;
+  };
+  for (const auto& [id, digest] : {std::pair<std::string, std::string>{"jobs/second", job.spec_digest},
+                                   {"jobs/first", "digest-of-another-spec"}}) {
+    interrupt = false;
+    job.job_id = "jobs/first";
+    job.spec_digest = "digest-of-the-first-spec";
+    job.output_path = Path("first.h5");
+    ASSERT_EQ(RunSceneJob(scene_, job).status().code(), StatusCode::kUnavailable);
+    auto saved = ReadCheckpointFile(CheckpointPath(job.work_dir));
+    ASSERT_TRUE(saved.ok());
+    EXPECT_EQ(saved->job_id, "jobs/first");
+    EXPECT_EQ(saved->spec_digest, "digest-of-the-first-spec");
+    // The same folder offered to another job id, or to the same id with another spec.
+    SceneJobOptions other = job;
+    other.interrupt = nullptr;
+    other.progress = nullptr;
+    other.job_id = id;
+    other.spec_digest = digest;
+    other.output_path = Path("other.h5");
+    auto r = RunSceneJob(scene_, other);
+    ASSERT_TRUE(r.ok()) << r.status().message();
+    EXPECT_FALSE(r->resumed);
+    EXPECT_NE(r->refused_checkpoint.find(id == "jobs/second" ? "jobs/first" : "another spec"),
+              std::string::npos)
+        << r->refused_checkpoint;
+    EXPECT_EQ(r->summary.kinetic_energy_final, reference->summary.kinetic_energy_final);
+    fs::remove_all(job.work_dir);
+  }
+}
+
 TEST_F(SceneJobRunner, CancelledRunLeavesNoResult) {
   SceneJobOptions job;
   job.output_path = Path("cancelled.h5");
