@@ -244,6 +244,18 @@ JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* statu
 }
 
 grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* out) {
+  // The retry of a request that was already accepted answers with its job, before validation:
+  // what the job did since (a template it made, a limit changed at a restart) must not turn
+  // the retry into a refusal.
+  if (!request.request_id().empty()) {
+    std::lock_guard lock(mu_);
+    auto known = by_request_id_.find(request.request_id());
+    if (known != by_request_id_.end() &&
+        jobs_.at(known->second)->job.spec().SerializeAsString() == request.spec().SerializeAsString()) {
+      *out = jobs_.at(known->second)->job;
+      return grpc::Status::OK;
+    }
+  }
   ValidatedJob validated;
   if (grpc::Status s = ValidateSubmit(request, options_.limits, options_.catalog, &validated);
       !s.ok()) {

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 #include <sstream>
+#include <unordered_map>
 
 #include "engine/physics/time_step.h"
 
@@ -35,6 +36,32 @@ Status Finite(const Vec3& v, const std::string& field) {
   return InvalidArgument(field + " must be finite");
 }
 
+// The ranges every scene must stay in: far beyond any granular laboratory, and tight enough
+// that a run cannot overflow to inf within its step limit (a non-finite position is undefined
+// behaviour in the neighbour grid).
+constexpr double kMaxCoordinate = 1e3;      // |position|, |wall point| [m]
+constexpr double kMaxSpeed = 1e3;           // |velocity| of bodies and walls [m/s]
+constexpr double kMaxAngularSpeed = 1e6;    // [rad/s]
+constexpr double kMaxGravity = 1e4;         // |g| [m/s2], about 1000 g
+constexpr double kMaxRadius = 10.0;         // sphere and member radius [m]
+constexpr double kMaxDensity = 1e6;         // [kg/m3]
+constexpr double kMaxSpeedLimit = 1e5;      // max_speed_m_s [m/s]
+
+// Finite with magnitude at most `max`.
+Status Bounded(const Vec3& v, double max, const std::string& field, const char* unit) {
+  const double n = v.norm();
+  if (v.allFinite() && n <= max) return Status::Ok();
+  return InvalidArgument(field + " = (" + Num(v.x()) + ", " + Num(v.y()) + ", " + Num(v.z()) +
+                         ") has magnitude " + Num(n) + ", outside the allowed range [0, " +
+                         Num(max) + "] " + unit);
+}
+
+Status AtMost(double v, double max, const std::string& field, const char* unit) {
+  if (v <= max) return Status::Ok();
+  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, " + Num(max) +
+                         "] " + unit);
+}
+
 Status UnitVector(const Vec3& v, const std::string& field) {
   const double n = v.norm();
   if (std::isfinite(n) && n > 0.0) return Status::Ok();
@@ -53,10 +80,16 @@ Status ValidateScene(const SceneDescription& scene) {
     const SphereSpec& b = scene.spheres[i];
     const std::string at = Idx("bodies", i);
     if (Status s = Positive(b.radius, at + ".radius_m", "m"); !s.ok()) return s;
+    if (Status s = AtMost(b.radius, kMaxRadius, at + ".radius_m", "m"); !s.ok()) return s;
     if (Status s = Positive(b.density, at + ".density_kg_m3", "kg/m3"); !s.ok()) return s;
-    if (Status s = Finite(b.position, at + ".position_m"); !s.ok()) return s;
-    if (Status s = Finite(b.velocity, at + ".velocity_m_s"); !s.ok()) return s;
-    if (Status s = Finite(b.angular_velocity, at + ".angular_velocity_rad_s"); !s.ok()) return s;
+    if (Status s = AtMost(b.density, kMaxDensity, at + ".density_kg_m3", "kg/m3"); !s.ok()) return s;
+    if (Status s = Bounded(b.position, kMaxCoordinate, at + ".position_m", "m"); !s.ok()) return s;
+    if (Status s = Bounded(b.velocity, kMaxSpeed, at + ".velocity_m_s", "m/s"); !s.ok()) return s;
+    if (Status s = Bounded(b.angular_velocity, kMaxAngularSpeed, at + ".angular_velocity_rad_s",
+                           "rad/s");
+        !s.ok()) {
+      return s;
+    }
     if (b.material < 0 || b.material >= n_mat) {
       return InvalidArgument(at + ".material does not name a defined material");
     }
@@ -90,6 +123,7 @@ Status ValidateScene(const SceneDescription& scene) {
     for (size_t m = 0; m < c.member_offsets.size(); ++m) {
       const std::string mat = at + ".members[" + std::to_string(m) + "]";
       if (Status s = Positive(c.member_radii[m], mat + ".radius_m", "m"); !s.ok()) return s;
+      if (Status s = AtMost(c.member_radii[m], kMaxRadius, mat + ".radius_m", "m"); !s.ok()) return s;
       if (Status s = Finite(c.member_offsets[m], mat + ".offset_m"); !s.ok()) return s;
       const double reach = c.member_offsets[m].norm() + c.member_radii[m];
       if (reach > 3.0 * size) {
@@ -107,20 +141,53 @@ Status ValidateScene(const SceneDescription& scene) {
     if (c.material < 0 || c.material >= n_mat) {
       return InvalidArgument(at + ".material does not name a defined material");
     }
-    if (Status s = Finite(c.position, at + ".position_m"); !s.ok()) return s;
-    if (Status s = Finite(c.velocity, at + ".velocity_m_s"); !s.ok()) return s;
-    if (Status s = Finite(c.angular_velocity, at + ".angular_velocity_rad_s"); !s.ok()) return s;
+    if (Status s = Bounded(c.position, kMaxCoordinate, at + ".position_m", "m"); !s.ok()) return s;
+    if (Status s = Bounded(c.velocity, kMaxSpeed, at + ".velocity_m_s", "m/s"); !s.ok()) return s;
+    if (Status s = Bounded(c.angular_velocity, kMaxAngularSpeed, at + ".angular_velocity_rad_s",
+                           "rad/s");
+        !s.ok()) {
+      return s;
+    }
     const double qn = c.orientation.coeffs().norm();
     if (!(qn > 0.0) || !std::isfinite(qn)) {
       return InvalidArgument(at + ".orientation must be a non-zero finite quaternion");
     }
   }
+  // Two bodies with one centre have no contact normal (0/0): the first step would turn them
+  // into NaN. Exact duplicates (a copied list entry) are found in O(n) by hashing the centres.
+  {
+    struct Hash {
+      size_t operator()(const Vec3& v) const {
+        size_t h = 0;
+        for (int k = 0; k < 3; ++k) h = h * 1000003u ^ std::hash<double>{}(v[k] + 0.0);
+        return h;
+      }
+    };
+    struct Equal {
+      bool operator()(const Vec3& a, const Vec3& b) const { return a == b; }
+    };
+    std::unordered_map<Vec3, std::string, Hash, Equal> centres;
+    centres.reserve(scene.spheres.size() + scene.clumps.size());
+    auto place = [&](const Vec3& p, const std::string& at) -> Status {
+      auto [it, fresh] = centres.emplace(p, at);
+      if (fresh) return Status::Ok();
+      return InvalidArgument(at + ".position_m = (" + Num(p.x()) + ", " + Num(p.y()) + ", " +
+                             Num(p.z()) + ") m is the centre of " + it->second +
+                             " too: two bodies cannot share a centre");
+    };
+    for (size_t i = 0; i < scene.spheres.size(); ++i) {
+      if (Status s = place(scene.spheres[i].position, Idx("bodies", i)); !s.ok()) return s;
+    }
+    for (size_t i = 0; i < scene.clumps.size(); ++i) {
+      if (Status s = place(scene.clumps[i].position, Idx("clumps", i)); !s.ok()) return s;
+    }
+  }
   for (size_t i = 0; i < scene.walls.size(); ++i) {
     const Wall& w = scene.walls[i];
     const std::string at = Idx("walls", i);
-    if (Status s = Finite(w.point, at + ".point"); !s.ok()) return s;
+    if (Status s = Bounded(w.point, kMaxCoordinate, at + ".point", "m"); !s.ok()) return s;
     if (Status s = UnitVector(w.normal, at + ".normal"); !s.ok()) return s;
-    if (Status s = Finite(w.velocity, at + ".velocity_m_s"); !s.ok()) return s;
+    if (Status s = Bounded(w.velocity, kMaxSpeed, at + ".velocity_m_s", "m/s"); !s.ok()) return s;
     if (w.material < 0 || w.material >= n_mat) {
       return InvalidArgument(at + ".material does not name a defined material");
     }
@@ -133,7 +200,7 @@ Status ValidateScene(const SceneDescription& scene) {
       if (Status s = Positive(w.half_v, at + ".plate.half_size_v_m", "m"); !s.ok()) return s;
     }
   }
-  if (Status s = Finite(scene.gravity, "gravity_m_s2"); !s.ok()) return s;
+  if (Status s = Bounded(scene.gravity, kMaxGravity, "gravity_m_s2", "m/s2"); !s.ok()) return s;
   if (Status s = Positive(scene.duration, "duration_s", "s"); !s.ok()) return s;
   if (scene.time_step != 0.0) {
     if (Status s = Positive(scene.time_step, "time_step.dt_s", "s"); !s.ok()) return s;
@@ -171,6 +238,7 @@ Status ValidateScene(const SceneDescription& scene) {
                            "] m (4 x the largest sphere radius; 0 = half the smallest radius)");
   }
   if (Status s = NonNegative(scene.max_speed, "max_speed_m_s", "m/s"); !s.ok()) return s;
+  if (Status s = AtMost(scene.max_speed, kMaxSpeedLimit, "max_speed_m_s", "m/s"); !s.ok()) return s;
   return Status::Ok();
 }
 

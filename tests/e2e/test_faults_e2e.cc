@@ -25,6 +25,7 @@
 #include <thread>
 
 #include "tests/e2e/server_process.h"
+#include "tests/server/hdf5_compare.h"
 #include "tests/server/sphere_drop_scene.h"
 #include "tests/support/test_dir.h"
 
@@ -445,6 +446,129 @@ TEST_F(FaultsE2E, TheClientWaitsForAServerThatIsRestartingAndWatchFollowsTheJobA
   const CliResult gone = RunClient("status " + job.name() + " --server " + listen + " --timeout 1");
   EXPECT_EQ(gone.exit_code, 7) << gone.output;
   EXPECT_LT(SecondsSince(start), 5.0);
+}
+
+
+// --- kill -9 at random moments --------------------------------------------------------------
+
+TEST_F(FaultsE2E, RandomKillsOfEveryJobKindLoseNothingDuplicateNothingAndChangeNoResult) {
+  const std::string box =
+      R"("particle_count": 12, "box_size_m": {"x": 0.006, "y": 0.006, "z": 0.01}, "wall_speed_m_s": 0.5)";
+  SphereDropOptions drop;
+  drop.spheres = 64;
+  drop.duration_s = 0.1;
+  v1::JobSpec scene;
+  scene.set_scene_json(SphereDropSceneJson(drop));
+  std::vector<std::pair<std::string, v1::JobSpec>> kinds = {{"scene", scene}};
+  for (const auto& [kind, json] : std::vector<std::pair<std::string, std::string>>{
+           {"specimen", "{\"specimen\": {" + box + "}}"},
+           {"shear", "{\"shear_test\": {\"specimen\": {" + box + "}, \"shear\": {\"max_shear_ratio\": 0.01}}}"},
+           {"campaign", "{\"campaign\": {\"specimen\": {" + box +
+                            "}, \"normal_stresses_pa\": [25000, 50000], \"shear\": {\"max_shear_ratio\": 0.01}}}"},
+           {"template", R"({"template_build": {"template_id": "killsand", "virtual_sand": {"count": 2}}})"}}) {
+    v1::JobSpec spec;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &spec).ok()) << json;
+    kinds.emplace_back(kind, spec);
+  }
+  // The same job ids on both servers: a template records the job that made it.
+  auto submit = [&](const std::string& request_id, const v1::JobSpec& spec, v1::Job* job) {
+    v1::SubmitJobRequest req;
+    *req.mutable_spec() = spec;
+    req.set_request_id(request_id);
+    req.set_job_id("jobs/k" + request_id.substr(request_id.find('-')));
+    grpc::ClientContext ctx;
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
+    return server_->Jobs()->SubmitJob(&ctx, req, job);
+  };
+  const std::vector<std::string> args = {"--max-attempts", "1000", "--checkpoint-interval", "0.2"};
+
+  // The reference: every kind once, uninterrupted.
+  std::map<std::string, std::string> reference;  // kind → result file
+  std::map<std::string, std::string> reference_jobs;  // kind → job name
+  server_ = std::make_unique<ServerProcess>(Path("reference"), args);
+  ASSERT_TRUE(server_->Start()) << server_->log();
+  for (const auto& [kind, spec] : kinds) {
+    v1::Job job;
+    ASSERT_TRUE(submit("ref-" + kind, spec, &job).ok());
+    reference[kind] = Path("reference") + "/jobs/" + job.name().substr(5) + "/result.h5";
+    reference_jobs[kind] = job.name();
+  }
+  for (const auto& [kind, name] : reference_jobs) {
+    ASSERT_EQ(WaitTerminal(name, 60.0).state(), v1::SUCCEEDED) << kind << "\n" << server_->log();
+  }
+  server_->Kill();
+
+  // The same jobs on another server, killed with SIGKILL at random moments; one more small
+  // scene job is submitted before each kill (acknowledged ⇒ must survive).
+  std::mt19937_64 rng(18);
+  std::uniform_int_distribution<int> pause_ms(150, 700);
+  auto start_b = [&] {
+    server_ = std::make_unique<ServerProcess>(Path("data"), args);
+    ASSERT_TRUE(server_->Start()) << server_->log();
+  };
+  start_b();
+  std::map<std::string, std::string> names;  // request id → job name
+  for (const auto& [kind, spec] : kinds) {
+    v1::Job job;
+    ASSERT_TRUE(submit("job-" + kind, spec, &job).ok());
+    names["job-" + kind] = job.name();
+  }
+  SphereDropOptions small;
+  small.spheres = 8;
+  small.duration_s = 0.005;
+  v1::JobSpec extra;
+  extra.set_scene_json(SphereDropSceneJson(small));
+  const auto kill_phase = Clock::now();
+  int kills = 0, killed_running = 0;
+  for (; kills < 12; ++kills) {
+    v1::Job job;
+    const std::string id = "extra-" + std::to_string(kills);
+    ASSERT_TRUE(submit(id, extra, &job).ok()) << server_->log();
+    names[id] = job.name();
+    std::this_thread::sleep_for(std::chrono::milliseconds(pause_ms(rng)));
+    grpc::ClientContext ctx;
+    v1::ListJobsRequest list;
+    list.add_states(v1::RUNNING);
+    v1::ListJobsResponse running;
+    if (server_->Jobs()->ListJobs(&ctx, list, &running).ok() && running.jobs_size() > 0) ++killed_running;
+    server_->Kill();
+    start_b();
+  }
+  const double kill_s = SecondsSince(kill_phase);
+  // Every acknowledged job finishes once, SUCCEEDED; resubmitting its request id finds it.
+  for (const auto& [id, name] : names) {
+    EXPECT_EQ(WaitTerminal(name, 90.0).state(), v1::SUCCEEDED) << id << "\n" << server_->log();
+  }
+  grpc::ClientContext ctx;
+  v1::ListJobsRequest list;
+  list.set_page_size(1000);
+  v1::ListJobsResponse all;
+  ASSERT_TRUE(server_->Jobs()->ListJobs(&ctx, list, &all).ok());
+  EXPECT_EQ(all.jobs_size(), static_cast<int>(names.size())) << "lost or duplicated jobs";
+  int attempts = 0;
+  for (const v1::Job& j : all.jobs()) attempts += j.attempts();
+  for (const auto& [id, name] : names) {
+    v1::Job again;
+    const v1::JobSpec& spec = id.rfind("extra-", 0) == 0 ? extra
+                              : [&]() -> const v1::JobSpec& {
+                                  for (const auto& [kind, sp] : kinds) {
+                                    if ("job-" + kind == id) return sp;
+                                  }
+                                  return extra;
+                                }();
+    const grpc::Status st = submit(id, spec, &again);
+    ASSERT_TRUE(st.ok()) << id << ": " << st.error_message();
+    EXPECT_EQ(again.name(), name) << id;
+  }
+  // Identical results: every dataset and attribute but the machine's (wall time, rebuilds).
+  for (const auto& [kind, file] : reference) {
+    const std::string mine = Path("data") + "/jobs/" + names["job-" + kind].substr(5) + "/result.h5";
+    EXPECT_EQ(CompareResultFiles(file, mine), "") << kind;
+  }
+  std::printf("kill -9: %d kills in %.1f s (%d with a job running), %zu jobs of 5 kinds, %d runs "
+              "in all: none lost, none duplicated, results equal to the uninterrupted run\n",
+              kills, kill_s, killed_running, names.size(), attempts);
+  EXPECT_GE(killed_running, 8);
 }
 
 }  // namespace

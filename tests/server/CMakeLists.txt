@@ -5,3 +5,8 @@ target_link_libraries(graindem_service_test_support PUBLIC HDF5::HDF5 PRIVATE gr
 
 graindem_test(server_runner_tests SOURCES test_scene_job_runner.cc
   LIBS graindem_jobs graindem_service_test_support)
+
+# A seeded random mutator of valid job specs against the real validation path, for a bounded
+# time (GRAINDEM_FUZZ_SECONDS, 20 s here): no crash, every refusal names a field.
+graindem_test(validation_fuzz_tests SOURCES test_validation_fuzz.cc
+  LIBS graindem_service_common graindem_service_test_support)

@@ -10,7 +10,7 @@ namespace graindem::testing {
 
 namespace {
 
-const std::set<std::string> kMachineAttributes = {"wall_time_s", "neighbor_rebuilds"};
+const std::set<std::string> kMachineAttributes = {"wall_time_s", "neighbor_rebuilds", "build_seconds"};
 
 std::vector<char> RawDataset(const H5::DataSet& d, std::vector<hsize_t>& dims) {
   H5::DataSpace space = d.getSpace();
