@@ -730,6 +730,9 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   o.cancel = &entry.cancel;
   o.interrupt = &interrupt_;
   o.progress_interval_s = options_.progress_interval_s;
+  o.work_dir = store_.WorkDir(id);
+  o.job_id = entry.job.name();
+  o.spec_digest = SpecDigest(entry.job.spec());
   o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
     OnProgress(entry, &w, [&p](v1::Progress* pr) { jobs::ToProgressProto(p, pr); });
   };
@@ -738,6 +741,9 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   OnProgress(entry, nullptr, [first](v1::Progress* pr) { pr->set_stage(first); });
   StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
   if (!r.ok()) return r.status();
+  if (r->resumed_after_specimen) {
+    spdlog::info("{}: resumed after its specimen stage (from its checkpoint)", entry.job.name());
+  }
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, r->file_name, &info); !s.ok()) return s;
   info.set_steps(r->steps);
@@ -757,6 +763,8 @@ StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const ValidatedJo
   jobs::TemplateJobOptions o;
   o.output_path = store_.ResultPath(id);
   o.job_name = entry.job.name();
+  o.work_dir = store_.WorkDir(id);
+  o.spec_digest = SpecDigest(entry.job.spec());
   o.cancel = &entry.cancel;
   o.interrupt = &interrupt_;
   const auto start = std::chrono::steady_clock::now();
@@ -779,6 +787,10 @@ StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const ValidatedJo
   });
   StatusOr<jobs::TemplateJobSummary> r = jobs::RunTemplateJob(spec.template_build, o);
   if (!r.ok()) return r.status();
+  if (r->resumed_templates > 0) {
+    spdlog::info("{}: {} template(s) taken from its checkpoints", entry.job.name(),
+                 r->resumed_templates);
+  }
   if (Status s = InstallTemplates(entry.job.name(), r->templates); !s.ok()) return s;
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, "templates.h5", &info); !s.ok()) return s;

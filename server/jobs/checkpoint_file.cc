@@ -180,4 +180,22 @@ StatusOr<Checkpoint> ReadCheckpointFile(const std::string& path) {
   return c;
 }
 
+Status ClaimWorkDir(const std::string& work_dir, const std::string& job_id,
+                    const std::string& spec_digest, bool* resumable) {
+  *resumable = false;
+  if (work_dir.empty()) return Status::Ok();
+  const std::string owner = work_dir + "/owner";
+  const std::string mine = job_id + "\n" + spec_digest + "\n";
+  StatusOr<std::string> there = store::ReadWholeFile(owner);
+  if (there.ok() && there.value() == mine) {
+    *resumable = true;
+    return Status::Ok();
+  }
+  std::error_code ec;
+  std::filesystem::remove_all(work_dir, ec);
+  std::filesystem::create_directories(work_dir, ec);
+  if (ec) return Internal("work folder '" + work_dir + "': " + ec.message());
+  return store::WriteFileAtomically(owner, mine);
+}
+
 }  // namespace graindem::jobs

@@ -30,4 +30,11 @@ Status WriteCheckpointFile(const std::string& path, const Checkpoint& checkpoint
 // NOT_FOUND when there is none; DATA_LOSS when it cannot be read back.
 StatusOr<Checkpoint> ReadCheckpointFile(const std::string& path);
 
+// Stage checkpoints of laboratory and template jobs (a consolidated specimen, each template
+// built) live in a work folder that names its owner in `owner` (the job's name and spec
+// digest). Claims `work_dir` for this job: kept when it is already this job's (*resumable =
+// true), otherwise cleared and marked as this job's. An empty work_dir claims nothing.
+Status ClaimWorkDir(const std::string& work_dir, const std::string& job_id,
+                    const std::string& spec_digest, bool* resumable);
+
 }  // namespace graindem::jobs

@@ -5,12 +5,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <string>
 #include <string_view>
 
 #include "engine/io/shear_result.h"
 #include "engine/io/specimen_file.h"
 #include "engine/scenes/accuracy_presets.h"
+#include "server/jobs/checkpoint_file.h"
+#include "server/store/atomic_file.h"
 
 namespace graindem::jobs {
 
@@ -238,7 +241,22 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     written = WriteSpecimenFile(o.output_path, sp.value());
   } else if (job.kind == v1::JOB_KIND_SHEAR_TEST) {
     Specimen specimen;
-    if (!job.specimen_file.empty()) {
+    bool resumable = false;
+    if (job.specimen_file.empty()) {
+      if (Status s = ClaimWorkDir(o.work_dir, o.job_id, o.spec_digest, &resumable); !s.ok()) return s;
+    }
+    const std::string stage_file = o.work_dir + "/specimen.h5";
+    const std::string stage_done = o.work_dir + "/specimen.done";
+    std::error_code ec;
+    if (resumable && std::filesystem::exists(stage_done, ec)) {
+      // The specimen stage ended before: its consolidated specimen, as written then.
+      StatusOr<Specimen> read = ReadSpecimenFile(stage_file);
+      if (!read.ok()) return read.status();
+      specimen = std::move(read.value());
+      sum.steps += specimen.run.steps;
+      sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
+      sum.resumed_after_specimen = true;
+    } else if (!job.specimen_file.empty()) {
       StatusOr<Specimen> read = ReadSpecimenFile(job.specimen_file);
       if (!read.ok()) return read.status();
       specimen = std::move(read.value());
@@ -251,6 +269,11 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       specimen = std::move(made.value());
       sum.steps += specimen.run.steps;
       sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
+      if (!o.work_dir.empty()) {
+        // The checkpoint between the stages: the file first, then the mark that it is whole.
+        if (Status s = WriteSpecimenFile(stage_file, specimen); !s.ok()) return s;
+        if (Status s = store::WriteFileAtomically(stage_done, "specimen\n"); !s.ok()) return s;
+      }
     }
     DirectShearOptions ds = job.shear;
     ds.cancel = relay.stop_flag();

@@ -4,9 +4,12 @@
 // the stages with an overall fraction and ETA, cancellation, graceful interruption, and the
 // result file written under a temporary name and renamed.
 //
-// Durability: these jobs do not checkpoint mid-stage. A job interrupted by a shutdown or a
-// crash runs again from its start after the restart; the engine is deterministic (same seed,
-// any thread count), so the result is the same as an uninterrupted run's.
+// Durability: with a work folder, a shear test that makes its own specimen keeps the
+// consolidated specimen there (checkpoint between its two stages) and, run again after a
+// crash or a drain, shears that specimen instead of making it again. Nothing is checkpointed
+// within a stage, nor between a campaign's tests: those run again from their start. The engine
+// is deterministic (same seed, any thread count) and the specimen file holds the specimen bit
+// for bit, so the result is the same as an uninterrupted run's.
 #pragma once
 
 #include <atomic>
@@ -50,6 +53,11 @@ struct LabJobOptions {
   const std::atomic<bool>* cancel = nullptr;     // set → CANCELLED
   const std::atomic<bool>* interrupt = nullptr;  // set → UNAVAILABLE (the job runs again later)
   double progress_interval_s = 0.05;             // wall clock between progress calls [s]
+  // Stage checkpoints (see above); empty → none. The folder is claimed for job_id and
+  // spec_digest (ClaimWorkDir): another job's is cleared.
+  std::string work_dir;
+  std::string job_id;
+  std::string spec_digest;
   std::function<void(const World&, const LabJobProgress&)> progress;
 };
 
@@ -65,6 +73,7 @@ struct LabJobSummary {
   double peak_friction_angle_deg = 0.0;     // shear test: atan(τ_peak/σn); campaign: fit
   double residual_friction_angle_deg = 0.0;
   std::string time_step_rule;  // the last stage's TimeStepChoice::Describe()
+  bool resumed_after_specimen = false;  // the specimen stage was taken from its checkpoint
 };
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);

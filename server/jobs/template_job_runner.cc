@@ -9,6 +9,7 @@
 #include "engine/io/template_library.h"
 #include "engine/shape/real_spherical_harmonics.h"
 #include "engine/shape/sh_fit.h"
+#include "server/jobs/checkpoint_file.h"
 
 namespace graindem::jobs {
 
@@ -280,9 +281,28 @@ StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
                     std::to_string(build.names.size()) + " names");
   }
   const int total = static_cast<int>(surfaces.size());
+  bool resumable = false;
+  if (Status s = ClaimWorkDir(options.work_dir, options.job_name, options.spec_digest, &resumable);
+      !s.ok()) {
+    return s;
+  }
   for (int k = 0; k < total; ++k) {
     if (Status s = stopped(); !s.ok()) return s;
     const std::string id = build.names[static_cast<size_t>(k)].substr(10);
+    char stage_name[32];
+    std::snprintf(stage_name, sizeof(stage_name), "/template-%03d.h5", k + 1);
+    const std::string stage_file = options.work_dir + stage_name;
+    std::error_code ec;
+    if (resumable && std::filesystem::exists(stage_file, ec)) {
+      // Built before the restart: the library file holds it bit for bit.
+      StatusOr<std::vector<ShapeTemplate>> saved = ReadTemplateLibrary(stage_file);
+      if (saved.ok() && saved->size() == 1 && saved->front().name == id) {
+        summary.templates.push_back(std::move(saved->front()));
+        ++summary.resumed_templates;
+        if (options.progress) options.progress(k + 1, total, id);
+        continue;
+      }
+    }
     StatusOr<ShapeTemplate> t = BuildShapeTemplate(
         surfaces[static_cast<size_t>(k)], id,
         "created by " + options.job_name + ": " + sources[static_cast<size_t>(k)], build.shape);
@@ -290,6 +310,17 @@ StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
       return Status(t.status().code() == StatusCode::kInternal ? StatusCode::kInternal
                                                                 : StatusCode::kFailedPrecondition,
                     "template " + id + ": " + t.status().message());
+    }
+    if (!options.work_dir.empty()) {
+      const std::string tmp = stage_file + ".tmp";
+      if (Status s = WriteTemplateLibrary(tmp, {t.value()}); !s.ok()) {
+        std::filesystem::remove(tmp, ec);
+        return s;
+      }
+      if (Status s = RenameDurably(tmp, stage_file); !s.ok()) {
+        std::filesystem::remove(tmp, ec);
+        return s;
+      }
     }
     summary.templates.push_back(std::move(t.value()));
     if (options.progress) options.progress(k + 1, total, id);

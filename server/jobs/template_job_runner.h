@@ -56,12 +56,18 @@ struct TemplateJobOptions {
   const std::atomic<bool>* interrupt = nullptr;  // → UNAVAILABLE (drain; the job runs again)
   // Called after each template: templates done, of total.
   std::function<void(int done, int total, const std::string& name)> progress;
+  // Stage checkpoints: each template built is kept here (template-NNN.h5) and, run again after
+  // a crash or a drain, read back instead of built again. Claimed for job_name and
+  // spec_digest (ClaimWorkDir); empty → none.
+  std::string work_dir;
+  std::string spec_digest;
 };
 
 struct TemplateJobSummary {
   std::vector<ShapeTemplate> templates;  // as written
   double wall_seconds = 0.0;
   int virtual_sand_rejected = 0;  // non-star-shaped draws
+  int resumed_templates = 0;      // read back from the work folder instead of built
 };
 
 StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,

@@ -571,5 +571,65 @@ TEST_F(FaultsE2E, RandomKillsOfEveryJobKindLoseNothingDuplicateNothingAndChangeN
   EXPECT_GE(killed_running, 8);
 }
 
+
+// --- Stage checkpoints of laboratory and template jobs --------------------------------------
+
+TEST_F(FaultsE2E, AShearTestAndATemplateJobResumeAfterTheirLastStageWithTheSameResults) {
+  const std::string box =
+      R"("particle_count": 12, "box_size_m": {"x": 0.006, "y": 0.006, "z": 0.01}, "wall_speed_m_s": 0.5)";
+  std::vector<std::pair<std::string, v1::JobSpec>> jobs;
+  for (const auto& [id, json] : std::vector<std::pair<std::string, std::string>>{
+           {"jobs/stage-shear", "{\"shear_test\": {\"specimen\": {" + box + "}, \"shear\": {\"max_shear_ratio\": 0.02}}}"},
+           {"jobs/stage-sand", R"({"template_build": {"template_id": "stagesand", "virtual_sand": {"count": 3}}})"}}) {
+    v1::JobSpec spec;
+    ASSERT_TRUE(google::protobuf::util::JsonStringToMessage(json, &spec).ok()) << json;
+    jobs.emplace_back(id, spec);
+  }
+  auto submit = [&](const std::string& id, const v1::JobSpec& spec) {
+    v1::SubmitJobRequest req;
+    *req.mutable_spec() = spec;
+    req.set_job_id(id);
+    grpc::ClientContext ctx;
+    v1::Job job;
+    return server_->Jobs()->SubmitJob(&ctx, req, &job);
+  };
+  // Uninterrupted, on one server; drained in the middle of the last stage, on another.
+  server_ = std::make_unique<ServerProcess>(Path("reference"), std::vector<std::string>{});
+  ASSERT_TRUE(server_->Start()) << server_->log();
+  for (const auto& [id, spec] : jobs) {
+    ASSERT_TRUE(submit(id, spec).ok());
+    ASSERT_EQ(WaitTerminal(id, 60.0).state(), v1::SUCCEEDED) << server_->log();
+  }
+  server_->Kill();
+  const std::vector<std::string> args = {"--progress-interval", "0.01"};
+  for (const auto& [id, spec] : jobs) {
+    server_ = std::make_unique<ServerProcess>(Path("data"), args);
+    ASSERT_TRUE(server_->Start()) << server_->log();
+    ASSERT_TRUE(submit(id, spec).ok());
+    const bool shear = spec.has_shear_test();
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    v1::Job job;
+    do {
+      job = Get(id);
+      if (shear ? job.progress().stage() == "shear" : job.progress().step() >= 1) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    } while (Clock::now() < deadline && job.state() != v1::SUCCEEDED);
+    ASSERT_EQ(job.state(), v1::RUNNING) << "the last stage must be under way at the drain";
+    EXPECT_EQ(server_->Terminate(), 0);
+    server_ = std::make_unique<ServerProcess>(Path("data"), args);
+    ASSERT_TRUE(server_->Start()) << server_->log();
+    job = WaitTerminal(id, 60.0);
+    EXPECT_EQ(job.state(), v1::SUCCEEDED) << server_->log();
+    EXPECT_EQ(job.attempts(), 2);
+    EXPECT_NE(server_->log().find(shear ? "resumed after its specimen stage"
+                                        : "taken from its checkpoints"),
+              std::string::npos)
+        << server_->log();
+    const std::string file = "/jobs/" + id.substr(5) + "/result.h5";
+    EXPECT_EQ(CompareResultFiles(Path("reference") + file, Path("data") + file), "") << id;
+    server_->Kill();
+  }
+}
+
 }  // namespace
 }  // namespace graindem::testing
