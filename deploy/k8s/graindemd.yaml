@@ -85,7 +85,7 @@ spec:
           # The image's entrypoint reads /etc/graindemd/graindemd.conf (the ConfigMap below).
           args: ["--listen", "0.0.0.0:50051", "--metrics-listen", "0.0.0.0:9464",
                  "--tls-cert", "/etc/graindemd/tls/tls.crt", "--tls-key", "/etc/graindemd/tls/tls.key",
-                 "--token-file", "/etc/graindemd/token/token", "--allowed-host", "graindemd"]
+                 "--token-file", "/etc/graindemd/token/token"]
           ports:
             - name: grpc
               containerPort: 50051

@@ -132,15 +132,19 @@ StatusOr<int> OpsServer::Start(const std::string& listen) {
   http_->set_pre_routing_handler([this](const httplib::Request& req, httplib::Response& res) {
     using R = httplib::Server::HandlerResponse;
     if (req.path == "/healthz" || req.path == "/readyz") return R::Unhandled;  // probes: open
-    const std::string asked = HostOf(req.get_header_value("Host"));
-    if (!IsLoopbackHost(asked) &&
-        std::find(allowed_hosts_.begin(), allowed_hosts_.end(), asked) == allowed_hosts_.end()) {
-      res.status = 403;
-      res.set_content("Host '" + asked + "' is not served here: loopback names and --allowed-host "
-                      "values only\n", "text/plain");
-      return R::Handled;
-    }
-    if (auth_ != nullptr && auth_->enabled()) {
+    if (auth_ == nullptr || !auth_->enabled()) {
+      // No token: only pages of this machine's own names may ask (a web page elsewhere could
+      // otherwise reach a loopback port through DNS rebinding). With a token, the token decides
+      // (Prometheus scrapes by pod IP).
+      const std::string asked = HostOf(req.get_header_value("Host"));
+      if (!IsLoopbackHost(asked) &&
+          std::find(allowed_hosts_.begin(), allowed_hosts_.end(), asked) == allowed_hosts_.end()) {
+        res.status = 403;
+        res.set_content("Host '" + asked + "' is not served here: loopback names and "
+                        "--allowed-host values only (or configure --token-file)\n", "text/plain");
+        return R::Handled;
+      }
+    } else {
       const std::string header = req.get_header_value("Authorization");
       const std::string query = req.has_param("token") ? "Bearer " + req.get_param_value("token") : "";
       if (!auth_->Accepts(header.empty() ? query : header)) {

@@ -8,9 +8,10 @@
 //   GET /healthz   200 while the process runs (liveness); open
 //   GET /readyz    200 while jobs are accepted and the store can be written, else 503; open
 // Nothing here can change a job. With a token (--token-file) every other path needs
-// `Authorization: Bearer <token>` (or `?token=` for the dashboard in a browser), else 401; and
-// every other path checks the Host header against loopback names and --allowed-host, else 403
-// (DNS rebinding). Bind it to loopback unless it has a token (docs/operations.md).
+// `Authorization: Bearer <token>` (or `?token=` for the dashboard in a browser), else 401;
+// without one, every other path checks the Host header against loopback names, the listen
+// host and --allowed-host, else 403 (DNS rebinding). Bind it to loopback unless it has a token
+// (docs/operations.md).
 #pragma once
 
 #include <map>

@@ -256,7 +256,7 @@ TEST_F(FaultsE2E, FailedAndCancelledJobsStayTheirStateAcrossRestartsAndQuarantin
 
 const std::string kServerBinary = std::string(GRAINDEM_BINARY_DIR) + "/graindemd";
 
-TEST_F(FaultsE2E, ANonLoopbackListenWithoutTlsAndTokenIsRefusedUnlessAllowedExplicitly) {
+TEST_F(FaultsE2E, ANonLoopbackListenWithoutTlsAndTokenIsRefusedUnlessAllowedAndTheHttpHostIsChecked) {
   const std::string data = " --data-dir " + Path("data");
   std::ofstream(Path("token")) << "t0ken-for-the-test\n";
   for (const std::string& args : {std::string(" --listen 0.0.0.0:0"),
@@ -268,14 +268,21 @@ TEST_F(FaultsE2E, ANonLoopbackListenWithoutTlsAndTokenIsRefusedUnlessAllowedExpl
     EXPECT_NE(r.output.find("--allow-insecure"), std::string::npos) << r.output;
   }
   // Explicitly allowed: it serves, and says so.
-  server_ = std::make_unique<ServerProcess>(Path("data"), std::vector<std::string>{"--allow-insecure"});
+  server_ = MakeServer({"--allow-insecure", "--allowed-host", "graindemd.example"});
   server_->SetListen("0.0.0.0:0");
-  ASSERT_TRUE(server_->Start()) << server_->log();
+  Started();
   EXPECT_NE(server_->log().find("--allow-insecure: serving 0.0.0.0:0 without"), std::string::npos);
   grpc::ClientContext ctx;
   v1::ListJobsRequest list;
   v1::ListJobsResponse jobs;
   EXPECT_TRUE(server_->Jobs()->ListJobs(&ctx, list, &jobs).ok());
+  // Without a token the HTTP endpoint answers only to this machine's names (DNS rebinding).
+  EXPECT_EQ(HttpStatus("/metrics"), 200);  // Host: 127.0.0.1
+  EXPECT_EQ(http_->Get("/v1/jobs", {{"Host", "localhost:9464"}})->status, 200);
+  EXPECT_EQ(http_->Get("/v1/jobs", {{"Host", "graindemd.example"}})->status, 200);
+  EXPECT_EQ(http_->Get("/v1/jobs", {{"Host", "evil.example"}})->status, 403);
+  EXPECT_EQ(http_->Get("/", {{"Host", "evil.example:9464"}})->status, 403);
+  EXPECT_EQ(http_->Get("/readyz", {{"Host", "evil.example"}})->status, 200);  // probes: any Host
 }
 
 // One bidirectional reflection call (list_services); the answer's bytes and the final status.
@@ -316,7 +323,7 @@ grpc::Status ListServices(const std::shared_ptr<grpc::Channel>& channel, const s
   return status;
 }
 
-TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHttpHostIsChecked) {
+TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheToken) {
   if (RunCommand("openssl version").exit_code != 0) GTEST_SKIP() << "no openssl to make a certificate";
   // The certificate and token as the container and Kubernetes get them.
   const CommandResult made = RunCommand("bash " + std::string(GRAINDEM_SOURCE_DIR) +
@@ -370,8 +377,9 @@ TEST_F(FaultsE2E, WithTlsAndATokenEveryEndpointButTheProbesNeedsTheTokenAndTheHt
   EXPECT_EQ(http_->Get("/metrics", bearer)->status, 200);
   EXPECT_EQ(http_->Get("/v1/jobs", {{"Authorization", "Bearer wrong"}})->status, 401);
   EXPECT_EQ(HttpStatus("/v1/jobs?token=" + token), 200);  // the dashboard in a browser
-  EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "evil.example"}})->status, 403);
-  EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "graindemd.example:9464"}})->status, 200);
+  // With a token the token decides, whatever the Host (Prometheus scrapes by pod IP).
+  EXPECT_EQ(http_->Get("/metrics", {{"Authorization", "Bearer " + token}, {"Host", "10.1.2.3:9464"}})->status, 200);
+  EXPECT_EQ(http_->Get("/metrics", {{"Host", "10.1.2.3:9464"}})->status, 401);
   EXPECT_EQ(http_->Get("/readyz", {{"Host", "evil.example"}})->status, 200);  // probes: any Host
 }
 
