@@ -75,15 +75,12 @@ std::string JobName(const std::string& given) {
   return given.rfind("jobs/", 0) == 0 ? given : "jobs/" + given;
 }
 
-std::unique_ptr<v1::Jobs::Stub> Connect(const ConnectionOptions& c) {
-  return v1::Jobs::NewStub(OpenChannel(c));
-}
-
 void Prepare(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline) {
   if (!c.token.empty()) ctx.AddMetadata("authorization", "Bearer " + c.token);
   if (deadline) {
     ctx.set_deadline(std::chrono::system_clock::now() +
                      std::chrono::milliseconds(static_cast<long long>(c.timeout_s * 1000.0)));
+    ctx.set_wait_for_ready(true);  // a server not up yet is waited for, within the deadline
   }
 }
 
@@ -92,27 +89,14 @@ std::chrono::system_clock::time_point DeadlineIn(double seconds) {
          std::chrono::milliseconds(static_cast<long long>(seconds * 1000.0));
 }
 
-// A unary Jobs call, answered or given up on only at c.timeout_s from now: each try on a fresh
-// channel (no reconnect backoff left over from a server that went away) with wait_for_ready, so
-// a server that is restarting is waited for rather than reported UNAVAILABLE; an UNAVAILABLE
-// answer (the server went away during the call, or it is draining) is tried again after
-// 0.1 s, 0.2 s, … (at most 1 s) until the deadline. Only for calls that are safe to repeat.
+// A unary Jobs call through CallOnFreshChannels (service_commands.h).
 template <class Call>
 grpc::Status CallUntilAnswered(const ConnectionOptions& c, Call&& call) {
-  const auto deadline = DeadlineIn(c.timeout_s);
-  grpc::Status s;
-  for (int attempt = 0;; ++attempt) {
-    auto stub = Connect(c);
-    grpc::ClientContext ctx;
-    Prepare(ctx, c, false);
-    ctx.set_deadline(deadline);
-    ctx.set_wait_for_ready(true);
-    s = call(*stub, ctx);
-    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) return s;
-    const auto pause = std::chrono::milliseconds(std::min(1000, 100 << std::min(attempt, 4)));
-    if (std::chrono::system_clock::now() + pause >= deadline) return s;
-    std::this_thread::sleep_for(pause);
-  }
+  return CallOnFreshChannels(
+      c, [&](const std::shared_ptr<grpc::Channel>& channel, grpc::ClientContext& ctx) {
+        auto stub = v1::Jobs::NewStub(channel);
+        return call(*stub, ctx);
+      });
 }
 
 // A fresh channel that is connected, waiting ≤ c.timeout_s for the server; null when it is not
@@ -206,6 +190,24 @@ std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c) {
 
 void PrepareContext(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline) {
   Prepare(ctx, c, deadline);
+}
+
+grpc::Status CallOnFreshChannels(
+    const ConnectionOptions& c,
+    const std::function<grpc::Status(const std::shared_ptr<grpc::Channel>&, grpc::ClientContext&)>& call) {
+  const auto deadline = DeadlineIn(c.timeout_s);
+  grpc::Status s;
+  for (int attempt = 0;; ++attempt) {
+    grpc::ClientContext ctx;
+    Prepare(ctx, c, false);
+    ctx.set_deadline(deadline);
+    ctx.set_wait_for_ready(true);
+    s = call(OpenChannel(c), ctx);
+    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) return s;
+    const auto pause = std::chrono::milliseconds(std::min(1000, 100 << std::min(attempt, 4)));
+    if (std::chrono::system_clock::now() + pause >= deadline) return s;
+    std::this_thread::sleep_for(pause);
+  }
 }
 
 int ExitCodeForRpc(grpc::StatusCode code) { return ExitCodeFor(code); }

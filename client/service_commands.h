@@ -11,6 +11,7 @@
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -35,8 +36,18 @@ ConnectionOptions ConnectionFromEnvironment();
 // | delete`, client/templates_service_commands.h).
 // A channel to c.server (TLS when c.tls_ca is set).
 std::shared_ptr<grpc::Channel> OpenChannel(const ConnectionOptions& c);
-// The bearer token and, with `deadline`, the per-call deadline c.timeout_s.
+// The bearer token and, with `deadline`, the per-call deadline c.timeout_s (and
+// wait_for_ready: a server that is not up yet is waited for within it).
 void PrepareContext(grpc::ClientContext& ctx, const ConnectionOptions& c, bool deadline);
+// A unary call repeated until answered or c.timeout_s from now: each try on a fresh channel
+// (no reconnect backoff left over from a server that went away) with wait_for_ready, so a
+// server that is restarting is waited for rather than reported UNAVAILABLE; an UNAVAILABLE
+// answer (the server went away during the call, or it is draining) is tried again after 0.1 s,
+// 0.2 s, … (at most 1 s apart) until the deadline. `call` gets the channel and a context with
+// the token and the deadline. Only for calls that are safe to repeat.
+grpc::Status CallOnFreshChannels(
+    const ConnectionOptions& c,
+    const std::function<grpc::Status(const std::shared_ptr<grpc::Channel>&, grpc::ClientContext&)>& call);
 // The exit code of a gRPC status (the table above; OK → 0).
 int ExitCodeForRpc(grpc::StatusCode code);
 // Prints "error: CODE: message" to stderr; returns ExitCodeForRpc(s.error_code()).

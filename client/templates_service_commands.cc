@@ -336,15 +336,11 @@ int TemplateServiceCommands::Create() const {
 
   auto stub = ConnectTemplates(connection_);
   v1::Job job;
-  grpc::Status s;
   // Retries of an unanswered call are safe: the request id makes them idempotent.
-  for (int attempt = 0; attempt < 4; ++attempt) {
-    grpc::ClientContext ctx;
-    PrepareContext(ctx, connection_, true);
-    s = stub->CreateTemplate(&ctx, request, &job);
-    if (s.error_code() != grpc::StatusCode::UNAVAILABLE) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(200 << attempt));
-  }
+  grpc::Status s = CallOnFreshChannels(
+      connection_, [&](const std::shared_ptr<grpc::Channel>& channel, grpc::ClientContext& ctx) {
+        return v1::Templates::NewStub(channel)->CreateTemplate(&ctx, request, &job);
+      });
   if (!s.ok()) return ReportRpcError(s);
   if (connection_.json) {
     job.clear_spec();

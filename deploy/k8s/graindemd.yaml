@@ -4,7 +4,7 @@
 # 200 only while the job manager accepts jobs and the job store can be written (the template
 # libraries are read before the port opens; on SIGTERM it turns 503 before the drain). The
 # kubelet's gRPC probes speak no TLS, hence the HTTP ones; both probes stay open, every other
-# path and every gRPC call needs the token.
+# path and every Jobs, Templates and reflection call needs the token.
 # Secure by default: graindemd refuses to listen on 0.0.0.0 without TLS and a token. Make the
 # two Secrets first (a random token and a self-signed certificate for the names graindemd and
 # graindemd.<namespace>.svc; or bring your own certificate as a kubernetes.io/tls Secret):

@@ -65,6 +65,11 @@ class FaultsE2E : public ::testing::Test {
   bool GrpcReady() {
     return RunCommand(kProbe + " --timeout 2 --address " + server_->address()).exit_code == 0;
   }
+  std::string Body(const std::string& path) {
+    auto res = http_->Get(path.c_str());
+    EXPECT_TRUE(res) << path << ": no answer (" << httplib::to_string(res.error()) << ")";
+    return res ? res->body : "";
+  }
   int HttpStatus(const std::string& path) {
     auto res = http_->Get(path.c_str());
     return res ? res->status : -1;
@@ -165,7 +170,7 @@ TEST_F(FaultsE2E, OnAFullDiskTheServerIsNotReadyRefusesWithResourceExhaustedAndL
   const double not_ready_after = WaitReady(false, 5.0);
   ASSERT_GE(not_ready_after, 0.0) << server_->log();
   std::printf("full disk -> NOT_SERVING after %.3f s (probe interval 0.1 s)\n", not_ready_after);
-  std::string metrics = http_->Get("/metrics")->body;
+  std::string metrics = Body("/metrics");
   EXPECT_NE(metrics.find("graindem_store_writable 0"), std::string::npos);
   EXPECT_NE(metrics.find("graindem_ready 0"), std::string::npos);
   v1::Job job;
@@ -240,7 +245,7 @@ TEST_F(FaultsE2E, FailedAndCancelledJobsStayTheirStateAcrossRestartsAndQuarantin
     EXPECT_EQ(f.error().message(), failed.error().message());
     EXPECT_EQ(f.attempts(), 1);
     EXPECT_EQ(Get(cancelled.name()).state(), v1::CANCELLED);
-    const std::string metrics = http_->Get("/metrics")->body;
+    const std::string metrics = Body("/metrics");
     // The broken record was set aside at the first restart only.
     EXPECT_NE(metrics.find(std::string("graindem_quarantined_total{what=\"record\"} ") +
                            (restart == 0 ? "1" : "0")),
