@@ -1,6 +1,6 @@
 // graindem: command-line client. `run --local` runs a scene, or a laboratory job spec
 // (specimen, shear test, campaign: graindem.v1.JobSpec JSON), in-process (no server) through the
-// same validation and job runners the server uses (server/job_validation.h,
+// same spec mapping and job runners the server uses (server/jobs/job_from_spec.h,
 // server/jobs/scene_job_runner.h, server/jobs/lab_job_runner.h) and the same built-in template
 // library, so a local run and a server run of one job give the same datasets; `demo` runs the
 // built-in settling sphere bed the same way;
@@ -17,12 +17,14 @@
 #include "client/templates_command.h"
 #include "client/templates_service_commands.h"
 #include "engine/scenes/sphere_bed.h"
-#include "server/jobs/scene_from_proto.h"
-#include "server/job_validation.h"
+#include "server/jobs/job_from_spec.h"
 #include "server/jobs/lab_job_runner.h"
+#include "server/jobs/progress_to_proto.h"
+#include "server/jobs/result_to_proto.h"
+#include "server/jobs/scene_from_proto.h"
 #include "server/jobs/scene_job_runner.h"
+#include "server/jobs/template_catalog.h"
 #include "server/store/atomic_file.h"
-#include "server/template_catalog.h"
 
 namespace {
 
@@ -52,18 +54,18 @@ void PrintSummary(const char* what, const graindem::RunSummary& s, const std::st
 // `run --local` of a laboratory job spec, with the built-in templates and `libraries`.
 int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::string>& libraries,
                   int threads, const std::string& output) {
-  using graindem::server::TemplateCatalog;
+  using graindem::jobs::TemplateCatalog;
   std::vector<TemplateCatalog::LibraryFile> files;
-  for (const std::string& f : graindem::server::LibraryFilesIn(graindem::server::DefaultBuiltinTemplatesDir())) {
+  for (const std::string& f : graindem::jobs::LibraryFilesIn(graindem::jobs::DefaultBuiltinTemplatesDir())) {
     files.push_back({f, TemplateCatalog::Origin::kBuiltin});
   }
   for (const std::string& f : libraries) files.push_back({f, TemplateCatalog::Origin::kServerLibrary});
   std::vector<std::string> log;
   const TemplateCatalog catalog(files, &log);
-  graindem::server::ValidatedJob job;
-  if (grpc::Status s = graindem::server::JobOfSpec(spec, &catalog, &job); !s.ok()) {
-    spdlog::error("{}", s.error_message());
-    return s.error_code() == grpc::StatusCode::NOT_FOUND ? 3 : 2;
+  graindem::jobs::EngineJob job;
+  if (graindem::Status s = graindem::jobs::EngineJobOfSpec(spec, &catalog, &job); !s.ok()) {
+    spdlog::error("{}", s.message());
+    return s.code() == graindem::StatusCode::kNotFound ? 3 : 2;
   }
   if (job.kind == graindem::v1::JOB_KIND_TEMPLATE) {
     spdlog::error("spec.template_build: template jobs run on graindemd (graindem templates create)");
@@ -93,11 +95,7 @@ int RunLabLocally(const graindem::v1::JobSpec& spec, const std::vector<std::stri
   }
   graindem::v1::Job done;
   done.set_kind(job.kind);
-  graindem::v1::ResultInfo* info = done.mutable_result();
-  info->set_void_ratio(r->void_ratio);
-  info->set_bodies(r->bodies);
-  info->set_peak_friction_angle_deg(r->peak_friction_angle_deg);
-  info->set_residual_friction_angle_deg(r->residual_friction_angle_deg);
+  graindem::jobs::ToResultProto(r.value(), done.mutable_result());
   std::printf("%s: %s; %lld steps, %.4g s simulated, %.1f s wall -> %s\n",
               graindem::v1::JobKind_Name(job.kind).c_str(),
               graindem::client::LabResultText(done).c_str(), static_cast<long long>(r->steps),

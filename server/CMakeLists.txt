@@ -1,23 +1,36 @@
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
-# Job runner: spec (proto) → engine → result. Shared by the server and the client's local mode.
+# Job runner and every proto ↔ engine mapping: spec (proto) → engine job → result, progress,
+# snapshots and templates → proto, the template catalog jobs name their templates in. Shared by
+# the server and the client's local mode (`graindem run --local` runs job specs as graindemd
+# does); it knows nothing of gRPC services.
 add_library(graindem_jobs
   jobs/scene_from_proto.cc
+  jobs/lab_job_from_proto.cc
+  jobs/job_from_spec.cc
+  jobs/template_to_proto.cc
+  jobs/template_catalog.cc
+  jobs/progress_to_proto.cc
+  jobs/result_to_proto.cc
+  jobs/snapshot_to_proto.cc
   jobs/checkpoint_file.cc
   jobs/result_segments.cc
   jobs/scene_job_runner.cc
-  jobs/lab_job_from_proto.cc
   jobs/lab_job_runner.cc
   jobs/template_job_runner.cc
   store/atomic_file.cc)
 target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_shape graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 
-# Pieces the server and the client share: digests, the engine → gRPC status mapping, the
-# template catalog and job-spec validation (`graindem run --local` runs job specs as graindemd does).
-add_library(graindem_service_common sha256.cc service_status.cc template_catalog.cc job_validation.cc)
+# File digests (SHA-256): the server describes result files, the client checks what it fetched.
+add_library(graindem_digest sha256.cc)
+target_link_libraries(graindem_digest PUBLIC graindem_engine PRIVATE OpenSSL::Crypto graindem_warnings)
+
+# The server's own checks: the engine → gRPC status mapping and job-spec validation (names and
+# this server's limits).
+add_library(graindem_service_common service_status.cc job_validation.cc)
 target_link_libraries(graindem_service_common PUBLIC graindem_jobs gRPC::grpc++
-  PRIVATE OpenSSL::Crypto graindem_warnings)
+  PRIVATE graindem_warnings)
 
 # The server: services, job manager, durable store, template catalog, auth.
 add_library(graindem_server
@@ -28,7 +41,7 @@ add_library(graindem_server
   page_token.cc
   store/job_store.cc
   templates_service.cc)
-target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_jobs graindem_shape
+target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_digest graindem_jobs graindem_shape
   gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)
 
 add_subdirectory(http)

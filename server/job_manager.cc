@@ -11,6 +11,9 @@
 
 #include "engine/io/durable_file.h"
 #include "engine/io/template_library.h"
+#include "server/jobs/progress_to_proto.h"
+#include "server/jobs/result_to_proto.h"
+#include "server/jobs/snapshot_to_proto.h"
 #include "server/page_token.h"
 #include "server/service_status.h"
 #include "server/sha256.h"
@@ -33,34 +36,6 @@ bool NewerFirst(const v1::Job& a, const v1::Job& b) {
     return a.create_time_unix_ms() > b.create_time_unix_ms();
   }
   return a.name() > b.name();
-}
-
-v1::ForceChainSnapshot StrongContacts(const World& world, int max_contacts) {
-  v1::ForceChainSnapshot snap;
-  snap.set_step(world.step_count());
-  snap.set_simulated_time_s(world.time());
-  std::vector<ContactRecord> contacts = world.Contacts();
-  std::erase_if(contacts, [](const ContactRecord& c) { return c.overlap <= 0.0; });
-  double sum = 0.0;
-  for (const ContactRecord& c : contacts) sum += c.normal_force;
-  const double mean = contacts.empty() ? 0.0 : sum / static_cast<double>(contacts.size());
-  snap.set_mean_normal_force_n(mean);
-  snap.set_contact_count(static_cast<int>(contacts.size()));
-  std::erase_if(contacts, [mean](const ContactRecord& c) { return c.normal_force <= mean; });
-  std::sort(contacts.begin(), contacts.end(), [](const ContactRecord& a, const ContactRecord& b) {
-    return a.normal_force > b.normal_force;
-  });
-  if (contacts.size() > static_cast<size_t>(max_contacts)) contacts.resize(max_contacts);
-  for (const ContactRecord& c : contacts) {
-    v1::ContactForce* f = snap.add_strong();
-    f->set_body_i(c.body_i);
-    f->set_body_j(c.body_j);
-    f->mutable_point_m()->set_x(c.point.x());
-    f->mutable_point_m()->set_y(c.point.y());
-    f->mutable_point_m()->set_z(c.point.z());
-    f->set_normal_force_n(c.normal_force);
-  }
-  return snap;
 }
 
 }  // namespace
@@ -204,8 +179,8 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
   {
     std::lock_guard lock(mu_);
     if (!accepting_) return UnavailableError("the server is shutting down; retry later");
-    if (!validated.specimen_job_id.empty()) {
-      auto it = jobs_.find(validated.specimen_job_id);
+    if (!validated.job.specimen_job_id.empty()) {
+      auto it = jobs_.find(validated.job.specimen_job_id);
       const std::string& ref = request.spec().shear_test().specimen_job();
       if (it == jobs_.end()) {
         return NotFoundError("spec.shear_test.specimen_job: no job '" + ref + "'");
@@ -221,12 +196,12 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
     }
     // Checked again under the lock that DeleteTemplate holds: a template this job names cannot
     // disappear between the validation and the job's creation.
-    for (const std::string& t : TemplatesNamedBy(request.spec())) {
+    for (const std::string& t : jobs::TemplatesNamedBy(request.spec())) {
       if (options_.catalog != nullptr && !options_.catalog->Find(t)) {
         return NotFoundError("spec: template '" + t + "' was deleted meanwhile");
       }
     }
-    if (validated.kind == v1::JOB_KIND_TEMPLATE) {
+    if (validated.job.kind == v1::JOB_KIND_TEMPLATE) {
       for (const auto& [other_id, other] : jobs_) {
         if (other->job.kind() != v1::JOB_KIND_TEMPLATE || IsTerminal(other->job.state())) continue;
         if (other->job.spec().template_build().template_id() ==
@@ -277,7 +252,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
     v1::Job& job = e->job;
     job.set_name("jobs/" + id);
     job.set_display_name(request.spec().display_name());
-    job.set_kind(validated.kind);
+    job.set_kind(validated.job.kind);
     job.set_state(v1::QUEUED);
     *job.mutable_spec() = request.spec();
     job.set_request_id(request.request_id());
@@ -285,7 +260,7 @@ grpc::Status JobManager::Submit(const v1::SubmitJobRequest& request, v1::Job* ou
     job.set_engine_threads(options_.engine_threads);
     job.mutable_progress()->set_stage("queued");
     job.mutable_progress()->set_total_steps(validated.steps);
-    job.mutable_progress()->set_duration_s(validated.scene.duration);
+    job.mutable_progress()->set_duration_s(validated.job.scene.duration);
     entry = e.get();
     jobs_.emplace(id, std::move(e));
     if (!request.request_id().empty()) by_request_id_[request.request_id()] = id;
@@ -468,7 +443,7 @@ void JobManager::OnProgress(Entry& entry, const World* world,
     if (interval > 0.0 && world->time() - w->last_force_chain_time_s >= interval) {
       if (!snapshot) {
         snapshot = std::make_unique<v1::ForceChainSnapshot>(
-            StrongContacts(*world, options_.max_strong_contacts));
+            jobs::ForceChainSnapshotOf(*world, options_.max_strong_contacts));
       }
       w->last_force_chain_time_s = world->time();
       v1::JobUpdate with = update;
@@ -507,8 +482,8 @@ void JobManager::WorkerLoop() {
 void JobManager::RunJob(Entry& entry) {
   const std::string id = entry.job.name().substr(5);
   if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
-  ValidatedJob spec;
-  grpc::Status status = JobOfSpec(entry.job.spec(), options_.catalog, &spec);
+  jobs::EngineJob spec;
+  grpc::Status status = ToGrpcStatus(jobs::EngineJobOfSpec(entry.job.spec(), options_.catalog, &spec));
   v1::ResultInfo info;
   if (status.ok()) {
     spdlog::info("{}: running (attempt {})", entry.job.name(), entry.job.attempts());
@@ -587,7 +562,7 @@ Status DescribeResultFile(const std::string& path, const std::string& file_name,
 
 }  // namespace
 
-StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& spec) {
+StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const jobs::EngineJob& spec) {
   const std::string id = entry.job.name().substr(5);
   jobs::SceneJobOptions o;
   o.output_path = store_.ResultPath(id);
@@ -599,19 +574,7 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   o.checkpoint_interval_s = options_.checkpoint_interval_s;
   o.progress_interval_s = options_.progress_interval_s;
   o.progress = [this, &entry](const World& w, const jobs::SceneJobProgress& p) {
-    OnProgress(entry, &w, [&p](v1::Progress* pr) {
-      pr->set_stage("scene");
-      pr->set_step(p.step);
-      pr->set_total_steps(p.total_steps);
-      pr->set_simulated_time_s(p.time);
-      pr->set_duration_s(p.duration);
-      pr->set_fraction(p.total_steps > 0
-                           ? static_cast<double>(p.step) / static_cast<double>(p.total_steps)
-                           : 1.0);
-      pr->set_eta_s(p.eta_seconds);
-      pr->set_kinetic_energy_j(p.kinetic_energy);
-      pr->set_steps_per_second(p.steps_per_second);
-    });
+    OnProgress(entry, &w, [&p](v1::Progress* pr) { jobs::ToProgressProto(p, pr); });
   };
   o.checkpointed = [this, &entry](std::int64_t step) {
     {
@@ -624,18 +587,11 @@ StatusOr<v1::ResultInfo> JobManager::RunScene(Entry& entry, const ValidatedJob& 
   if (!result.ok()) return result.status();
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, "result.h5", &info); !s.ok()) return s;
-  const RunSummary& s = result->summary;
-  info.set_steps(s.steps);
-  info.set_simulated_time_s(s.simulated_time);
-  info.set_kinetic_energy_final_j(s.kinetic_energy_final);
-  info.set_compute_time_s(s.wall_seconds);
-  info.set_bodies(s.bodies);
-  info.set_walls(s.walls);
-  info.set_time_step_rule(s.time_step_rule);
+  jobs::ToResultProto(result->summary, &info);
   return info;
 }
 
-StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& spec) {
+StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const jobs::EngineJob& spec) {
   const std::string id = entry.job.name().substr(5);
   jobs::LabJob job = spec.lab;
   if (!spec.specimen_job_id.empty()) job.specimen_file = store_.ResultPath(spec.specimen_job_id);
@@ -655,19 +611,11 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const ValidatedJob& sp
   if (!r.ok()) return r.status();
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, r->file_name, &info); !s.ok()) return s;
-  info.set_steps(r->steps);
-  info.set_simulated_time_s(r->simulated_time_s);
-  info.set_compute_time_s(r->wall_seconds);
-  info.set_bodies(r->bodies);
-  info.set_walls(r->walls);
-  info.set_void_ratio(r->void_ratio);
-  info.set_peak_friction_angle_deg(r->peak_friction_angle_deg);
-  info.set_residual_friction_angle_deg(r->residual_friction_angle_deg);
-  info.set_time_step_rule(r->time_step_rule);
+  jobs::ToResultProto(r.value(), &info);
   return info;
 }
 
-StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const ValidatedJob& spec) {
+StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const jobs::EngineJob& spec) {
   const std::string id = entry.job.name().substr(5);
   jobs::TemplateJobOptions o;
   o.output_path = store_.ResultPath(id);
@@ -697,15 +645,13 @@ StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const ValidatedJo
   if (Status s = InstallTemplates(entry.job.name(), r->templates); !s.ok()) return s;
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, "templates.h5", &info); !s.ok()) return s;
-  info.set_compute_time_s(r->wall_seconds);
-  info.set_steps(static_cast<std::int64_t>(r->templates.size()));
-  for (const std::string& name : spec.template_build.names) info.add_template_names(name);
+  jobs::ToResultProto(r.value(), spec.template_build.names, &info);
   return info;
 }
 
 Status JobManager::InstallTemplates(const std::string& job_name,
                                     const std::vector<ShapeTemplate>& built) {
-  TemplateCatalog& catalog = *options_.catalog;
+  jobs::TemplateCatalog& catalog = *options_.catalog;
   const std::string mark = "created by " + job_name + ":";
   // A rerun after a crash finds what it installed before: those are kept; any other template
   // of the same name makes the job fail before anything is written.
@@ -737,7 +683,7 @@ Status JobManager::InstallTemplates(const std::string& job_name,
 }
 
 grpc::Status JobManager::DeleteTemplate(const std::string& name) {
-  if (name.rfind("templates/", 0) != 0 || !IsValidTemplateId(name.substr(10))) {
+  if (name.rfind("templates/", 0) != 0 || !jobs::IsValidTemplateId(name.substr(10))) {
     return InvalidArgumentError("name: '" + name +
                                 "' is not a template name; expected templates/{id} with id [a-z0-9-]");
   }
@@ -747,7 +693,7 @@ grpc::Status JobManager::DeleteTemplate(const std::string& name) {
     std::lock_guard lock(mu_);
     for (const auto& [id, e] : jobs_) {
       if (IsTerminal(e->job.state())) continue;
-      const std::vector<std::string> named = TemplatesNamedBy(e->job.spec());
+      const std::vector<std::string> named = jobs::TemplatesNamedBy(e->job.spec());
       if (std::find(named.begin(), named.end(), name) != named.end()) {
         return FailedPreconditionError("name: " + name + " is used by jobs/" + id + ", which is " +
                                        StateName(e->job.state()) + "; cancel it or wait for it to end");

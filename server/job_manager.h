@@ -22,9 +22,10 @@
 #include "engine/physics/world.h"
 #include "graindem/v1/jobs.pb.h"
 #include "server/job_validation.h"
+#include "server/jobs/job_from_spec.h"
+#include "server/jobs/template_catalog.h"
 #include "server/jobs/scene_job_runner.h"
 #include "server/store/job_store.h"
-#include "server/template_catalog.h"
 #include "server/watch_sink.h"
 
 namespace graindem::server {
@@ -41,7 +42,7 @@ struct JobManagerOptions {
   int max_attempts = 3;
   ProblemLimits limits;
   // Specimen templates and template jobs; null → plain spheres only, no template jobs.
-  TemplateCatalog* catalog = nullptr;
+  jobs::TemplateCatalog* catalog = nullptr;
   std::string created_templates_dir;    // where template jobs install their templates
 };
 
@@ -96,9 +97,9 @@ class JobManager {
   // watcher is due for one).
   // `world` null: no snapshot (template jobs).
   void OnProgress(Entry& entry, const World* world, const std::function<void(v1::Progress*)>& fill);
-  StatusOr<v1::ResultInfo> RunScene(Entry& entry, const ValidatedJob& spec);
-  StatusOr<v1::ResultInfo> RunLab(Entry& entry, const ValidatedJob& spec);
-  StatusOr<v1::ResultInfo> RunTemplate(Entry& entry, const ValidatedJob& spec);
+  StatusOr<v1::ResultInfo> RunScene(Entry& entry, const jobs::EngineJob& spec);
+  StatusOr<v1::ResultInfo> RunLab(Entry& entry, const jobs::EngineJob& spec);
+  StatusOr<v1::ResultInfo> RunTemplate(Entry& entry, const jobs::EngineJob& spec);
   // Writes each built template to created_templates_dir/{id}.h5 and adds it to the catalog.
   Status InstallTemplates(const std::string& job_name, const std::vector<ShapeTemplate>& built);
   // Writes the newest state of the job (copied under the lock) to the store.

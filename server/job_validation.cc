@@ -1,13 +1,13 @@
 #include "server/job_validation.h"
 
-#include <google/protobuf/util/json_util.h>
-
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
 
-#include "server/jobs/scene_from_proto.h"
+#include "engine/physics/time_step.h"
+#include "engine/scenes/scene.h"
+#include "server/jobs/lab_job_from_proto.h"
 #include "server/service_status.h"
 
 namespace graindem::server {
@@ -76,14 +76,6 @@ grpc::Status CheckLabSteps(const SpecimenOptions& sp, const DirectShearOptions* 
 
 }  // namespace
 
-bool IsValidJobId(const std::string& id) {
-  if (id.empty() || id.size() > 63 || id[0] < 'a' || id[0] > 'z') return false;
-  for (char c : id) {
-    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-')) return false;
-  }
-  return true;
-}
-
 bool IsValidRequestId(const std::string& id) {
   if (id.empty() || id.size() > 64) return false;
   for (char c : id) {
@@ -96,110 +88,11 @@ bool IsValidRequestId(const std::string& id) {
 }
 
 grpc::Status ParseJobName(const std::string& name, const char* field, std::string* job_id) {
-  const std::string prefix = "jobs/";
-  if (name.rfind(prefix, 0) != 0 || !IsValidJobId(name.substr(prefix.size()))) {
-    return InvalidArgumentError(std::string(field) + ": '" + name +
-                                "' is not a job name; expected jobs/{id} with id of 1-63 "
-                                "characters [a-z0-9-] starting with a letter");
-  }
-  *job_id = name.substr(prefix.size());
-  return grpc::Status::OK;
-}
-
-grpc::Status JobOfSpec(const v1::JobSpec& spec, const TemplateCatalog* catalog, ValidatedJob* out) {
-  jobs::TemplateLookup templates;
-  if (catalog != nullptr) templates = [catalog](const std::string& n) { return catalog->Find(n); };
-  switch (spec.kind_case()) {
-    case v1::JobSpec::kScene: {
-      StatusOr<SceneDescription> scene = jobs::SceneFromProto(spec.scene());
-      if (!scene.ok()) return ToGrpcStatus(scene.status(), "spec.scene.");
-      google::protobuf::util::JsonPrintOptions print;
-      print.preserve_proto_field_names = true;
-      out->scene_json.clear();
-      if (!google::protobuf::util::MessageToJsonString(spec.scene(), &out->scene_json, print).ok()) {
-        return InternalError("spec.scene: cannot be written as JSON");
-      }
-      out->scene = std::move(scene.value());
-      out->kind = v1::JOB_KIND_SCENE;
-      return grpc::Status::OK;
-    }
-    case v1::JobSpec::kSceneJson: {
-      StatusOr<v1::Scene> parsed = jobs::ParseSceneJson(spec.scene_json());
-      if (!parsed.ok()) return ToGrpcStatus(parsed.status(), "spec.scene_json: ");
-      StatusOr<SceneDescription> scene = jobs::SceneFromProto(parsed.value());
-      if (!scene.ok()) return ToGrpcStatus(scene.status(), "spec.scene_json: ");
-      out->scene = std::move(scene.value());
-      out->scene_json = spec.scene_json();
-      out->kind = v1::JOB_KIND_SCENE;
-      return grpc::Status::OK;
-    }
-    case v1::JobSpec::kSpecimen: {
-      StatusOr<SpecimenOptions> o =
-          jobs::SpecimenOptionsFromProto(spec.specimen(), "spec.specimen", templates);
-      if (!o.ok()) return ToGrpcStatus(o.status());
-      out->kind = out->lab.kind = v1::JOB_KIND_SPECIMEN;
-      out->lab.specimen = std::move(o.value());
-      return grpc::Status::OK;
-    }
-    case v1::JobSpec::kShearTest: {
-      const v1::ShearTestSpec& st = spec.shear_test();
-      StatusOr<DirectShearOptions> shear =
-          jobs::ShearOptionsFromProto(st.shear(), "spec.shear_test.shear");
-      if (!shear.ok()) return ToGrpcStatus(shear.status());
-      out->kind = out->lab.kind = v1::JOB_KIND_SHEAR_TEST;
-      out->lab.shear = std::move(shear.value());
-      if (st.has_specimen()) {
-        StatusOr<SpecimenOptions> o =
-            jobs::SpecimenOptionsFromProto(st.specimen(), "spec.shear_test.specimen", templates);
-        if (!o.ok()) return ToGrpcStatus(o.status());
-        out->lab.specimen = std::move(o.value());
-        return grpc::Status::OK;
-      }
-      if (st.specimen_job().empty()) {
-        return InvalidArgumentError(
-            "spec.shear_test: set specimen_job (a SUCCEEDED specimen job) or specimen");
-      }
-      return ParseJobName(st.specimen_job(), "spec.shear_test.specimen_job", &out->specimen_job_id);
-    }
-    case v1::JobSpec::kCampaign: {
-      StatusOr<CampaignOptions> o =
-          jobs::CampaignOptionsFromProto(spec.campaign(), "spec.campaign", templates);
-      if (!o.ok()) return ToGrpcStatus(o.status());
-      out->kind = out->lab.kind = v1::JOB_KIND_CAMPAIGN;
-      out->lab.campaign = std::move(o.value());
-      return grpc::Status::OK;
-    }
-    case v1::JobSpec::kTemplateBuild: {
-      if (catalog == nullptr) return FailedPreconditionError("spec.template_build: this server has no template library");
-      StatusOr<jobs::TemplateBuild> b = jobs::TemplateBuildFromProto(
-          spec.template_build(), "spec.template_build",
-          [catalog](const std::string& n) { return catalog->Surface(n); }, catalog->BuiltinClumps());
-      if (!b.ok()) return ToGrpcStatus(b.status());
-      out->kind = v1::JOB_KIND_TEMPLATE;
-      out->template_build = std::move(b.value());
-      return grpc::Status::OK;
-    }
-    case v1::JobSpec::KIND_NOT_SET: break;
-  }
-  return InvalidArgumentError(
-      "spec: set one job kind: scene, scene_json, specimen, shear_test, campaign or template_build");
-}
-
-std::vector<std::string> TemplatesNamedBy(const v1::JobSpec& spec) {
-  std::vector<std::string> names;
-  auto add = [&names](const auto& list) { names.insert(names.end(), list.begin(), list.end()); };
-  switch (spec.kind_case()) {
-    case v1::JobSpec::kSpecimen: add(spec.specimen().template_names()); break;
-    case v1::JobSpec::kShearTest: add(spec.shear_test().specimen().template_names()); break;
-    case v1::JobSpec::kCampaign: add(spec.campaign().specimen().template_names()); break;
-    case v1::JobSpec::kTemplateBuild: add(spec.template_build().virtual_sand().source_templates()); break;
-    default: break;
-  }
-  return names;
+  return ToGrpcStatus(jobs::JobIdOfName(name, field, job_id));
 }
 
 grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLimits& limits,
-                            const TemplateCatalog* catalog, ValidatedJob* out) {
+                            const jobs::TemplateCatalog* catalog, ValidatedJob* validated) {
   if (!request.request_id().empty() && !IsValidRequestId(request.request_id())) {
     return InvalidArgumentError("request_id: 1-64 characters [A-Za-z0-9._-]");
   }
@@ -211,7 +104,10 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
   if (request.spec().display_name().size() > kMaxDisplayName) {
     return InvalidArgumentError("spec.display_name: at most 200 characters");
   }
-  if (grpc::Status s = JobOfSpec(request.spec(), catalog, out); !s.ok()) return s;
+  jobs::EngineJob* out = &validated->job;
+  if (Status s = jobs::EngineJobOfSpec(request.spec(), catalog, out); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   switch (out->kind) {
     case v1::JOB_KIND_SPECIMEN: {
       if (grpc::Status s = CheckParticles(out->lab.specimen, "spec.specimen", limits); !s.ok()) {
@@ -279,7 +175,7 @@ grpc::Status ValidateSubmit(const v1::SubmitJobRequest& request, const ProblemLi
                                 " steps, above this server's limit of " +
                                 std::to_string(limits.max_steps) + " steps");
   }
-  out->steps = static_cast<std::int64_t>(steps);
+  validated->steps = static_cast<std::int64_t>(steps);
   return grpc::Status::OK;
 }
 

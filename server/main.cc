@@ -23,7 +23,7 @@
 #include "server/job_manager.h"
 #include "server/jobs_service.h"
 #include "server/store/atomic_file.h"
-#include "server/template_catalog.h"
+#include "server/jobs/template_catalog.h"
 #include "server/templates_service.h"
 
 namespace {
@@ -73,7 +73,7 @@ int main(int argc, char** argv) {
       ->check(CLI::PositiveNumber);
   app.add_option("--templates", libraries, "template library files (graindem templates build)")
       ->check(CLI::ExistingFile);
-  std::string builtin_templates = graindem::server::DefaultBuiltinTemplatesDir();
+  std::string builtin_templates = graindem::jobs::DefaultBuiltinTemplatesDir();
   app.add_option("--builtin-templates", builtin_templates,
                  "folder of the built-in template libraries (*.h5, the bundled NIST sand); "
                  "empty: plain spheres only")
@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
     spdlog::error("{}", store.status().message());
     return 2;
   }
-  using Library = graindem::server::TemplateCatalog::LibraryFile;
-  using Origin = graindem::server::TemplateCatalog::Origin;
+  using Library = graindem::jobs::TemplateCatalog::LibraryFile;
+  using Origin = graindem::jobs::TemplateCatalog::Origin;
   std::vector<Library> library_files;
   std::vector<std::string> log;
   if (builtin_templates.empty()) {
@@ -131,14 +131,14 @@ int main(int argc, char** argv) {
     spdlog::error("--builtin-templates: '{}' is not a folder", builtin_templates);
     return 2;
   }
-  for (const std::string& f : graindem::server::LibraryFilesIn(builtin_templates)) library_files.push_back({f, Origin::kBuiltin});
+  for (const std::string& f : graindem::jobs::LibraryFilesIn(builtin_templates)) library_files.push_back({f, Origin::kBuiltin});
   for (const std::string& f : libraries) library_files.push_back({f, Origin::kServerLibrary});
   jobs.created_templates_dir = data_dir + "/templates";
   std::filesystem::create_directories(jobs.created_templates_dir);
-  for (const std::string& f : graindem::server::LibraryFilesIn(jobs.created_templates_dir)) {
+  for (const std::string& f : graindem::jobs::LibraryFilesIn(jobs.created_templates_dir)) {
     library_files.push_back({f, Origin::kCreated});
   }
-  graindem::server::TemplateCatalog catalog(library_files, &log);
+  graindem::jobs::TemplateCatalog catalog(library_files, &log);
   jobs.catalog = &catalog;
   graindem::server::JobManager manager(std::move(store.value()), jobs, &log);
   for (const std::string& line : log) spdlog::info("{}", line);

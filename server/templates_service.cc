@@ -16,7 +16,7 @@ grpc::ServerUnaryReactor* Done(grpc::CallbackServerContext* context, const grpc:
 }
 
 grpc::Status CheckName(const std::string& name) {
-  if (name.rfind("templates/", 0) != 0 || !IsValidTemplateId(name.substr(10))) {
+  if (name.rfind("templates/", 0) != 0 || !jobs::IsValidTemplateId(name.substr(10))) {
     return InvalidArgumentError("name: '" + name +
                                 "' is not a template name; expected templates/{id} with id "
                                 "[a-z0-9-], 1-63 characters starting with a letter");

@@ -8,13 +8,13 @@
 #include "server/auth.h"
 #include "server/blocking_pool.h"
 #include "server/job_manager.h"
-#include "server/template_catalog.h"
+#include "server/jobs/template_catalog.h"
 
 namespace graindem::server {
 
 class TemplatesService final : public v1::Templates::CallbackService {
  public:
-  TemplatesService(const TemplateCatalog& catalog, JobManager& manager, const BearerAuth& auth,
+  TemplatesService(const jobs::TemplateCatalog& catalog, JobManager& manager, const BearerAuth& auth,
                    BlockingPool& pool)
       : catalog_(catalog), manager_(manager), auth_(auth), pool_(pool) {}
 
@@ -32,7 +32,7 @@ class TemplatesService final : public v1::Templates::CallbackService {
                                            google::protobuf::Empty* response) override;
 
  private:
-  const TemplateCatalog& catalog_;
+  const jobs::TemplateCatalog& catalog_;
   JobManager& manager_;
   const BearerAuth& auth_;
   BlockingPool& pool_;

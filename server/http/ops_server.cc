@@ -24,7 +24,7 @@ bool SplitHostPort(const std::string& listen, std::string* host, int* port) {
   return true;
 }
 
-OpsServer::OpsServer(const JobManager& jobs, const TemplateCatalog& catalog,
+OpsServer::OpsServer(const JobManager& jobs, const jobs::TemplateCatalog& catalog,
                      const RejectedRequests& rejected)
     : jobs_(jobs), catalog_(catalog), rejected_(rejected) {}
 

@@ -20,7 +20,7 @@
 #include "graindem/v1/jobs.pb.h"
 #include "server/http/metrics.h"
 #include "server/job_manager.h"
-#include "server/template_catalog.h"
+#include "server/jobs/template_catalog.h"
 
 namespace httplib {
 class Server;
@@ -30,7 +30,7 @@ namespace graindem::server::http {
 
 class OpsServer {
  public:
-  OpsServer(const JobManager& jobs, const TemplateCatalog& catalog,
+  OpsServer(const JobManager& jobs, const jobs::TemplateCatalog& catalog,
             const RejectedRequests& rejected);
   ~OpsServer();
   OpsServer(const OpsServer&) = delete;
@@ -50,7 +50,7 @@ class OpsServer {
   std::int64_t SpheresOf(const std::string& name) const;
 
   const JobManager& jobs_;
-  const TemplateCatalog& catalog_;
+  const jobs::TemplateCatalog& catalog_;
   const RejectedRequests& rejected_;
   std::unique_ptr<httplib::Server> http_;
   std::thread thread_;

@@ -69,7 +69,7 @@ struct LabJobSummary {
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);
 
-// The progress fields of a laboratory job (graindem.v1.Progress), as graindemd publishes them.
-void ToProgressProto(const LabJobProgress& p, v1::Progress* out);
+// Its progress and summary as graindem.v1 messages: server/jobs/progress_to_proto.h,
+// result_to_proto.h.
 
 }  // namespace graindem::jobs

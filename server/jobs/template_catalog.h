@@ -3,7 +3,9 @@
 // given with --templates, and `<data-dir>/templates/*.h5` — among them one file per template
 // made by CreateTemplate ("created", the only deletable ones). Thread-safe: the Templates
 // service reads it while template jobs add to it and DeleteTemplate removes from it; readers get
-// copies, so a template deleted meanwhile never dangles.
+// copies, so a template deleted meanwhile never dangles. It lives beside the job mappings
+// because a job spec names its templates here: graindemd and `graindem run --local` look them up
+// through the same catalog (the client without the created templates).
 #pragma once
 
 #include <map>
@@ -16,13 +18,11 @@
 #include "engine/shape/sh_surface.h"
 #include "graindem/v1/templates.pb.h"
 
-namespace graindem::server {
+namespace graindem::jobs {
 
 // Template ids: [a-z0-9-], 1–63 characters starting with a letter (the job-id rule), so names
 // are safe in paths and URLs.
 bool IsValidTemplateId(const std::string& id);
-// A library template's name mapped onto that alphabet (lower case, other characters → '-').
-std::string TemplateIdOf(const std::string& name);
 
 // The folder of the built-in libraries: share/graindem/templates next to the executable (a
 // build tree) or in ../share (an installed bin/); empty when neither exists.
@@ -74,4 +74,4 @@ class TemplateCatalog {
   std::map<std::string, Item> items_;  // by name
 };
 
-}  // namespace graindem::server
+}  // namespace graindem::jobs

@@ -1,28 +1,18 @@
-#include "server/template_catalog.h"
+#include "server/jobs/template_catalog.h"
 
 #include <algorithm>
 #include <cctype>
-#include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <numbers>
 
 #include "engine/io/template_library.h"
+#include "server/jobs/template_to_proto.h"
 
-namespace graindem::server {
+namespace graindem::jobs {
 
 bool IsValidTemplateId(const std::string& id) {
   return !id.empty() && id.size() <= 63 && std::islower(static_cast<unsigned char>(id[0])) != 0 &&
          id.find_first_not_of("abcdefghijklmnopqrstuvwxyz0123456789-") == std::string::npos;
-}
-
-std::string TemplateIdOf(const std::string& name) {
-  std::string id;
-  for (char c : name) {
-    const auto u = static_cast<unsigned char>(c);
-    id += std::isalnum(u) != 0 ? static_cast<char>(std::tolower(u)) : '-';
-  }
-  return id;
 }
 
 std::string DefaultBuiltinTemplatesDir() {
@@ -46,81 +36,10 @@ std::vector<std::string> LibraryFilesIn(const std::string& dir) {
   return files;
 }
 
-namespace {
-
-v1::ShapeTemplate PlainSphere() {
-  // A sphere of 1 mm diameter; specimen jobs scale templates to their size distribution.
-  const double d = 1e-3, r = 0.5 * d;
-  const double volume = std::numbers::pi * d * d * d / 6.0;
-  const double moment = 0.4 * volume * r * r;  // per unit density [m⁵]
-  v1::ShapeTemplate t;
-  t.set_name("templates/sphere");
-  t.set_kind(v1::TEMPLATE_KIND_SPHERE);
-  t.set_source("built-in plain sphere, 1 mm diameter");
-  t.set_library("builtin");
-  t.set_sphere_count(1);
-  t.set_volume_m3(volume);
-  t.set_equivalent_diameter_m(d);
-  t.set_surface_area_m2(std::numbers::pi * d * d);
-  t.set_sphericity(1.0);
-  t.set_elongation(1.0);
-  t.set_flatness(1.0);
-  t.set_convexity(1.0);
-  t.set_principal_moment_1_m5(moment);
-  t.set_principal_moment_2_m5(moment);
-  t.set_principal_moment_3_m5(moment);
-  v1::MemberSphere* s = t.add_spheres();
-  s->set_radius_m(r);
-  return t;
-}
-
-v1::ShapeTemplate FromEngine(const ShapeTemplate& e, const std::string& library) {
-  v1::ShapeTemplate t;
-  t.set_name("templates/" + TemplateIdOf(e.name));
-  t.set_kind(v1::TEMPLATE_KIND_CLUMP);
-  t.set_source(e.source);
-  t.set_library(library);
-  t.set_sphere_count(static_cast<int>(e.spheres.size()));
-  const ShapeDescriptors& d = e.descriptors;
-  t.set_volume_m3(d.volume);
-  t.set_equivalent_diameter_m(d.equivalent_diameter);
-  t.set_surface_area_m2(d.surface_area);
-  t.set_sphericity(d.sphericity);
-  t.set_elongation(d.elongation);
-  t.set_flatness(d.flatness);
-  t.set_convexity(d.convexity);
-  t.set_principal_moment_1_m5(e.particle_frame.moments[0]);
-  t.set_principal_moment_2_m5(e.particle_frame.moments[1]);
-  t.set_principal_moment_3_m5(e.particle_frame.moments[2]);
-  t.set_clump_volume_deviation(e.accuracy.volume_deviation);
-  t.set_clump_mean_moment_deviation(e.accuracy.mean_moment_deviation);
-  t.set_filling_method(FillingMethodName(e.method));
-  t.set_fidelity_measured(e.fidelity.measured);
-  if (e.fidelity.measured) {
-    t.set_clump_iou(e.fidelity.iou);
-    t.set_surface_distance_grain_to_clump_r_eq(e.fidelity.grain_to_clump);
-    t.set_surface_distance_clump_to_grain_r_eq(e.fidelity.clump_to_grain);
-  }
-  double smallest = e.spheres.empty() ? 0.0 : e.spheres.front().radius;
-  for (const Sphere& s : e.spheres) smallest = std::min(smallest, s.radius);
-  t.set_smallest_member_radius_m(smallest);
-  t.set_build_seconds(e.build_seconds);
-  for (const Sphere& s : e.spheres) {
-    v1::MemberSphere* m = t.add_spheres();
-    m->set_x_m(s.center.x());
-    m->set_y_m(s.center.y());
-    m->set_z_m(s.center.z());
-    m->set_radius_m(s.radius);
-  }
-  return t;
-}
-
-}  // namespace
-
 TemplateCatalog::TemplateCatalog(const std::vector<LibraryFile>& files,
                                  std::vector<std::string>* log) {
   Item sphere;
-  sphere.proto = PlainSphere();
+  sphere.proto = PlainSphereTemplateProto();
   sphere.origin = Origin::kBuiltin;
   items_.emplace(sphere.proto.name(), std::move(sphere));
   for (const LibraryFile& file : files) {
@@ -157,7 +76,7 @@ Status TemplateCatalog::Load(const LibraryFile& file, bool all_or_nothing, int* 
   }
   for (const ShapeTemplate& e : read.value()) {
     Item item;
-    item.proto = FromEngine(e, library);
+    item.proto = TemplateToProto(e, library);
     item.surface = e.surface;
     item.origin = origin;
     item.file = file.path;
@@ -236,4 +155,4 @@ StatusOr<std::string> TemplateCatalog::RemoveCreated(const std::string& name) {
   return file;
 }
 
-}  // namespace graindem::server
+}  // namespace graindem::jobs
