@@ -237,7 +237,8 @@ class ShearRecorder final : public StepElement {
     m.shear_stress_pa = tau;
     std::vector<ContactRecord> pp = ParticleContacts(world.Contacts());
     m.contacts = static_cast<std::int64_t>(pp.size());
-    const StrongContacts strong = SelectStrongContacts(pp, o_.strong_fraction);
+    const StrongContacts strong =
+        SelectStrongContacts(pp, StrongContactCriterion::TopFraction(o_.strong_fraction));
     m.strong_contacts = static_cast<std::int64_t>(strong.indices.size());
     m.strong_threshold_n = strong.threshold_force;
     std::vector<Vec3> all_n, strong_n;

@@ -75,7 +75,7 @@ struct DirectShearOptions {
   double sample_interval_ratio = 0.002;  // series sample every 0.2% of shear ratio
   std::vector<double> snapshot_ratios = {0.0, 0.05, 0.10, 0.15, 0.20};
   bool peak_snapshot = true;
-  double strong_fraction = 0.2;   // paper §5.2: top 20% of the normal forces
+  double strong_fraction = 0.2;   // paper §5.2: top 20% of the normal forces (StrongContactCriterion::TopFraction)
   int rose_bins = 18;             // 10° bins over [0°, 180°)
   int mobilisation_bins = 10;     // over I_m ∈ [0, 1]
   double residual_from_ratio = 0.15;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <vector>
 
+#include "engine/analysis/strong_contacts.h"
+
 namespace graindem::jobs {
 
 v1::ForceChainSnapshot ForceChainSnapshotOf(const World& world, int max_contacts) {
@@ -11,17 +13,18 @@ v1::ForceChainSnapshot ForceChainSnapshotOf(const World& world, int max_contacts
   snap.set_simulated_time_s(world.time());
   std::vector<ContactRecord> contacts = world.Contacts();
   std::erase_if(contacts, [](const ContactRecord& c) { return c.overlap <= 0.0; });
-  double sum = 0.0;
-  for (const ContactRecord& c : contacts) sum += c.normal_force;
-  const double mean = contacts.empty() ? 0.0 : sum / static_cast<double>(contacts.size());
-  snap.set_mean_normal_force_n(mean);
+  const StrongContacts strong =
+      SelectStrongContacts(contacts, kForceChainSnapshotCriterion);
+  snap.set_mean_normal_force_n(strong.mean_force);
   snap.set_contact_count(static_cast<int>(contacts.size()));
-  std::erase_if(contacts, [mean](const ContactRecord& c) { return c.normal_force <= mean; });
-  std::sort(contacts.begin(), contacts.end(), [](const ContactRecord& a, const ContactRecord& b) {
-    return a.normal_force > b.normal_force;
+  std::vector<size_t> order = strong.indices;
+  // Strongest first; equal forces in contact order, so a snapshot is the same on every run.
+  std::stable_sort(order.begin(), order.end(), [&contacts](size_t a, size_t b) {
+    return contacts[a].normal_force > contacts[b].normal_force;
   });
-  if (contacts.size() > static_cast<size_t>(max_contacts)) contacts.resize(max_contacts);
-  for (const ContactRecord& c : contacts) {
+  if (order.size() > static_cast<size_t>(max_contacts)) order.resize(max_contacts);
+  for (size_t k : order) {
+    const ContactRecord& c = contacts[k];
     v1::ContactForce* f = snap.add_strong();
     f->set_body_i(c.body_i);
     f->set_body_j(c.body_j);

@@ -135,11 +135,34 @@ ContactRecord Contact(Index bi, Index bj, double fn, double ft) {
 TEST(StrongContacts, KeepsTheTopFractionByNormalForce) {
   std::vector<ContactRecord> c;
   for (int k = 1; k <= 10; ++k) c.push_back(Contact(0, 1, k, 0.0));
-  const StrongContacts s = SelectStrongContacts(c, 0.2);
+  const StrongContacts s = SelectStrongContacts(c, StrongContactCriterion::TopFraction(0.2));
   ASSERT_EQ(s.indices.size(), 2u);
   EXPECT_EQ(s.indices[0], 8u);
   EXPECT_EQ(s.indices[1], 9u);
   EXPECT_DOUBLE_EQ(s.threshold_force, 9.0);
+  EXPECT_DOUBLE_EQ(s.mean_force, 5.5);
+  EXPECT_EQ(StrongContactCriterion::TopFraction(0.2).Describe(), "top 20 % by normal force");
+}
+
+TEST(StrongContacts, AboveTheMeanKeepsTheForcesAboveTheMeanOnly) {
+  // Forces 1, 1, 1, 5 (mean 2): only the 5 N contact; with 1..10 N (mean 5.5): 6..10 N, half of
+  // them, where the top-20 % criterion keeps two.
+  std::vector<ContactRecord> skewed = {Contact(0, 1, 1.0, 0.0), Contact(0, 2, 1.0, 0.0),
+                                       Contact(1, 2, 1.0, 0.0), Contact(2, 3, 5.0, 0.0)};
+  const StrongContacts a = SelectStrongContacts(skewed, StrongContactCriterion::AboveMeanForce());
+  ASSERT_EQ(a.indices.size(), 1u);
+  EXPECT_EQ(a.indices[0], 3u);
+  EXPECT_DOUBLE_EQ(a.threshold_force, 2.0);
+  EXPECT_DOUBLE_EQ(a.mean_force, 2.0);
+  std::vector<ContactRecord> even;
+  for (int k = 1; k <= 10; ++k) even.push_back(Contact(0, 1, k, 0.0));
+  const StrongContacts b = SelectStrongContacts(even, StrongContactCriterion::AboveMeanForce());
+  ASSERT_EQ(b.indices.size(), 5u);
+  EXPECT_EQ(b.indices.front(), 5u);
+  // Equal forces: none is above the mean.
+  std::vector<ContactRecord> equal(4, Contact(0, 1, 3.0, 0.0));
+  EXPECT_TRUE(SelectStrongContacts(equal, StrongContactCriterion::AboveMeanForce()).indices.empty());
+  EXPECT_EQ(StrongContactCriterion::AboveMeanForce().Describe(), "normal force above the mean");
 }
 
 TEST(FrictionMobilisation, RatioOfTangentialToCoulombLimit) {
