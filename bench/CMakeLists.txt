@@ -6,20 +6,20 @@ endif()
 
 # Shape pipeline: OMCM Table 1 on real sand, Monte Carlo vs quasi-Monte Carlo time to accuracy.
 add_executable(bench_shape_omcm_table shape_omcm_table_bench.cc)
-target_link_libraries(bench_shape_omcm_table PRIVATE graindem_shape graindem_warnings)
+target_link_libraries(bench_shape_omcm_table PRIVATE graindem_engine graindem_warnings)
 target_compile_definitions(bench_shape_omcm_table PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # The optimised filling against the paper's, 10 to 100 spheres (docs/shape-pipeline.md).
 add_executable(bench_shape_filling_table shape_filling_table_bench.cc)
-target_link_libraries(bench_shape_filling_table PRIVATE graindem_shape graindem_warnings)
+target_link_libraries(bench_shape_filling_table PRIVATE graindem_engine graindem_warnings)
 target_compile_definitions(bench_shape_filling_table PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_executable(bench_shape_sampling shape_sampling_bench.cc)
-target_link_libraries(bench_shape_sampling PRIVATE graindem_shape graindem_warnings)
+target_link_libraries(bench_shape_sampling PRIVATE graindem_engine graindem_warnings)
 target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The paper's direct shear campaign (spheres, or clumps from a template library: graindem_shape)
 # at a documented reduced cost (docs/validation.md).
 add_executable(bench_direct_shear_campaign direct_shear_campaign.cc)
-target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_shape graindem_warnings)
+target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_engine graindem_warnings)
 
 if(TARGET graindem_shape)
   add_executable(bench_clump_bed clump_bed_bench.cc)
@@ -28,7 +28,7 @@ endif()
 
 if(TARGET graindem_shape)
   add_executable(bench_virtual_sand virtual_sand_report.cc)
-  target_link_libraries(bench_virtual_sand PRIVATE graindem_shape graindem_warnings)
+  target_link_libraries(bench_virtual_sand PRIVATE graindem_engine graindem_warnings)
 endif()
 
 # Run time against error (time step, mass-property sampling, neighbour skin, shear knobs) and scaling
@@ -47,7 +47,7 @@ if(TARGET graindem_shape)
   target_link_libraries(bench_accuracy_clump_time_step PRIVATE graindem_engine graindem_shape graindem_warnings)
   target_include_directories(bench_accuracy_clump_time_step PRIVATE ${PROJECT_SOURCE_DIR})
   add_executable(bench_accuracy_mass_properties accuracy_mass_properties.cc)
-  target_link_libraries(bench_accuracy_mass_properties PRIVATE graindem_shape graindem_warnings)
+  target_link_libraries(bench_accuracy_mass_properties PRIVATE graindem_engine graindem_warnings)
   target_compile_definitions(bench_accuracy_mass_properties PRIVATE GRAINDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 

@@ -32,6 +32,7 @@
 #include <filesystem>
 
 #include "engine/io/template_library.h"
+#include "engine/scenes/template_shape_source.h"
 #include "engine/shape/nist_sh_file.h"
 #include "tests/stability/clump_step_scenes.h"
 

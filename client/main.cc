@@ -16,6 +16,7 @@
 #include "client/service_commands.h"
 #include "client/templates_command.h"
 #include "client/templates_service_commands.h"
+#include "engine/io/durable_file.h"
 #include "engine/scenes/sphere_bed.h"
 #include "server/jobs/job_from_spec.h"
 #include "server/jobs/lab_job_runner.h"
@@ -24,7 +25,6 @@
 #include "server/jobs/scene_from_proto.h"
 #include "server/jobs/scene_job_runner.h"
 #include "server/jobs/template_catalog.h"
-#include "server/store/atomic_file.h"
 
 namespace {
 
@@ -168,7 +168,7 @@ int main(int argc, char** argv) {
       spdlog::error("run: add --local to run in-process, or use `graindem submit` for graindemd");
       return 2;
     }
-    if (auto text = graindem::store::ReadWholeFile(scene_path); text.ok()) {
+    if (auto text = graindem::ReadWholeFile(scene_path); text.ok()) {
       graindem::v1::JobSpec spec;
       if (graindem::client::ParseLabJobSpec(text.value(), &spec)) {
         return RunLabLocally(spec, run_libraries, threads, out_path);

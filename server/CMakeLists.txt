@@ -17,14 +17,13 @@ add_library(graindem_jobs
   jobs/result_segments.cc
   jobs/scene_job_runner.cc
   jobs/lab_job_runner.cc
-  jobs/template_job_runner.cc
-  store/atomic_file.cc)
-target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_shape graindem_proto OpenMP::OpenMP_CXX
+  jobs/template_job_runner.cc)
+target_link_libraries(graindem_jobs PUBLIC graindem_engine graindem_proto OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)
 
 # File digests (SHA-256): the server describes result files, the client checks what it fetched.
 add_library(graindem_digest sha256.cc)
-target_link_libraries(graindem_digest PUBLIC graindem_engine PRIVATE OpenSSL::Crypto graindem_warnings)
+target_link_libraries(graindem_digest PRIVATE OpenSSL::Crypto graindem_warnings)
 
 # The server's own checks: the engine → gRPC status mapping and job-spec validation (names and
 # this server's limits).
@@ -32,16 +31,20 @@ add_library(graindem_service_common service_status.cc job_validation.cc)
 target_link_libraries(graindem_service_common PUBLIC graindem_jobs gRPC::grpc++
   PRIVATE graindem_warnings)
 
-# The server: services, job manager, durable store, template catalog, auth.
+# The durable job store: one folder per job (record, checkpoint, result). Below the job manager;
+# it knows nothing of server/jobs.
+add_library(graindem_store store/job_store.cc)
+target_link_libraries(graindem_store PUBLIC graindem_io graindem_proto PRIVATE graindem_warnings)
+
+# The server: services, job manager, auth.
 add_library(graindem_server
   auth.cc
   blocking_pool.cc
   job_manager.cc
   jobs_service.cc
   page_token.cc
-  store/job_store.cc
   templates_service.cc)
-target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_digest graindem_jobs graindem_shape
+target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_digest graindem_store graindem_jobs graindem_shape
   gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)
 
 add_subdirectory(http)

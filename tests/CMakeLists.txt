@@ -11,6 +11,7 @@ function(graindem_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 
+add_subdirectory(arch)
 add_subdirectory(support)
 add_subdirectory(engine)
 add_subdirectory(shape)

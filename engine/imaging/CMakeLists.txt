@@ -8,5 +8,5 @@ add_library(graindem_imaging
   phantom.cc
 )
 target_link_libraries(graindem_imaging
-  PUBLIC graindem_shape graindem_engine Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
+  PUBLIC graindem_shape graindem_io Eigen3::Eigen HDF5::HDF5 OpenMP::OpenMP_CXX
   PRIVATE TIFF::TIFF graindem_warnings)

@@ -6,6 +6,8 @@
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 namespace graindem {
 
@@ -35,6 +37,57 @@ Status RenameDurably(const std::string& from, const std::string& to) {
   }
   const std::filesystem::path p(to);
   return SyncPath(p.has_parent_path() ? p.parent_path().string() : std::string("."));
+}
+
+namespace {
+
+std::string ParentOf(const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.has_parent_path() ? p.parent_path().string() : std::string(".");
+}
+
+}  // namespace
+
+Status WriteFileAtomically(const std::string& path, const std::string& content) {
+  const std::string tmp = path + ".tmp";
+  const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) return FileError("cannot create '" + tmp + "'");
+  const char* data = content.data();
+  size_t left = content.size();
+  while (left > 0) {
+    const ssize_t n = ::write(fd, data, left);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      Status why = FileError("cannot write '" + tmp + "'");
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      return why;
+    }
+    data += n;
+    left -= static_cast<size_t>(n);
+  }
+  if (::fsync(fd) != 0) {
+    Status why = FileError("cannot sync '" + tmp + "'");
+    ::close(fd);
+    ::unlink(tmp.c_str());
+    return why;
+  }
+  ::close(fd);
+  if (::rename(tmp.c_str(), path.c_str()) != 0) {
+    Status why = FileError("cannot rename '" + tmp + "' to '" + path + "'");
+    ::unlink(tmp.c_str());
+    return why;
+  }
+  return SyncPath(ParentOf(path));
+}
+
+StatusOr<std::string> ReadWholeFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return NotFound("cannot open '" + path + "'");
+  std::ostringstream buffer;
+  buffer << in.rdbuf();
+  if (in.bad()) return Internal("cannot read '" + path + "'");
+  return buffer.str();
 }
 
 }  // namespace graindem

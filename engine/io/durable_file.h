@@ -17,4 +17,11 @@ Status RenameDurably(const std::string& from, const std::string& to);
 // The status of a failed system call on `what`, from errno.
 Status FileError(const std::string& what);
 
+// Writes a small file whole: to `path + ".tmp"`, fsync, rename, fsync of the folder, so after a
+// crash `path` holds the old or the new content, never a mix. A full disk is
+// RESOURCE_EXHAUSTED; nothing is left half-written.
+Status WriteFileAtomically(const std::string& path, const std::string& content);
+// A file's bytes; NOT_FOUND when it cannot be opened.
+StatusOr<std::string> ReadWholeFile(const std::string& path);
+
 }  // namespace graindem

@@ -10,6 +10,7 @@
 
 #include "engine/core/status.h"
 #include "engine/physics/world.h"
+#include "engine/scenes/scene.h"
 
 namespace graindem {
 
@@ -21,6 +22,10 @@ struct RunFileMetadata {
   std::vector<std::int64_t> body_clump_type;  // per body: clump type index, −1 plain sphere
   std::vector<std::string> clump_type_names;
 };
+
+// What a result file records about the scene (time step, clump types of the bodies, the input).
+RunFileMetadata RunMetadataFor(const SceneDescription& scene, const TimeStepChoice& dt,
+                               const std::string& scene_json);
 
 class RunFileWriter {
  public:

@@ -7,7 +7,6 @@
 #include <string>
 
 #include "engine/core/status.h"
-#include "engine/io/run_file.h"
 #include "engine/scenes/scene.h"
 
 namespace graindem {
@@ -28,9 +27,5 @@ struct RunSummary {
   std::string kernel;
   std::string time_step_rule;  // TimeStepChoice::Describe(): the step and what limits it
 };
-
-// What a result file records about the scene (time step, clump types of the bodies, the input).
-RunFileMetadata RunMetadataFor(const SceneDescription& scene, const TimeStepChoice& dt,
-                               const std::string& scene_json);
 
 }  // namespace graindem

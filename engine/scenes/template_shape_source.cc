@@ -6,6 +6,10 @@
 
 namespace graindem {
 
+TemplateShape ToTemplateShape(const ShapeTemplate& t) {
+  return TemplateShape{t.name, t.spheres, t.particle.volume, t.particle_frame.moments};
+}
+
 StatusOr<TemplateShapeSource> TemplateShapeSource::Create(
     const std::vector<TemplateShape>& templates, std::string library_name) {
   if (templates.empty()) {

@@ -10,6 +10,7 @@
 
 #include "engine/core/status.h"
 #include "engine/scenes/specimen.h"
+#include "engine/shape/shape_template.h"
 
 namespace graindem {
 
@@ -20,6 +21,10 @@ struct TemplateShape {
   double volume_m3 = 0.0;                 // of the particle
   Vec3 principal_moments_m5 = Vec3::Zero();  // per unit density, of the particle [m⁵]
 };
+
+// What a specimen needs of a shape template (engine/shape/shape_template.h): its member spheres
+// and the particle's exact volume and principal moments.
+TemplateShape ToTemplateShape(const ShapeTemplate& t);
 
 class TemplateShapeSource final : public ShapeSource {
  public:

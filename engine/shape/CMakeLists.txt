@@ -1,11 +1,7 @@
-# Shape pipeline: geometry primitives, spherical harmonics, meshes, mass properties, sphere
-# filling (OMCM), shape templates and their library file.
+# Shape pipeline: spherical harmonics, meshes, mass properties, sphere filling (OMCM), shape
+# templates, virtual sand. Below it only geometry (engine/CMakeLists.txt); the template
+# library file is engine/io's.
 add_library(graindem_shape
-  ../geometry/triangle_mesh.cc
-  ../geometry/icosphere.cc
-  ../geometry/mass_properties.cc
-  ../geometry/mesh_mass_properties.cc
-  ../geometry/convex_hull.cc
   real_spherical_harmonics.cc
   sh_surface.cc
   sh_fit.cc
@@ -22,8 +18,7 @@ add_library(graindem_shape
   clump_accuracy.cc
   shape_template.cc
   virtual_sand.cc
-  ../io/template_library.cc
 )
 target_link_libraries(graindem_shape
-  PUBLIC graindem_engine Eigen3::Eigen HDF5::HDF5
+  PUBLIC graindem_geometry Eigen3::Eigen OpenMP::OpenMP_CXX
   PRIVATE graindem_warnings)

@@ -74,8 +74,4 @@ StatusOr<ShapeTemplate> BuildShapeTemplate(const ShSurface& surface, const std::
   return t;
 }
 
-TemplateShape ToTemplateShape(const ShapeTemplate& t) {
-  return TemplateShape{t.name, t.spheres, t.particle.volume, t.particle_frame.moments};
-}
-
 }  // namespace graindem

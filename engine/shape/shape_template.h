@@ -21,7 +21,6 @@
 #include "engine/shape/sampled_mass_properties.h"
 #include "engine/shape/shape_descriptors.h"
 #include "engine/shape/sh_surface.h"
-#include "engine/scenes/template_shape_source.h"
 #include "engine/shape/sphere_filling.h"
 
 namespace graindem {
@@ -67,10 +66,6 @@ struct ShapeTemplate {
   int sampled_vertices = 0;
   double build_seconds = 0.0;
 };
-
-// What a specimen needs of a template (engine/scenes/template_shape_source.h): its member
-// spheres and the particle's exact volume and principal moments.
-TemplateShape ToTemplateShape(const ShapeTemplate& t);
 
 StatusOr<ShapeTemplate> BuildShapeTemplate(const ShSurface& surface, const std::string& name,
                                            const std::string& source,

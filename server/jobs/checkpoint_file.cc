@@ -5,7 +5,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "server/store/atomic_file.h"
+#include "engine/io/durable_file.h"
 
 namespace graindem::jobs {
 
@@ -152,13 +152,13 @@ StatusOr<Checkpoint> ParseCheckpoint(const std::string& bytes) {
 }
 
 Status WriteCheckpointFile(const std::string& path, const Checkpoint& checkpoint) {
-  return store::WriteFileAtomically(path, SerializeCheckpoint(checkpoint));
+  return WriteFileAtomically(path, SerializeCheckpoint(checkpoint));
 }
 
 StatusOr<Checkpoint> ReadCheckpointFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return NotFound("no checkpoint at '" + path + "'");
-  StatusOr<std::string> bytes = store::ReadWholeFile(path);
+  StatusOr<std::string> bytes = ReadWholeFile(path);
   if (!bytes.ok()) return bytes.status();
   StatusOr<Checkpoint> c = ParseCheckpoint(bytes.value());
   if (!c.ok()) return Status(c.status().code(), path + ": " + c.status().message());

@@ -8,7 +8,7 @@
 
 #include "engine/io/h5.h"
 #include "engine/io/xdmf.h"
-#include "server/store/atomic_file.h"
+#include "engine/io/durable_file.h"
 
 namespace graindem::jobs {
 
@@ -132,7 +132,7 @@ Status MergeResultSegments(const std::vector<std::string>& segments, const std::
     std::filesystem::remove(tmp, ec);
     return Internal("result: merging segments: HDF5 error: " + e.getDetailMsg());
   }
-  if (Status s = store::RenameDurably(tmp, output); !s.ok()) return s;
+  if (Status s = RenameDurably(tmp, output); !s.ok()) return s;
   return WriteXdmfSidecar(output);  // the ParaView sidecar of the merged file
 }
 

@@ -14,7 +14,7 @@
 #include "engine/scenes/stage.h"
 #include "server/jobs/checkpoint_file.h"
 #include "server/jobs/result_segments.h"
-#include "server/store/atomic_file.h"
+#include "engine/io/durable_file.h"
 
 namespace graindem::jobs {
 
@@ -173,7 +173,7 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
     if (writer) {
       if (Status s = writer->Commit(wd, SecondsSince(segment_start)); !s.ok()) return s;
       const std::string path = SegmentPath(options.work_dir, progress_state.segments_committed);
-      if (Status s = store::SyncPath(path); !s.ok()) return s;
+      if (Status s = SyncPath(path); !s.ok()) return s;
       writer.reset();
     }
     Checkpoint c;

@@ -1,20 +1,14 @@
-// Durable file writes: the data goes to a temporary file next to the target, is flushed to the
-// disk (fsync), renamed over the target, and the folder is synced too, so after a crash the
-// target holds either the old or the new content, never a mix.
+// Durable file writes for the server's store and configuration files: the engine's
+// (engine/io/durable_file.h), under the store's names.
 #pragma once
 
-#include <string>
-
-#include "engine/core/status.h"
 #include "engine/io/durable_file.h"
 
 namespace graindem::store {
 
-// A full disk is RESOURCE_EXHAUSTED (engine/io/durable_file.h), nothing is left half-written.
-Status WriteFileAtomically(const std::string& path, const std::string& content);
-// The engine's durable rename and fsync (engine/io/durable_file.h), used by every writer.
+using graindem::ReadWholeFile;
 using graindem::RenameDurably;
 using graindem::SyncPath;
-StatusOr<std::string> ReadWholeFile(const std::string& path);
+using graindem::WriteFileAtomically;
 
 }  // namespace graindem::store

@@ -12,7 +12,7 @@ graindem_test(shape_tests
     test_shape_template.cc
     test_virtual_sand.cc
     test_template_shape_source.cc
-  LIBS graindem_shape)
+  LIBS graindem_engine)
 
 # The `graindem templates` command, compiled here from its client source so that it is tested
 # on its own (the graindem executable links the same file).
@@ -20,7 +20,7 @@ graindem_test(shape_cli_tests
   SOURCES
     test_templates_command.cc
     ${PROJECT_SOURCE_DIR}/client/templates_command.cc
-  LIBS graindem_shape CLI11::CLI11 spdlog::spdlog)
+  LIBS graindem_engine CLI11::CLI11 spdlog::spdlog)
 # templates_command.cc registers `templates from-ct` (client/ct_command.cc, engine/imaging).
 target_sources(shape_cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/client/ct_command.cc)
 target_link_libraries(shape_cli_tests PRIVATE graindem_imaging)
