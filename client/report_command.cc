@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/number_text.h"
 #include "engine/io/h5.h"
 #include "engine/io/template_library.h"
 #include "engine/io/xdmf.h"
@@ -25,12 +26,6 @@ namespace graindem::client {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string Num(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
 
 std::string Short(double v, int digits = 4) {
   char buf[40];
@@ -76,7 +71,7 @@ class DataFile {
     out_ << "# " << header << "\n";
   }
   void Row(const std::vector<double>& values) {
-    for (size_t k = 0; k < values.size(); ++k) out_ << (k ? " " : "") << Num(values[k]);
+    for (size_t k = 0; k < values.size(); ++k) out_ << (k ? " " : "") << ExactNumberText(values[k]);
     out_ << "\n";
   }
   void BlankBlock() { out_ << "\n\n"; }  // separates gnuplot data blocks (`index`)
@@ -409,7 +404,7 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
   const double smax = sn.empty() ? 1.0 : *std::max_element(sn.begin(), sn.end());
   const double deg = M_PI / 180.0;
   auto line = [&](double phi, double c) {
-    return "(" + Num(c / 1000) + " + x*" + Num(std::tan(phi * deg)) + ")";
+    return "(" + ExactNumberText(c / 1000) + " + x*" + ExactNumberText(std::tan(phi * deg)) + ")";
   };
   const std::string src = Quote(d.name());
   rep.figures.push_back(
@@ -418,7 +413,7 @@ void CampaignFigures(const H5::H5File& f, const fs::path& dir, Report& rep) {
        "τ = c + σ<sub>n</sub> tan φ fitted through them (paper Fig. 10).",
        "set xlabel 'normal stress σ_n [kPa]'\nset ylabel 'shear stress τ [kPa]'\n"
        "set xrange [0:" +
-           Num(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
+           ExactNumberText(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
            Plot({src + " using ($1/1000):($2/1000) with points pt 7 ps 1.5 lc rgb '#d62728' title "
                        "'peak'",
                  line(phi_p, c_p) + " with lines lw 2 lc rgb '#d62728' title " +
@@ -578,7 +573,7 @@ void TemplateFigures(const std::string& path, const fs::path& dir, Report& rep) 
     for (const Sphere& sp : tp.spheres)
       reach = std::max(reach, (sp.center.norm() + sp.radius) * 1e3);
     reach = std::max(reach, tp.surface.BoundingRadius() * 1e3);
-    const std::string r = Num(1.05 * reach);
+    const std::string r = ExactNumberText(1.05 * reach);
     const std::string axes =
         "set xrange [-" + r + ":" + r + "]\nset yrange [-" + r + ":" + r + "]\nset zrange [-" + r +
         ":" + r +

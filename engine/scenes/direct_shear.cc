@@ -11,21 +11,16 @@
 #include "engine/analysis/coordination_number.h"
 #include "engine/analysis/inertial_number.h"
 #include "engine/analysis/particle_contacts.h"
-#include "engine/analysis/strong_contacts.h"
 #include "engine/analysis/stress.h"
+#include "engine/analysis/strong_contacts.h"
 #include "engine/analysis/void_ratio.h"
+#include "engine/core/number_text.h"
 #include "engine/physics/time_step.h"
 #include "engine/scenes/accuracy_presets.h"
 #include "engine/scenes/stage.h"
 
 namespace graindem {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 Wall Plate(const std::string& name, const Vec3& centre, const Vec3& normal, const Vec3& axis_u,
            double half_u, double half_v, Index material) {
@@ -334,46 +329,50 @@ PeakPick PickPeak(const std::vector<ShearSample>& series, double window_ratio,
 Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   auto positive = [](double v, const char* field, const char* unit) -> Status {
     if (v > 0.0 && std::isfinite(v)) return Status::Ok();
-    return InvalidArgument(std::string("direct_shear.") + field + " = " + Num(v) +
+    return InvalidArgument(std::string("direct_shear.") + field + " = " + NumberText(v) +
                            " is outside the allowed range (0, inf) " + unit);
   };
   if (!(o.friction >= 0.0) || !std::isfinite(o.friction)) {
-    return InvalidArgument("direct_shear.friction = " + Num(o.friction) +
+    return InvalidArgument("direct_shear.friction = " + NumberText(o.friction) +
                            " is outside the allowed range [0, inf)");
   }
   if (!(o.wall_friction >= 0.0) || !std::isfinite(o.wall_friction)) {
-    return InvalidArgument("direct_shear.wall_friction = " + Num(o.wall_friction) +
+    return InvalidArgument("direct_shear.wall_friction = " + NumberText(o.wall_friction) +
                            " is outside the allowed range [0, inf)");
   }
   if (Status s = positive(o.shear_velocity_m_s, "shear_velocity_m_s", "m/s"); !s.ok()) return s;
   if (!(o.max_inertial_number >= 0.0 && o.max_inertial_number <= kMaxShearInertialNumber)) {
-    return InvalidArgument("direct_shear.max_inertial_number = " + Num(o.max_inertial_number) +
-                           " is outside the allowed range [0, " + Num(kMaxShearInertialNumber) +
-                           "] (0 → shear_velocity_m_s; quasi-static shear needs I ≤ 1e-3)");
+    return InvalidArgument(
+        "direct_shear.max_inertial_number = " + NumberText(o.max_inertial_number) +
+        " is outside the allowed range [0, " + NumberText(kMaxShearInertialNumber) +
+        "] (0 → shear_velocity_m_s; quasi-static shear needs I ≤ 1e-3)");
   }
   if (!(o.max_shear_ratio > 0.0 && o.max_shear_ratio < 1.0)) {
-    return InvalidArgument("direct_shear.max_shear_ratio = " + Num(o.max_shear_ratio) +
+    return InvalidArgument("direct_shear.max_shear_ratio = " + NumberText(o.max_shear_ratio) +
                            " is outside the allowed range (0, 1)");
   }
   if (!(o.normal_stress_pa >= 0.0) || !std::isfinite(o.normal_stress_pa)) {
-    return InvalidArgument("direct_shear.normal_stress_pa = " + Num(o.normal_stress_pa) +
+    return InvalidArgument("direct_shear.normal_stress_pa = " + NumberText(o.normal_stress_pa) +
                            " is outside the allowed range [0, inf) Pa (0 = specimen's stress)");
   }
   ServoOptions servo = o.servo;
   servo.target_stress_pa = 1.0;  // the target itself is checked above
   if (Status s = ValidateServoOptions(servo, "direct_shear.servo"); !s.ok()) return s;
   if (!(o.rayleigh_fraction > 0.0 && o.rayleigh_fraction <= kMaxRayleighFraction)) {
-    return InvalidArgument("direct_shear.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+    return InvalidArgument("direct_shear.rayleigh_fraction = " + NumberText(o.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxRayleighFraction) +
+                           "]");
   }
   if (o.contact_fraction != 0.0 &&
       !(o.contact_fraction > 0.0 && o.contact_fraction <= kMaxContactFraction)) {
-    return InvalidArgument("direct_shear.contact_fraction = " + Num(o.contact_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+    return InvalidArgument("direct_shear.contact_fraction = " + NumberText(o.contact_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxContactFraction) +
+                           "]");
   }
   if (!(o.sample_interval_ratio > 0.0 && o.sample_interval_ratio <= o.max_shear_ratio)) {
-    return InvalidArgument("direct_shear.sample_interval_ratio = " + Num(o.sample_interval_ratio) +
-                           " is outside the allowed range (0, max_shear_ratio]");
+    return InvalidArgument(
+        "direct_shear.sample_interval_ratio = " + NumberText(o.sample_interval_ratio) +
+        " is outside the allowed range (0, max_shear_ratio]");
   }
   if (o.snapshot_ratios.size() > kMaxSnapshotRatios) {
     return InvalidArgument("direct_shear.snapshot_ratios: " +
@@ -383,24 +382,25 @@ Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   }
   for (double r : o.snapshot_ratios) {
     if (!(r >= 0.0 && r <= o.max_shear_ratio + 1e-12)) {
-      return InvalidArgument("direct_shear.snapshot_ratios: " + Num(r) +
+      return InvalidArgument("direct_shear.snapshot_ratios: " + NumberText(r) +
                              " is outside the allowed range [0, max_shear_ratio]");
     }
   }
   if (!(o.strong_fraction > 0.0 && o.strong_fraction <= 1.0)) {
-    return InvalidArgument("direct_shear.strong_fraction = " + Num(o.strong_fraction) +
+    return InvalidArgument("direct_shear.strong_fraction = " + NumberText(o.strong_fraction) +
                            " is outside the allowed range (0, 1]");
   }
   if (o.rose_bins < 1 || o.mobilisation_bins < 1) {
     return InvalidArgument("direct_shear.rose_bins and mobilisation_bins must be in [1, inf)");
   }
   if (!(o.peak_window_ratio >= 0.0 && o.peak_window_ratio <= o.max_shear_ratio)) {
-    return InvalidArgument("direct_shear.peak_window_ratio = " + Num(o.peak_window_ratio) +
+    return InvalidArgument("direct_shear.peak_window_ratio = " + NumberText(o.peak_window_ratio) +
                            " is outside the allowed range [0, max_shear_ratio]");
   }
   if (!(o.residual_from_ratio >= 0.0 && o.residual_from_ratio < o.max_shear_ratio)) {
-    return InvalidArgument("direct_shear.residual_from_ratio = " + Num(o.residual_from_ratio) +
-                           " is outside the allowed range [0, max_shear_ratio)");
+    return InvalidArgument(
+        "direct_shear.residual_from_ratio = " + NumberText(o.residual_from_ratio) +
+        " is outside the allowed range [0, max_shear_ratio)");
   }
   return Status::Ok();
 }
@@ -419,10 +419,10 @@ StatusOr<ShearRate> ResolveShearRate(const Specimen& sp, const DirectShearOption
   r.normal_stress_pa = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
   if (!(r.height_m > 0.0) || !(r.mean_diameter_m > 0.0) || !(r.normal_stress_pa > 0.0) ||
       !(sp.density_kg_m3 > 0.0)) {
-    return InvalidArgument("direct_shear: the specimen's height " + Num(r.height_m) +
-                           " m, mean diameter " + Num(r.mean_diameter_m) + " m, normal stress " +
-                           Num(r.normal_stress_pa) + " Pa and density " + Num(sp.density_kg_m3) +
-                           " kg/m3 must all be > 0");
+    return InvalidArgument(
+        "direct_shear: the specimen's height " + NumberText(r.height_m) + " m, mean diameter " +
+        NumberText(r.mean_diameter_m) + " m, normal stress " + NumberText(r.normal_stress_pa) +
+        " Pa and density " + NumberText(sp.density_kg_m3) + " kg/m3 must all be > 0");
   }
   r.from_inertial_number = o.max_inertial_number > 0.0;
   r.velocity_m_s = r.from_inertial_number

@@ -6,28 +6,25 @@
 #include <numbers>
 #include <sstream>
 
+#include "engine/core/number_text.h"
 #include "engine/physics/time_step.h"
 
 namespace graindem {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 std::string Idx(const char* what, size_t i) { return std::string(what) + "[" + std::to_string(i) + "]"; }
 
 Status Positive(double v, const std::string& field, const char* unit) {
   if (v > 0.0 && std::isfinite(v)) return Status::Ok();
-  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, inf) " + unit);
+  return InvalidArgument(field + " = " + NumberText(v) + " is outside the allowed range (0, inf) " +
+                         unit);
 }
 
 // A finite value in [0, inf) (NaN fails: every comparison with it is false).
 Status NonNegative(double v, const std::string& field, const char* unit) {
   if (v >= 0.0 && std::isfinite(v)) return Status::Ok();
-  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range [0, inf) " + unit);
+  return InvalidArgument(field + " = " + NumberText(v) + " is outside the allowed range [0, inf) " +
+                         unit);
 }
 
 Status Finite(const Vec3& v, const std::string& field) {
@@ -72,15 +69,15 @@ Status ValidateScene(const SceneDescription& scene) {
     const Vec3& i = c.principal_inertia;
     for (int k = 0; k < 3; ++k) {
       if (!(i[k] > 0.0) || !std::isfinite(i[k])) {
-        return InvalidArgument(at + ".principal_inertia_kg_m2." + std::string(1, "xyz"[k]) +
-                               " = " + Num(i[k]) + " is outside the allowed range (0, inf) kg m2");
+        return InvalidArgument(at + ".principal_inertia_kg_m2." + std::string(1, "xyz"[k]) + " = " +
+                               NumberText(i[k]) + " is outside the allowed range (0, inf) kg m2");
       }
     }
     // Moments of a real body obey the triangle inequality: I1 + I2 ≥ I3 for every ordering.
     for (int k = 0; k < 3; ++k) {
       if (i[(k + 1) % 3] + i[(k + 2) % 3] < i[k] * (1.0 - 1e-12)) {
-        return InvalidArgument(at + ".principal_inertia_kg_m2 = (" + Num(i.x()) + ", " +
-                               Num(i.y()) + ", " + Num(i.z()) +
+        return InvalidArgument(at + ".principal_inertia_kg_m2 = (" + NumberText(i.x()) + ", " +
+                               NumberText(i.y()) + ", " + NumberText(i.z()) +
                                ") violates the triangle inequality I1 + I2 >= I3 of a rigid body");
       }
     }
@@ -93,8 +90,10 @@ Status ValidateScene(const SceneDescription& scene) {
       if (Status s = Finite(c.member_offsets[m], mat + ".offset_m"); !s.ok()) return s;
       const double reach = c.member_offsets[m].norm() + c.member_radii[m];
       if (reach > 3.0 * size) {
-        return InvalidArgument(mat + " reaches " + Num(reach) + " m from the centre of mass, more than 3 x the size " +
-                               Num(size) + " m implied by mass_kg and principal_inertia_kg_m2");
+        return InvalidArgument(mat + " reaches " + NumberText(reach) +
+                               " m from the centre of mass, more than 3 x the size " +
+                               NumberText(size) +
+                               " m implied by mass_kg and principal_inertia_kg_m2");
       }
     }
   }
@@ -140,13 +139,15 @@ Status ValidateScene(const SceneDescription& scene) {
   }
   if (scene.rayleigh_fraction != 0.0 &&
       !(scene.rayleigh_fraction > 0.0 && scene.rayleigh_fraction <= kMaxRayleighFraction)) {
-    return InvalidArgument("time_step.rayleigh_fraction = " + Num(scene.rayleigh_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+    return InvalidArgument("time_step.rayleigh_fraction = " + NumberText(scene.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxRayleighFraction) +
+                           "]");
   }
   if (scene.contact_fraction != 0.0 &&
       !(scene.contact_fraction > 0.0 && scene.contact_fraction <= kMaxContactFraction)) {
-    return InvalidArgument("time_step.contact_fraction = " + Num(scene.contact_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+    return InvalidArgument("time_step.contact_fraction = " + NumberText(scene.contact_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxContactFraction) +
+                           "]");
   }
   if (Status s = NonNegative(scene.output.timeseries_interval, "output.timeseries_interval_s", "s");
       !s.ok()) {
@@ -166,8 +167,8 @@ Status ValidateScene(const SceneDescription& scene) {
   const double skin_max =
       r_max > 0.0 ? 4.0 * r_max : std::numeric_limits<double>::max();  // no spheres: any finite
   if (!(scene.neighbor_skin >= 0.0 && scene.neighbor_skin <= skin_max)) {
-    return InvalidArgument("neighbor_skin_m = " + Num(scene.neighbor_skin) +
-                           " is outside the allowed range [0, " + Num(skin_max) +
+    return InvalidArgument("neighbor_skin_m = " + NumberText(scene.neighbor_skin) +
+                           " is outside the allowed range [0, " + NumberText(skin_max) +
                            "] m (4 x the largest sphere radius; 0 = half the smallest radius)");
   }
   if (Status s = NonNegative(scene.max_speed, "max_speed_m_s", "m/s"); !s.ok()) return s;
@@ -278,10 +279,11 @@ StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
     const TimeStepChoice c = ChooseTimeStep(spheres, request);
     if (c.given && c.limiting_member >= 0 && c.fraction > kMaxRayleighFraction &&
         !scene.force_time_step) {
-      return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
-                             " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
-                             " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
-                             " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+      return InvalidArgument("time_step.dt_s = " + NumberText(c.time_step) + " s is " +
+                             NumberText(c.fraction) + " of the smallest Rayleigh time (" +
+                             NumberText(c.rayleigh_time) + " s); the stable range is (0, " +
+                             NumberText(kMaxRayleighFraction) + " t_R] = (0, " +
+                             NumberText(kMaxRayleighFraction * c.rayleigh_time) +
                              "] s. Set time_step.force = true to run anyway");
     }
     return c;
@@ -291,20 +293,23 @@ StatusOr<TimeStepChoice> ChooseTimeStep(const SceneDescription& scene) {
   const TimeStepChoice c = ChooseTimeStep(spheres, kinds, MaterialTable(scene.materials), request);
   if (c.given && c.rule == TimeStepRule::kRayleigh && c.limiting_member >= 0 &&
       c.fraction > kMaxRayleighFraction && !scene.force_time_step) {
-    return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
-                           " of the smallest Rayleigh time (" + Num(c.rayleigh_time) +
-                           " s); the stable range is (0, " + Num(kMaxRayleighFraction) +
-                           " t_R] = (0, " + Num(kMaxRayleighFraction * c.rayleigh_time) +
+    return InvalidArgument("time_step.dt_s = " + NumberText(c.time_step) + " s is " +
+                           NumberText(c.fraction) + " of the smallest Rayleigh time (" +
+                           NumberText(c.rayleigh_time) + " s); the stable range is (0, " +
+                           NumberText(kMaxRayleighFraction) + " t_R] = (0, " +
+                           NumberText(kMaxRayleighFraction * c.rayleigh_time) +
                            "] s. Set time_step.force = true to run anyway");
   }
   if (c.given && c.rule == TimeStepRule::kContact && c.fraction > kMaxContactFraction &&
       !scene.force_time_step) {
-    return InvalidArgument("time_step.dt_s = " + Num(c.time_step) + " s is " + Num(c.fraction) +
-                           " of the stiffest contact's critical step t_crit (" +
-                           Num(c.contact.critical_step) + " s, contact rule); the stable range "
-                           "is (0, " + Num(kMaxContactFraction) + " t_crit] = (0, " +
-                           Num(kMaxContactFraction * c.contact.critical_step) +
-                           "] s. Set time_step.force = true to run anyway");
+    return InvalidArgument(
+        "time_step.dt_s = " + NumberText(c.time_step) + " s is " + NumberText(c.fraction) +
+        " of the stiffest contact's critical step t_crit (" + NumberText(c.contact.critical_step) +
+        " s, contact rule); the stable range "
+        "is (0, " +
+        NumberText(kMaxContactFraction) + " t_crit] = (0, " +
+        NumberText(kMaxContactFraction * c.contact.critical_step) +
+        "] s. Set time_step.force = true to run anyway");
   }
   return c;
 }

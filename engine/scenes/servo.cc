@@ -5,15 +5,10 @@
 #include <sstream>
 
 #include "engine/analysis/stress.h"
+#include "engine/core/number_text.h"
 
 namespace graindem {
 namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
 
 class ServoElement final : public StepElement {
  public:
@@ -32,15 +27,15 @@ class ServoElement final : public StepElement {
 
 Status ValidateServoOptions(const ServoOptions& o, const std::string& where) {
   if (!(o.target_stress_pa > 0.0) || !std::isfinite(o.target_stress_pa)) {
-    return InvalidArgument(where + ".target_stress_pa = " + Num(o.target_stress_pa) +
+    return InvalidArgument(where + ".target_stress_pa = " + NumberText(o.target_stress_pa) +
                            " is outside the allowed range (0, inf) Pa");
   }
   if (!(o.gain_fraction > 0.0 && o.gain_fraction <= 1.0)) {
-    return InvalidArgument(where + ".gain_fraction = " + Num(o.gain_fraction) +
+    return InvalidArgument(where + ".gain_fraction = " + NumberText(o.gain_fraction) +
                            " is outside the allowed range (0, 1]");
   }
   if (!(o.max_speed_m_s > 0.0) || !std::isfinite(o.max_speed_m_s)) {
-    return InvalidArgument(where + ".max_speed_m_s = " + Num(o.max_speed_m_s) +
+    return InvalidArgument(where + ".max_speed_m_s = " + NumberText(o.max_speed_m_s) +
                            " is outside the allowed range (0, inf) m/s");
   }
   if (o.stiffness_interval_steps < 1) {

@@ -11,21 +11,17 @@
 #include "engine/analysis/particle_contacts.h"
 #include "engine/analysis/stress.h"
 #include "engine/analysis/void_ratio.h"
+#include "engine/core/number_text.h"
 #include "engine/physics/time_step.h"
 #include "engine/scenes/stage.h"
 
 namespace graindem {
 namespace {
 
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 Status PositiveField(double v, const std::string& field, const char* unit) {
   if (v > 0.0 && std::isfinite(v)) return Status::Ok();
-  return InvalidArgument(field + " = " + Num(v) + " is outside the allowed range (0, inf) " + unit);
+  return InvalidArgument(field + " = " + NumberText(v) + " is outside the allowed range (0, inf) " +
+                         unit);
 }
 
 // Diameter drawn from the named distribution (SizeBasis).
@@ -175,15 +171,15 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
     return s;
   }
   if (!(d.diameter_max_m >= d.diameter_min_m) || !std::isfinite(d.diameter_max_m)) {
-    return InvalidArgument("specimen.sizes.diameter_max_m = " + Num(d.diameter_max_m) +
+    return InvalidArgument("specimen.sizes.diameter_max_m = " + NumberText(d.diameter_max_m) +
                            " is outside the allowed range [diameter_min_m = " +
-                           Num(d.diameter_min_m) + ", inf) m");
+                           NumberText(d.diameter_min_m) + ", inf) m");
   }
   const double smallest_side = std::min({o.box_x_m, o.box_y_m, o.height_m});
   if (d.diameter_max_m >= smallest_side) {
-    return InvalidArgument("specimen.sizes.diameter_max_m = " + Num(d.diameter_max_m) +
+    return InvalidArgument("specimen.sizes.diameter_max_m = " + NumberText(d.diameter_max_m) +
                            " m must be smaller than the smallest box side (" +
-                           Num(smallest_side) + " m)");
+                           NumberText(smallest_side) + " m)");
   }
   if (Status s = PositiveField(o.density_kg_m3, "specimen.density_kg_m3", "kg/m3"); !s.ok()) {
     return s;
@@ -195,13 +191,15 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
   }
   if (!o.gravity.allFinite()) return InvalidArgument("specimen.gravity_m_s2 must be finite");
   if (!(o.rayleigh_fraction > 0.0 && o.rayleigh_fraction <= kMaxRayleighFraction)) {
-    return InvalidArgument("specimen.rayleigh_fraction = " + Num(o.rayleigh_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxRayleighFraction) + "]");
+    return InvalidArgument("specimen.rayleigh_fraction = " + NumberText(o.rayleigh_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxRayleighFraction) +
+                           "]");
   }
   if (o.contact_fraction != 0.0 &&
       !(o.contact_fraction > 0.0 && o.contact_fraction <= kMaxContactFraction)) {
-    return InvalidArgument("specimen.contact_fraction = " + Num(o.contact_fraction) +
-                           " is outside the allowed range (0, " + Num(kMaxContactFraction) + "]");
+    return InvalidArgument("specimen.contact_fraction = " + NumberText(o.contact_fraction) +
+                           " is outside the allowed range (0, " + NumberText(kMaxContactFraction) +
+                           "]");
   }
   const ConsolidationOptions& c = o.consolidation;
   if (Status s = PositiveField(c.target_stress_pa, "consolidation.target_stress_pa", "Pa");
@@ -212,7 +210,7 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
     return s;
   }
   if (!(c.friction >= 0.0) || !std::isfinite(c.friction)) {
-    return InvalidArgument("consolidation.friction = " + Num(c.friction) +
+    return InvalidArgument("consolidation.friction = " + NumberText(c.friction) +
                            " is outside the allowed range [0, inf)");
   }
   ServoOptions servo = c.servo;
@@ -263,7 +261,7 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
     mass += m;
     shapes.push_back(std::move(p));
     if (shapes.size() > 10'000'000) {
-      return InvalidArgument("specimen.total_mass_kg = " + Num(o.total_mass_kg) +
+      return InvalidArgument("specimen.total_mass_kg = " + NumberText(o.total_mass_kg) +
                              " kg needs more than 10^7 particles");
     }
   }
@@ -523,7 +521,7 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   if (!ctrl->servo_on()) {
     return FailedPrecondition(
         "consolidation: the vertical stress did not reach target_stress_pa = " +
-        Num(c.target_stress_pa) + " Pa within max_time_s = " + Num(c.max_time_s) +
+        NumberText(c.target_stress_pa) + " Pa within max_time_s = " + NumberText(c.max_time_s) +
         " s; raise max_time_s or wall_speed_m_s, or add particles");
   }
   for (Wall& w : world.walls()) w.velocity.setZero();

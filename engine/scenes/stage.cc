@@ -38,11 +38,12 @@ class FinalIntegrate final : public StepElement {
 
 class Periodic final : public StepElement {
  public:
-  Periodic(const char* name, std::int64_t interval,
-           std::function<Status(World&, std::int64_t)> fn)
-      : name_(name), interval_(interval), fn_(std::move(fn)) {}
+  Periodic(const char* name, std::int64_t interval, std::function<Status(World&, std::int64_t)> fn,
+           StepCount count)
+      : name_(name), interval_(interval), fn_(std::move(fn)), count_(count) {}
   const char* name() const override { return name_; }
-  Status Run(World& world, std::int64_t step) override {
+  Status Run(World& world, std::int64_t stage_step) override {
+    const std::int64_t step = count_ == StepCount::kWorld ? world.step_count() : stage_step;
     if (interval_ <= 0 || step % interval_ != 0) return Status::Ok();
     return fn_(world, step);
   }
@@ -51,6 +52,7 @@ class Periodic final : public StepElement {
   const char* name_;
   std::int64_t interval_;
   std::function<Status(World&, std::int64_t)> fn_;
+  StepCount count_;
 };
 
 }  // namespace
@@ -102,8 +104,9 @@ void AddDynamicsElements(Stage& stage) {
 }
 
 std::unique_ptr<StepElement> MakePeriodic(const char* name, std::int64_t interval,
-                                          std::function<Status(World&, std::int64_t)> fn) {
-  return std::make_unique<Periodic>(name, interval, std::move(fn));
+                                          std::function<Status(World&, std::int64_t)> fn,
+                                          StepCount count) {
+  return std::make_unique<Periodic>(name, interval, std::move(fn), count);
 }
 
 std::unique_ptr<StepElement> MakeCancellationCheck(const std::atomic<bool>* flag,

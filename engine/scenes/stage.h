@@ -70,9 +70,15 @@ class Stage {
 
 // The velocity-Verlet step as four elements (see engine/physics/world.h).
 void AddDynamicsElements(Stage& stage);
-// Calls `fn(world, step)` every `interval` steps (and never when interval ≤ 0).
+// Which steps a periodic element counts: the stage's (0 at its start) or the World's, so that a
+// stage resumed from a checkpoint at any step keeps its records on the same steps as an
+// uninterrupted run.
+enum class StepCount { kStage, kWorld };
+// Calls `fn(world, step)` whenever `step` — the stage's or the World's step count — is a
+// multiple of `interval` (and never when interval ≤ 0).
 std::unique_ptr<StepElement> MakePeriodic(const char* name, std::int64_t interval,
-                                          std::function<Status(World&, std::int64_t)> fn);
+                                          std::function<Status(World&, std::int64_t)> fn,
+                                          StepCount count = StepCount::kStage);
 // Stops the stage with CANCELLED once `*flag` is set (checked every `interval` steps).
 std::unique_ptr<StepElement> MakeCancellationCheck(const std::atomic<bool>* flag,
                                                    std::int64_t interval);

@@ -9,6 +9,7 @@
 #include <random>
 #include <utility>
 
+#include "engine/core/number_text.h"
 #include "engine/geometry/aabb.h"
 #include "engine/geometry/mass_properties.h"
 #include "engine/geometry/mesh_mass_properties.h"
@@ -21,12 +22,6 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 // A member must account for at least this share of the grain's voxels, when it is placed
 // (greedy gain) and after the optimisation (pruning).
 constexpr double kSmallestShare = 1e-3;
-
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%g", v);
-  return b;
-}
 
 // The voxelised solid: occupancy t ∈ [0, 1] per voxel and the signed distance D at the voxel
 // centres (> 0 inside).
@@ -715,21 +710,21 @@ Status ValidateOptimizedFillingParameters(const OptimizedFillingParameters& p) {
                            " is outside the allowed range [1, 1000]");
   }
   if (!(p.r_min > 0.0 && p.r_min < 1.0)) {
-    return InvalidArgument("optimized filling: r_min = " + Num(p.r_min) +
+    return InvalidArgument("optimized filling: r_min = " + NumberText(p.r_min) +
                            " (smallest member radius, × r_eq) is outside the allowed range (0, 1)");
   }
   if (!(p.protrusion >= 0.0 && p.protrusion <= 0.5)) {
-    return InvalidArgument("optimized filling: protrusion = " + Num(p.protrusion) +
+    return InvalidArgument("optimized filling: protrusion = " + NumberText(p.protrusion) +
                            " (× r_eq) is outside the allowed range [0, 0.5]");
   }
   if (!(p.target_volume_deviation >= 0.0 && p.target_volume_deviation < 1.0)) {
     return InvalidArgument(
-        "optimized filling: target_volume_deviation = " + Num(p.target_volume_deviation) +
+        "optimized filling: target_volume_deviation = " + NumberText(p.target_volume_deviation) +
         " is outside the allowed range [0, 1) (0: no target)");
   }
   if (!(p.target_moment_deviation >= 0.0 && p.target_moment_deviation < 1.0)) {
     return InvalidArgument(
-        "optimized filling: target_moment_deviation = " + Num(p.target_moment_deviation) +
+        "optimized filling: target_moment_deviation = " + NumberText(p.target_moment_deviation) +
         " is outside the allowed range [0, 1) (0: no target)");
   }
   if (p.voxels_per_radius < 6 || p.voxels_per_radius > 40) {
@@ -749,7 +744,7 @@ StatusOr<OptimizedFillingResult> FillOptimized(const TriangleMesh& mesh, double 
   if (Status s = ValidateOptimizedFillingParameters(p); !s.ok()) return s;
   if (!(equivalent_radius > 0) || !std::isfinite(equivalent_radius)) {
     return InvalidArgument("optimized filling: the equivalent radius must be positive, got " +
-                           Num(equivalent_radius));
+                           NumberText(equivalent_radius));
   }
   if (mesh.vertices.size() < 4 || mesh.triangles.size() < 4) {
     return InvalidArgument(
@@ -766,14 +761,14 @@ StatusOr<OptimizedFillingResult> FillOptimized(const TriangleMesh& mesh, double 
   const Grid grid = Voxelise(mesh, h, p.protrusion * equivalent_radius + 3.0 * h, jitter);
   if (grid.target_voxels < 1.0) {
     return FailedPrecondition(
-        "optimized filling: the solid is smaller than a voxel (h = " + Num(h) + " m)");
+        "optimized filling: the solid is smaller than a voxel (h = " + NumberText(h) + " m)");
   }
 
   Filler filler(grid, mesh, equivalent_radius, p);
   filler.candidates = MedialCandidates(grid, p.r_min * equivalent_radius);
   if (filler.candidates.empty()) {
     return FailedPrecondition("optimized filling: no inscribed sphere of radius ≥ r_min = " +
-                              Num(p.r_min) + " × r_eq fits in the solid; lower r_min");
+                              NumberText(p.r_min) + " × r_eq fits in the solid; lower r_min");
   }
   OptimizedFillingResult out;
   out.candidates = static_cast<int>(filler.candidates.size());

@@ -5,6 +5,7 @@
 #include <memory>
 #include <numbers>
 
+#include "engine/core/number_text.h"
 #include "engine/scenes/accuracy_presets.h"
 #include "engine/scenes/template_shape_source.h"
 
@@ -21,12 +22,6 @@ Status Reprefix(const Status& s, const std::string& engine_root, const std::stri
   return Status(s.code(), m);
 }
 
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 struct NumericField {
   double value;
   const char* name;
@@ -37,9 +32,8 @@ struct NumericField {
 Status NonNegative(std::initializer_list<NumericField> fields, const std::string& prefix) {
   for (const NumericField& x : fields) {
     if (!(x.value >= 0.0) || !std::isfinite(x.value)) {
-      return InvalidArgument(prefix + x.name + " = " + Num(x.value) +
-                             " is outside the allowed range [0, inf) " + x.unit +
-                             " (0 → default)");
+      return InvalidArgument(prefix + x.name + " = " + NumberText(x.value) +
+                             " is outside the allowed range [0, inf) " + x.unit + " (0 → default)");
     }
   }
   return Status::Ok();
@@ -121,7 +115,7 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
   if (const AccuracyPreset* p = preset.value()) {
     if (spec.rayleigh_fraction() != 0.0) {
       return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
-                            "it to " + Num(p->rayleigh_fraction));
+                            "it to " + NumberText(p->rayleigh_fraction));
     }
     o.rayleigh_fraction = p->rayleigh_fraction;
   }
@@ -192,12 +186,12 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
   if (const AccuracyPreset* p = preset.value()) {
     if (spec.rayleigh_fraction() != 0.0) {
       return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
-                            "it to " + Num(p->rayleigh_fraction));
+                            "it to " + NumberText(p->rayleigh_fraction));
     }
     if (spec.shear_velocity_m_s() != 0.0) {
       return PresetConflict(spec.accuracy(), f, "shear_velocity_m_s",
-                            "it from the inertial number I = " + Num(p->max_inertial_number) +
-                                " when the test starts");
+                            "it from the inertial number I = " +
+                                NumberText(p->max_inertial_number) + " when the test starts");
     }
     o.rayleigh_fraction = p->rayleigh_fraction;
     o.max_inertial_number = p->max_inertial_number;
@@ -209,7 +203,7 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
   // The engine accepts up to 0.3 t_R, but a shear test loses its peak there without any sign
   // of trouble (peak τ −6 % at 0.25, −38 % at 0.3; docs/stability.md).
   if (o.rayleigh_fraction > 0.2) {
-    return InvalidArgument(f + "rayleigh_fraction = " + Num(o.rayleigh_fraction) +
+    return InvalidArgument(f + "rayleigh_fraction = " + NumberText(o.rayleigh_fraction) +
                            " is outside the allowed range (0, 0.2] for a shear test (the peak "
                            "shear stress is 6 % low at 0.25 and 38 % low at 0.3)");
   }
@@ -264,8 +258,8 @@ StatusOr<CampaignOptions> CampaignOptionsFromProto(const v1::CampaignSpec& spec,
   for (size_t k = 0; k < o.normal_stresses_pa.size(); ++k) {
     const double sn = o.normal_stresses_pa[k];
     if (!(sn > 0.0) || !std::isfinite(sn)) {
-      return InvalidArgument(field + ".normal_stresses_pa[" + std::to_string(k) + "] = " +
-                             Num(sn) + " is outside the allowed range (0, inf) Pa");
+      return InvalidArgument(field + ".normal_stresses_pa[" + std::to_string(k) +
+                             "] = " + NumberText(sn) + " is outside the allowed range (0, inf) Pa");
     }
   }
   return o;

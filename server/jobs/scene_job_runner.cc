@@ -28,21 +28,12 @@ double SecondsSince(Clock::time_point t) {
 
 // Runs `fn` when the world's step count (not the stage's) is a multiple of `interval`, so a
 // stage resumed at any step keeps the records on the same steps as an uninterrupted run.
-class EveryWorldStep final : public StepElement {
- public:
-  EveryWorldStep(const char* name, std::int64_t interval, std::function<Status(World&)> fn)
-      : name_(name), interval_(interval), fn_(std::move(fn)) {}
-  const char* name() const override { return name_; }
-  Status Run(World& world, std::int64_t) override {
-    if (interval_ <= 0 || world.step_count() % interval_ != 0) return Status::Ok();
-    return fn_(world);
-  }
-
- private:
-  const char* name_;
-  std::int64_t interval_;
-  std::function<Status(World&)> fn_;
-};
+std::unique_ptr<StepElement> EveryWorldStep(const char* name, std::int64_t interval,
+                                            std::function<Status(World&)> fn) {
+  return MakePeriodic(
+      name, interval, [fn = std::move(fn)](World& world, std::int64_t) { return fn(world); },
+      StepCount::kWorld);
+}
 
 // How often (in steps) the clock and the flags are looked at: cheap enough to be invisible
 // next to a step, frequent enough to react within milliseconds.
@@ -208,12 +199,10 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
   Stage stage("scene", steps - world.step_count());
   AddDynamicsElements(stage);
   if (options.cancel) stage.Add(MakeCancellationCheck(options.cancel, kPollSteps));
-  stage.Add(std::make_unique<EveryWorldStep>("timeseries", ts_every, record_series));
-  if (writer && frame_every > 0) {
-    stage.Add(std::make_unique<EveryWorldStep>("trajectory", frame_every, record_frame));
-  }
+  stage.Add(EveryWorldStep("timeseries", ts_every, record_series));
+  if (writer && frame_every > 0) stage.Add(EveryWorldStep("trajectory", frame_every, record_frame));
   if (options.interrupt != nullptr || segmented) {
-    stage.Add(std::make_unique<EveryWorldStep>("checkpoint", kPollSteps, housekeeping));
+    stage.Add(EveryWorldStep("checkpoint", kPollSteps, housekeeping));
   }
   if (Status s = stage.Run(world); !s.ok()) return s;
 

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 
+#include "engine/core/number_text.h"
 #include "engine/io/durable_file.h"
 #include "engine/io/template_library.h"
 #include "engine/shape/real_spherical_harmonics.h"
@@ -16,12 +17,6 @@ namespace {
 
 constexpr int kMaxDegree = 30;
 constexpr int kMaxPoints = 1000000;
-
-std::string Num(double v) {
-  char b[32];
-  std::snprintf(b, sizeof(b), "%g", v);
-  return b;
-}
 
 Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeTemplateOptions* o) {
   if (c.method().empty() || c.method() == "optimized") {
@@ -35,8 +30,8 @@ Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeT
   auto fraction = [&](double v, const char* name, bool closed, double* out) -> Status {
     if (v == 0.0) return Status::Ok();  // default
     if (!std::isfinite(v) || v < 0.0 || v > 1.0 || (!closed && v == 1.0)) {
-      return InvalidArgument(f + name + " = " + Num(v) + " is outside the allowed range (0, 1" +
-                             (closed ? "]" : ")"));
+      return InvalidArgument(f + name + " = " + NumberText(v) +
+                             " is outside the allowed range (0, 1" + (closed ? "]" : ")"));
     }
     *out = v;
     return Status::Ok();
@@ -71,13 +66,15 @@ Status ClumpFromProto(const v1::ClumpParameters& c, const std::string& f, ShapeT
     }
     if (c.max_spheres() != 0) p.max_spheres = c.max_spheres();
     if (!std::isfinite(c.protrusion()) || c.protrusion() < 0.0 || c.protrusion() > 0.5) {
-      return InvalidArgument(f + "protrusion = " + Num(c.protrusion()) +
-                             " is outside the allowed range [0, 0.5] (× r_eq; 0: the default, 0.10)");
+      return InvalidArgument(
+          f + "protrusion = " + NumberText(c.protrusion()) +
+          " is outside the allowed range [0, 0.5] (× r_eq; 0: the default, 0.10)");
     }
     if (c.protrusion() != 0.0) p.protrusion = c.protrusion();
     auto target = [&](double v, const char* name, double* out) -> Status {
       if (!std::isfinite(v) || v < 0.0 || v >= 1.0) {
-        return InvalidArgument(f + name + " = " + Num(v) + " is outside the allowed range [0, 1) (0: no target)");
+        return InvalidArgument(f + name + " = " + NumberText(v) +
+                               " is outside the allowed range [0, 1) (0: no target)");
       }
       *out = v;
       return Status::Ok();
@@ -141,13 +138,13 @@ StatusOr<TemplateBuild> TemplateBuildFromProto(const v1::TemplateBuildSpec& spec
       for (int k = 0; k < need; ++k) {
         const double v = sh.coefficients_m(k);
         if (!std::isfinite(v) || std::abs(v) > 1.0) {
-          return InvalidArgument(g + "coefficients_m[" + std::to_string(k) + "] = " + Num(v) +
-                                 " is outside the allowed range [-1, 1] m");
+          return InvalidArgument(g + "coefficients_m[" + std::to_string(k) + "] = " +
+                                 NumberText(v) + " is outside the allowed range [-1, 1] m");
         }
         c[k] = v;
       }
       if (!(c[0] > 0.0)) {
-        return InvalidArgument(g + "coefficients_m[0] = " + Num(c[0]) +
+        return InvalidArgument(g + "coefficients_m[0] = " + NumberText(c[0]) +
                                " must be > 0 (it sets the mean radius)");
       }
       StatusOr<ShSurface> surface = ShSurface::Create(sh.degree(), c);

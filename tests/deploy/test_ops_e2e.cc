@@ -16,6 +16,7 @@
 
 #include "tests/e2e/server_process.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/job_polling.h"
 #include "tests/support/test_dir.h"
 
 namespace graindem::testing {
@@ -83,23 +84,11 @@ class OpsE2E : public ::testing::Test {
     grpc::ClientContext ctx;
     return server_->Jobs()->SubmitJob(&ctx, req, job);
   }
-  v1::Job Get(const std::string& name) {
-    grpc::ClientContext ctx;
-    v1::GetJobRequest req;
-    req.set_name(name);
-    v1::Job job;
-    EXPECT_TRUE(server_->Jobs()->GetJob(&ctx, req, &job).ok());
-    return job;
-  }
+  v1::Job Get(const std::string& name) { return GetJob(*server_->Jobs(), name); }
+  // Polls until `done(job)` (every 10 ms, at most `seconds`).
   template <class Pred>
   v1::Job WaitFor(const std::string& name, Pred done, double seconds = 20.0) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-    v1::Job job = Get(name);
-    while (!done(job) && Clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      job = Get(name);
-    }
-    return job;
+    return WaitForJob(*server_->Jobs(), name, done, seconds);
   }
   void Cancel(const std::string& name) {
     grpc::ClientContext ctx;

@@ -14,13 +14,13 @@
 #include "tests/e2e/server_process.h"
 #include "tests/server/hdf5_compare.h"
 #include "tests/server/sphere_drop_scene.h"
+#include "tests/support/job_polling.h"
 #include "tests/support/test_dir.h"
 
 namespace graindem::testing {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
 
 bool IsDone(const v1::Job& j) {
   return j.state() == v1::SUCCEEDED || j.state() == v1::FAILED || j.state() == v1::CANCELLED;
@@ -56,24 +56,11 @@ class ServiceE2E : public ::testing::Test {
     const auto begin = at + 8;
     return r.output.substr(begin, r.output.find('"', begin) - begin);
   }
-  v1::Job Get(const std::string& name) {
-    grpc::ClientContext ctx;
-    v1::GetJobRequest req;
-    req.set_name(name);
-    v1::Job job;
-    EXPECT_TRUE(server_->Jobs()->GetJob(&ctx, req, &job).ok());
-    return job;
-  }
+  v1::Job Get(const std::string& name) { return GetJob(*server_->Jobs(), name); }
   // Polls until `done(job)` (every 10 ms, at most `seconds`).
   template <class Pred>
   v1::Job WaitFor(const std::string& name, Pred done, double seconds = 20.0) {
-    const auto deadline = Clock::now() + std::chrono::duration<double>(seconds);
-    v1::Job job = Get(name);
-    while (!done(job) && Clock::now() < deadline) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      job = Get(name);
-    }
-    return job;
+    return WaitForJob(*server_->Jobs(), name, done, seconds);
   }
   std::string LocalRun(const std::string& scene) {
     const std::string out = Path("local.h5");

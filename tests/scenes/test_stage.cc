@@ -90,6 +90,33 @@ TEST(Stage, RunsAllStepsWhenNobodyStopsAndErrorsStillEndIt) {
   EXPECT_FALSE(failing.stopped_early());
 }
 
+TEST(Stage, PeriodicElementsCountTheStagesStepsOrTheWorlds) {
+  World world = EmptyWorld();
+  Stage first("first", 3);
+  AddDynamicsElements(first);
+  ASSERT_TRUE(first.Run(world).ok());
+  ASSERT_EQ(world.step_count(), 3);
+  // A second stage of 12 steps takes the World from step 3 to 15: every 5th of its own steps
+  // is 5 and 10; every 5th World step is 5, 10 and 15 (what a resumed job must keep).
+  std::vector<std::int64_t> stage_steps, world_steps;
+  Stage second("second", 12);
+  AddDynamicsElements(second);
+  second.Add(MakePeriodic("stage", 5, [&](World&, std::int64_t step) {
+    stage_steps.push_back(step);
+    return Status::Ok();
+  }));
+  second.Add(MakePeriodic(
+      "world", 5,
+      [&](World&, std::int64_t step) {
+        world_steps.push_back(step);
+        return Status::Ok();
+      },
+      StepCount::kWorld));
+  ASSERT_TRUE(second.Run(world).ok());
+  EXPECT_EQ(stage_steps, (std::vector<std::int64_t>{5, 10}));
+  EXPECT_EQ(world_steps, (std::vector<std::int64_t>{5, 10, 15}));
+}
+
 TEST(MaterialTable, PairFrictionOverrideLeavesEverythingElseAsTheMeanRule) {
   const Material a{"a", 5e7, 0.15, 0.3, 0.4, 0.1};
   const Material b{"b", 7e7, 0.25, 0.5, 0.6, 0.0};
