@@ -5,3 +5,14 @@ target_link_libraries(graindem_service_test_support PUBLIC HDF5::HDF5 PRIVATE gr
 
 graindem_test(server_runner_tests SOURCES test_scene_job_runner.cc
   LIBS graindem_jobs graindem_service_test_support)
+
+# The server's parts on their own, in-process and fast: the job store, ListJobs page tokens,
+# bearer-token auth, job validation and the template catalog.
+graindem_test(server_unit_tests
+  SOURCES
+    test_job_store.cc
+    test_page_token.cc
+    test_auth.cc
+    test_job_validation.cc
+    test_template_catalog.cc
+  LIBS graindem_server graindem_service_test_support)
