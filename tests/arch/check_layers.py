@@ -24,12 +24,13 @@ ENGINE_BELOW = {
 ENGINE = list(ENGINE_BELOW)
 PROTO = ["graindem/v1"]
 
-# Folder → what it may include besides itself. Files directly in server/ are the services.
+# Folder → what it may include besides itself. Files directly in server/ are the services; of
+# them only graindemd's main.cc sits above server/http (which uses the job manager).
 ALLOWED = dict(ENGINE_BELOW)
 ALLOWED.update({
     "server/jobs": ENGINE + PROTO,
     "server/store": ENGINE + PROTO,
-    "server": ENGINE + PROTO + ["server/jobs", "server/store", "server/http"],
+    "server": ENGINE + PROTO + ["server/jobs", "server/store"],
     "server/http": ENGINE + PROTO + ["server", "server/jobs", "server/store"],
     # The client: the engine, the proto ↔ engine mappings and job runners of server/jobs (its
     # local mode), and the digest it checks fetched files with; no other server part.
@@ -43,9 +44,14 @@ def folder_of(include: str) -> str:
     return include.rsplit("/", 1)[0] if "/" in include else ""
 
 
-def allowed(source_folder: str, include: str) -> bool:
+ABOVE_ALL = {"server/main.cc": ["server/http"]}
+
+
+def allowed(source_folder: str, include: str, source_file: str = "") -> bool:
     target = folder_of(include)
     if target == source_folder:
+        return True
+    if target in ABOVE_ALL.get(source_file, []):
         return True
     for ok in ALLOWED[source_folder]:
         if include == ok or target == ok:
@@ -74,7 +80,7 @@ def main() -> int:
                 # Only the project's own folders are layered (generated headers: graindem/v1).
                 if not include.split("/", 1)[0] in ("engine", "server", "client", "graindem"):
                     continue
-                if not allowed(folder, include):
+                if not allowed(folder, include, f"{folder}/{path.name}"):
                     problems.append(f"{path.relative_to(root)}:{number}: {folder} must not "
                                     f"include {include}")
     # Each engine layer's library compiles only its own folder's sources.
