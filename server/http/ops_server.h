@@ -26,7 +26,7 @@
 #include "server/auth.h"
 #include "server/http/metrics.h"
 #include "server/job_manager.h"
-#include "server/template_catalog.h"
+#include "server/jobs/template_catalog.h"
 
 namespace httplib {
 class Server;
@@ -36,7 +36,7 @@ namespace graindem::server::http {
 
 class OpsServer {
  public:
-  OpsServer(const JobManager& jobs, const TemplateCatalog& catalog,
+  OpsServer(const JobManager& jobs, const jobs::TemplateCatalog& catalog,
             const RejectedRequests& rejected);
   ~OpsServer();
   OpsServer(const OpsServer&) = delete;
@@ -60,7 +60,7 @@ class OpsServer {
   std::int64_t SpheresOf(const std::string& name) const;
 
   const JobManager& jobs_;
-  const TemplateCatalog& catalog_;
+  const jobs::TemplateCatalog& catalog_;
   const RejectedRequests& rejected_;
   const BearerAuth* auth_ = nullptr;
   std::vector<std::string> allowed_hosts_;

@@ -5,7 +5,7 @@
 #include <type_traits>
 #include <vector>
 
-#include "server/store/atomic_file.h"
+#include "engine/io/durable_file.h"
 
 namespace graindem::jobs {
 
@@ -167,13 +167,13 @@ StatusOr<Checkpoint> ParseCheckpoint(const std::string& bytes) {
 }
 
 Status WriteCheckpointFile(const std::string& path, const Checkpoint& checkpoint) {
-  return store::WriteFileAtomically(path, SerializeCheckpoint(checkpoint));
+  return WriteFileAtomically(path, SerializeCheckpoint(checkpoint));
 }
 
 StatusOr<Checkpoint> ReadCheckpointFile(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) return NotFound("no checkpoint at '" + path + "'");
-  StatusOr<std::string> bytes = store::ReadWholeFile(path);
+  StatusOr<std::string> bytes = ReadWholeFile(path);
   if (!bytes.ok()) return bytes.status();
   StatusOr<Checkpoint> c = ParseCheckpoint(bytes.value());
   if (!c.ok()) return Status(c.status().code(), path + ": " + c.status().message());
@@ -186,7 +186,7 @@ Status ClaimWorkDir(const std::string& work_dir, const std::string& job_id,
   if (work_dir.empty()) return Status::Ok();
   const std::string owner = work_dir + "/owner";
   const std::string mine = job_id + "\n" + spec_digest + "\n";
-  StatusOr<std::string> there = store::ReadWholeFile(owner);
+  StatusOr<std::string> there = ReadWholeFile(owner);
   if (there.ok() && there.value() == mine) {
     *resumable = true;
     return Status::Ok();
@@ -195,7 +195,7 @@ Status ClaimWorkDir(const std::string& work_dir, const std::string& job_id,
   std::filesystem::remove_all(work_dir, ec);
   std::filesystem::create_directories(work_dir, ec);
   if (ec) return Internal("work folder '" + work_dir + "': " + ec.message());
-  return store::WriteFileAtomically(owner, mine);
+  return WriteFileAtomically(owner, mine);
 }
 
 }  // namespace graindem::jobs

@@ -26,13 +26,16 @@
 #include "engine/scenes/scene.h"
 #include "graindem/v1/jobs.pb.h"
 #include "server/job_validation.h"
-#include "server/template_catalog.h"
+#include "server/jobs/job_from_spec.h"
+#include "server/jobs/template_catalog.h"
 #include "tests/server/sphere_drop_scene.h"
 
 namespace graindem::server {
 namespace {
 
 namespace pb = google::protobuf;
+using jobs::LibraryFilesIn;
+using jobs::TemplateCatalog;
 using Clock = std::chrono::steady_clock;
 
 double EnvOr(const char* name, double fallback) {
@@ -261,17 +264,17 @@ TEST(ValidationFuzz, MutatedSpecsAreRefusedNamingAFieldOrBuildAndStep) {
       continue;
     }
     ++accepted;
-    ValidatedJob again;
-    const grpc::Status stored = JobOfSpec(req.spec(), &catalog, &again);
-    ASSERT_TRUE(stored.ok()) << "accepted, but its stored spec is not: " << stored.error_message();
-    if (v.kind != v1::JOB_KIND_SCENE) continue;
+    jobs::EngineJob again;
+    const Status stored = jobs::EngineJobOfSpec(req.spec(), &catalog, &again);
+    ASSERT_TRUE(stored.ok()) << "accepted, but its stored spec is not: " << stored.message();
+    if (v.job.kind != v1::JOB_KIND_SCENE) continue;
     if (const char* trace = std::getenv("GRAINDEM_FUZZ_TRACE"); trace != nullptr) {
       std::string json;
       (void)pb::util::MessageToJsonString(req.spec(), &json);
       std::ofstream(trace, std::ios::trunc) << json << "\n";
     }
     try {
-      StatusOr<World> world = BuildWorld(v.scene);
+      StatusOr<World> world = BuildWorld(v.job.scene);
       if (!world.ok()) continue;  // refused at build: a Status, not a crash
       ++built;
       for (int k = 0; k < 20; ++k) {
