@@ -9,11 +9,11 @@
 #include <string>
 #include <string_view>
 
+#include "engine/io/durable_file.h"
 #include "engine/io/shear_result.h"
 #include "engine/io/specimen_file.h"
 #include "engine/scenes/accuracy_presets.h"
 #include "server/jobs/checkpoint_file.h"
-#include "server/store/atomic_file.h"
 
 namespace graindem::jobs {
 
@@ -272,7 +272,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       if (!o.work_dir.empty()) {
         // The checkpoint between the stages: the file first, then the mark that it is whole.
         if (Status s = WriteSpecimenFile(stage_file, specimen); !s.ok()) return s;
-        if (Status s = store::WriteFileAtomically(stage_done, "specimen\n"); !s.ok()) return s;
+        if (Status s = WriteFileAtomically(stage_done, "specimen\n"); !s.ok()) return s;
       }
     }
     DirectShearOptions ds = job.shear;
