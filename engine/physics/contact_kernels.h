@@ -9,6 +9,8 @@
 //      candidate walls; the i side is summed at once, the j side (force on i, torque on j) goes
 //      to a per-pair buffer; each wall's force is summed per block;
 //   2. per sphere s: the j side of every pair in which s is second, in pair order; its weight.
+// Where the CPU has AVX2 the selected kernel evaluates the pair law in SIMD lanes
+// (contact_batch.h) inside step 1 and keeps this order, so the numbers are the same bit for bit.
 #pragma once
 
 #include <cstdint>
