@@ -2,38 +2,30 @@
 
 #include <cmath>
 #include <numbers>
-#include <sstream>
+
+#include "engine/core/number_text.h"
 
 namespace graindem {
-namespace {
-
-std::string Num(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
-}  // namespace
 
 Status ValidateMaterial(const Material& m, const std::string& where) {
   if (!(m.youngs_modulus_pa > 0.0) || !std::isfinite(m.youngs_modulus_pa)) {
-    return InvalidArgument(where + ".youngs_modulus_pa = " + Num(m.youngs_modulus_pa) +
+    return InvalidArgument(where + ".youngs_modulus_pa = " + NumberText(m.youngs_modulus_pa) +
                            " is outside the allowed range (0, inf) Pa");
   }
   if (!(m.poisson_ratio > -1.0 && m.poisson_ratio < 0.5)) {
-    return InvalidArgument(where + ".poisson_ratio = " + Num(m.poisson_ratio) +
+    return InvalidArgument(where + ".poisson_ratio = " + NumberText(m.poisson_ratio) +
                            " is outside the allowed range (-1, 0.5)");
   }
   if (!(m.restitution > 0.0 && m.restitution <= 1.0)) {
-    return InvalidArgument(where + ".restitution = " + Num(m.restitution) +
+    return InvalidArgument(where + ".restitution = " + NumberText(m.restitution) +
                            " is outside the allowed range (0, 1]");
   }
   if (!(m.friction >= 0.0) || !std::isfinite(m.friction)) {
-    return InvalidArgument(where + ".friction = " + Num(m.friction) +
+    return InvalidArgument(where + ".friction = " + NumberText(m.friction) +
                            " is outside the allowed range [0, inf)");
   }
   if (!(m.rolling_friction >= 0.0) || !std::isfinite(m.rolling_friction)) {
-    return InvalidArgument(where + ".rolling_friction = " + Num(m.rolling_friction) +
+    return InvalidArgument(where + ".rolling_friction = " + NumberText(m.rolling_friction) +
                            " is outside the allowed range [0, inf)");
   }
   return Status::Ok();
@@ -69,11 +61,11 @@ Status MaterialTable::SetPairFriction(int a, int b, double friction, double roll
                            std::to_string(size()) + ")");
   }
   if (!(friction >= 0.0) || !std::isfinite(friction)) {
-    return InvalidArgument(where + ".friction = " + Num(friction) +
+    return InvalidArgument(where + ".friction = " + NumberText(friction) +
                            " is outside the allowed range [0, inf)");
   }
   if (!std::isfinite(rolling_friction)) {
-    return InvalidArgument(where + ".rolling_friction = " + Num(rolling_friction) +
+    return InvalidArgument(where + ".rolling_friction = " + NumberText(rolling_friction) +
                            " is outside the allowed range [0, inf)");
   }
   for (PairCoefficients* p : {&pairs_[static_cast<size_t>(a * size() + b)],

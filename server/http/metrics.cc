@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <sstream>
+
+#include "engine/core/number_text.h"
 
 namespace graindem::server::http {
 
@@ -53,11 +54,10 @@ std::string Label(const std::string& v) {
   return out;
 }
 
-std::string Num(double v) {
+// Prometheus' spelling of a sample value: every digit, infinities as +Inf / -Inf.
+std::string SampleText(double v) {
   if (std::isinf(v)) return v > 0 ? "+Inf" : "-Inf";
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.17g", v);
-  return buf;
+  return ExactNumberText(v);
 }
 
 std::string LowerStateName(v1::JobState s) {
@@ -161,11 +161,11 @@ std::string RenderMetrics(const MetricsInput& in) {
   Header(o, "graindem_job_duration_seconds", "histogram",
          "wall-clock time of finished jobs from start to end [s] (jobs that ran)");
   for (size_t b = 0; b < nb; ++b) {
-    o << "graindem_job_duration_seconds_bucket{le=\"" << Num(kDurationBucketsS[b]) << "\"} "
+    o << "graindem_job_duration_seconds_bucket{le=\"" << SampleText(kDurationBucketsS[b]) << "\"} "
       << buckets[b] << '\n';
   }
   o << "graindem_job_duration_seconds_bucket{le=\"+Inf\"} " << count << '\n';
-  o << "graindem_job_duration_seconds_sum " << Num(sum) << '\n';
+  o << "graindem_job_duration_seconds_sum " << SampleText(sum) << '\n';
   o << "graindem_job_duration_seconds_count " << count << '\n';
 
   Header(o, "graindem_job_steps_per_second", "gauge",
@@ -174,18 +174,18 @@ std::string RenderMetrics(const MetricsInput& in) {
   for (const v1::Job& j : in.jobs) {
     if (j.state() != v1::RUNNING) continue;
     const double sps = j.progress().steps_per_second();
-    o << "graindem_job_steps_per_second{job=\"" << Label(j.name()) << "\"} " << Num(sps) << '\n';
+    o << "graindem_job_steps_per_second{job=\"" << Label(j.name()) << "\"} " << SampleText(sps) << '\n';
     auto it = in.spheres.find(j.name());
     if (it != in.spheres.end()) sphere_steps += sps * static_cast<double>(it->second);
   }
   Header(o, "graindem_engine_sphere_steps_per_second", "gauge",
          "member spheres x time steps per wall-clock second, summed over running jobs [1/s]");
-  o << "graindem_engine_sphere_steps_per_second " << Num(sphere_steps) << '\n';
+  o << "graindem_engine_sphere_steps_per_second " << SampleText(sphere_steps) << '\n';
   Header(o, "graindem_job_progress_ratio", "gauge", "fraction of the steps done of each running job");
   for (const v1::Job& j : in.jobs) {
     if (j.state() != v1::RUNNING) continue;
     o << "graindem_job_progress_ratio{job=\"" << Label(j.name()) << "\"} "
-      << Num(j.progress().fraction()) << '\n';
+      << SampleText(j.progress().fraction()) << '\n';
   }
 
   Header(o, "graindem_rejected_requests_total", "counter",
