@@ -14,6 +14,7 @@ add_library(graindem_jobs
   jobs/result_to_proto.cc
   jobs/snapshot_to_proto.cc
   jobs/checkpoint_file.cc
+  jobs/lab_checkpoint_file.cc
   jobs/result_segments.cc
   jobs/scene_job_runner.cc
   jobs/lab_job_runner.cc

@@ -689,6 +689,14 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const jobs::EngineJob&
   o.work_dir = store_.WorkDir(id);
   o.job_id = entry.job.name();
   o.spec_digest = SpecDigest(entry.job.spec());
+  o.checkpoint_interval_s = options_.checkpoint_interval_s;
+  o.checkpointed = [this, &entry](std::int64_t step) {
+    {
+      std::lock_guard lock(mu_);
+      entry.job.set_checkpoint_step(step);
+    }
+    if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
+  };
   o.progress = [this, &entry](const World& w, const jobs::LabJobProgress& p) {
     OnProgress(entry, &w, [&p](v1::Progress* pr) { jobs::ToProgressProto(p, pr); });
   };
@@ -697,8 +705,20 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const jobs::EngineJob&
   OnProgress(entry, nullptr, [first](v1::Progress* pr) { pr->set_stage(first); });
   StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
   if (!r.ok()) return r.status();
+  if (r->resumed_tests > 0) {
+    spdlog::info("{}: {} finished campaign test(s) taken from their checkpoints",
+                 entry.job.name(), r->resumed_tests);
+  }
   if (r->resumed_after_specimen) {
     spdlog::info("{}: resumed after its specimen stage (from its checkpoint)", entry.job.name());
+  }
+  if (!r->resumed_stage.empty()) {
+    spdlog::info("{}: resumed its {} stage{} from its checkpoint at step {}", entry.job.name(),
+                 r->resumed_stage,
+                 spec.kind == v1::JOB_KIND_CAMPAIGN
+                     ? " (test " + std::to_string(r->resumed_test + 1) + ")"
+                     : std::string(),
+                 r->resumed_from_step);
   }
   v1::ResultInfo info;
   if (Status s = DescribeResultFile(o.output_path, r->file_name, &info); !s.ok()) return s;

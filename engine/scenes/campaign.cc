@@ -5,7 +5,7 @@
 
 namespace graindem {
 
-StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
+Status ValidateCampaignOptions(const CampaignOptions& o) {
   if (o.normal_stresses_pa.size() < 2) {
     return InvalidArgument("campaign.normal_stresses_pa: needs at least 2 stresses (got " +
                            std::to_string(o.normal_stresses_pa.size()) + ")");
@@ -16,17 +16,57 @@ StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
                              "] is outside the allowed range (0, inf) Pa");
     }
   }
+  return Status::Ok();
+}
+
+SpecimenOptions CampaignSpecimenOptions(const CampaignOptions& o, size_t test) {
+  SpecimenOptions so = o.specimen;
+  so.consolidation.target_stress_pa = o.normal_stresses_pa[test];
+  return so;
+}
+
+DirectShearOptions CampaignShearOptions(const CampaignOptions& o, size_t test) {
+  DirectShearOptions ds = o.shear;
+  ds.normal_stress_pa = o.normal_stresses_pa[test];
+  return ds;
+}
+
+CampaignTest MakeCampaignTest(double normal_stress_pa, const Specimen& specimen, ShearResult shear) {
+  CampaignTest t;
+  t.normal_stress_pa = normal_stress_pa;
+  t.specimen = specimen.state;
+  t.specimen_run = specimen.run;
+  t.shear = std::move(shear);
+  return t;
+}
+
+Status FitCampaign(const CampaignOptions& o, CampaignResult* result) {
+  std::vector<double> sigma, peak, residual;
+  for (const CampaignTest& t : result->tests) {
+    sigma.push_back(t.normal_stress_pa);
+    peak.push_back(t.shear.peak_shear_stress_pa);
+    residual.push_back(t.shear.residual_shear_stress_pa);
+  }
+  StatusOr<MohrCoulombFit> pf = FitMohrCoulomb(sigma, peak, o.intercept);
+  if (!pf.ok()) return pf.status();
+  StatusOr<MohrCoulombFit> rf = FitMohrCoulomb(sigma, residual, o.intercept);
+  if (!rf.ok()) return rf.status();
+  result->peak_fit = pf.value();
+  result->residual_fit = rf.value();
+  return Status::Ok();
+}
+
+StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
+  if (Status s = ValidateCampaignOptions(o); !s.ok()) return s;
   const auto start = std::chrono::steady_clock::now();
   // One loose sample for every test: the specimens differ only in their consolidation stress.
   StatusOr<LooseSample> sample = InsertLooseSample(o.specimen);
   if (!sample.ok()) return sample.status();
   CampaignResult result;
   result.bodies = sample->bodies.size();
-  std::vector<double> sigma, peak, residual;
-  for (double sn : o.normal_stresses_pa) {
-    SpecimenOptions so = o.specimen;
-    so.consolidation.target_stress_pa = sn;
-    StatusOr<Specimen> specimen = ConsolidateSpecimen(sample.value(), so);
+  for (size_t k = 0; k < o.normal_stresses_pa.size(); ++k) {
+    const double sn = o.normal_stresses_pa[k];
+    StatusOr<Specimen> specimen = ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(o, k));
     if (!specimen.ok()) return specimen.status();
     char line[256];
     if (o.progress) {
@@ -36,9 +76,7 @@ StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
                     specimen->state.equilibrium ? "yes" : "no", specimen->run.wall_seconds);
       o.progress(line);
     }
-    DirectShearOptions ds = o.shear;
-    ds.normal_stress_pa = sn;
-    StatusOr<ShearResult> shear = RunDirectShear(specimen.value(), ds);
+    StatusOr<ShearResult> shear = RunDirectShear(specimen.value(), CampaignShearOptions(o, k));
     if (!shear.ok()) return shear.status();
     if (o.progress) {
       std::snprintf(line, sizeof line,
@@ -49,22 +87,9 @@ StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
                     100.0 * shear->normal_stress_rms_deviation, shear->wall_seconds);
       o.progress(line);
     }
-    sigma.push_back(sn);
-    peak.push_back(shear->peak_shear_stress_pa);
-    residual.push_back(shear->residual_shear_stress_pa);
-    CampaignTest t;
-    t.normal_stress_pa = sn;
-    t.specimen = specimen->state;
-    t.specimen_run = specimen->run;
-    t.shear = std::move(shear.value());
-    result.tests.push_back(std::move(t));
+    result.tests.push_back(MakeCampaignTest(sn, specimen.value(), std::move(shear.value())));
   }
-  StatusOr<MohrCoulombFit> pf = FitMohrCoulomb(sigma, peak, o.intercept);
-  if (!pf.ok()) return pf.status();
-  StatusOr<MohrCoulombFit> rf = FitMohrCoulomb(sigma, residual, o.intercept);
-  if (!rf.ok()) return rf.status();
-  result.peak_fit = pf.value();
-  result.residual_fit = rf.value();
+  if (Status s = FitCampaign(o, &result); !s.ok()) return s;
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;

@@ -40,4 +40,13 @@ struct CampaignResult {
 
 StatusOr<CampaignResult> RunCampaign(const CampaignOptions& options);
 
+// RunCampaign's parts, for a runner that keeps each test (or stage) across a restart: the
+// options' check, test k's specimen and shear options (its stress set), the test made of its
+// specimen and shear result, and the Mohr–Coulomb fits over result->tests.
+Status ValidateCampaignOptions(const CampaignOptions& options);
+SpecimenOptions CampaignSpecimenOptions(const CampaignOptions& options, size_t test);
+DirectShearOptions CampaignShearOptions(const CampaignOptions& options, size_t test);
+CampaignTest MakeCampaignTest(double normal_stress_pa, const Specimen& specimen, ShearResult shear);
+Status FitCampaign(const CampaignOptions& options, CampaignResult* result);
+
 }  // namespace graindem

@@ -115,12 +115,14 @@ class ShearRecorder final : public StepElement {
     const double v = o_.shear_velocity_m_s;
     sample_every_ = std::max<std::int64_t>(
         1, std::llround(o_.sample_interval_ratio * g_.lx / (v * world.time_step())));
+    snapshot_ratios_ = o_.snapshot_ratios;
+    std::sort(snapshot_ratios_.begin(), snapshot_ratios_.end());
+    // Resumed: the state after a step, taken from a checkpoint (Restore), walls moving.
+    if (resumed_) return Status::Ok();
     for (Index w : moving_) world.walls()[static_cast<size_t>(w)].velocity.x() = v;
     x0_ = world.walls()[static_cast<size_t>(moving_[1])].point.x();
     top0_ = world.walls()[kShearTop].point.z();
     next_snapshot_ = 0;
-    snapshot_ratios_ = o_.snapshot_ratios;
-    std::sort(snapshot_ratios_.begin(), snapshot_ratios_.end());
     // State before shearing: forces of the (frictional) set-up computation.
     world.UpdateNeighbors();
     world.ComputeForces();
@@ -134,6 +136,7 @@ class ShearRecorder final : public StepElement {
     Accumulate(world);
     const double ratio = Displacement(world) / g_.lx;
     const bool last = ratio >= o_.max_shear_ratio - 1e-12;
+    finished_ = last;
     if (step % sample_every_ == 0 || last) {
       Sample(world);
       const double tau = CurrentShearStress();
@@ -149,6 +152,38 @@ class ShearRecorder final : public StepElement {
 
   bool has_peak() const { return o_.peak_snapshot && best_tau_ > -std::numeric_limits<double>::max(); }
   MicroSnapshot take_peak() { return std::move(peak_); }
+  // The step just run was the stage's last (the final shear ratio is reached).
+  bool finished() const { return finished_; }
+
+  void SaveState(ShearStageState* s) const {
+    s->moving_x0_m = x0_;
+    s->top_z0_m = top0_;
+    s->next_snapshot = static_cast<std::int64_t>(next_snapshot_);
+    s->moving_force_sum_n = moving_sum_;
+    s->fixed_force_sum_n = fixed_sum_;
+    s->normal_force_sum_n = normal_sum_;
+    s->upper_force_sum_n = plane_sum_;
+    s->force_samples = n_;
+    s->best_shear_stress_pa = best_tau_;
+    s->peak = peak_;
+    s->series = out_->series;
+    s->snapshots = out_->snapshots;
+  }
+  void Restore(const ShearStageState& s) {
+    resumed_ = true;
+    x0_ = s.moving_x0_m;
+    top0_ = s.top_z0_m;
+    next_snapshot_ = static_cast<size_t>(std::max<std::int64_t>(s.next_snapshot, 0));
+    moving_sum_ = s.moving_force_sum_n;
+    fixed_sum_ = s.fixed_force_sum_n;
+    normal_sum_ = s.normal_force_sum_n;
+    plane_sum_ = s.upper_force_sum_n;
+    n_ = s.force_samples;
+    best_tau_ = s.best_shear_stress_pa;
+    peak_ = s.peak;
+    out_->series = s.series;
+    out_->snapshots = s.snapshots;
+  }
 
  private:
   double Displacement(const World& world) const {
@@ -273,6 +308,7 @@ class ShearRecorder final : public StepElement {
   std::int64_t n_ = 0;
   double best_tau_ = -std::numeric_limits<double>::max();
   MicroSnapshot peak_;
+  bool resumed_ = false, finished_ = false;
 };
 
 Index CountEscaped(const World& world, const BoxGeometry& g, ShearedHalf half, double displacement) {
@@ -503,6 +539,7 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
 
   ShearResult result;
   result.options = o;
+  result.options.checkpoints = {};
   result.normal_stress_target_pa = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
   result.bodies = world.bodies().size();
   result.time_step_s = settings.time_step;
@@ -523,9 +560,41 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   const std::int64_t steps =
       ShearStageSteps(o.max_shear_ratio, g.lx, o.shear_velocity_m_s, settings.time_step);
   Stage stage("shear", steps);
+  double wall_before = 0.0;  // of the attempts before a checkpoint this stage goes on from
+  if (const std::shared_ptr<const ShearStageState>& from = o.checkpoints.resume) {
+    if (from->world.step < 0 || from->world.step >= steps) {
+      return Status(StatusCode::kDataLoss,
+                    "direct_shear: the checkpoint's step " + std::to_string(from->world.step) +
+                        " is outside this stage's [0, " + std::to_string(steps) + ")");
+    }
+    if (Status st = world.ImportState(from->world); !st.ok()) {
+      return Status(StatusCode::kDataLoss,
+                    "direct_shear: the checkpoint does not fit this specimen: " + st.message());
+    }
+    servo.Restore(from->servo);
+    rec->Restore(*from);
+    stage.set_first_step(world.step_count());
+    wall_before = from->wall_seconds;
+  }
   AddDynamicsElements(stage);
   stage.Add(MakeServoElement(&servo));
   stage.Add(std::move(recorder));
+  if (o.checkpoints.enabled()) {
+    // After the recorder (the state after a whole step), before the cancellation check (a
+    // drain saves first, then stops). Never after the stage's last step.
+    stage.Add(MakePeriodic("checkpoint", o.checkpoints.poll_steps,
+                           [&o, &servo, rec, &start, wall_before, steps](World& w, std::int64_t) {
+      if (rec->finished() || w.step_count() >= steps || !o.checkpoints.due()) return Status::Ok();
+      ShearStageState state;
+      state.world = w.ExportState();
+      state.servo = servo.state();
+      rec->SaveState(&state);
+      state.wall_seconds =
+          wall_before +
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return o.checkpoints.save(state);
+    }));
+  }
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   if (o.progress) {
     stage.Add(MakePeriodic("progress", o.progress_interval_steps,
@@ -590,6 +659,7 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   result.escaped_bodies = CountEscaped(world, g, o.moving_half, displacement);
   result.steps = world.step_count();
   result.wall_seconds =
+      wall_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
 }

@@ -35,10 +35,12 @@
 #include "engine/scenes/lab_progress.h"
 #include "engine/scenes/servo.h"
 #include "engine/scenes/specimen.h"
+#include "engine/scenes/stage_checkpoint.h"
 
 namespace graindem {
 
 enum class ShearedHalf { kLower, kUpper };
+struct ShearStageState;
 enum class ShearForceMeasure { kMovingHalf, kFixedHalf, kMeanOfHalves };
 enum class ShearArea { kNominal, kCorrected };
 
@@ -87,6 +89,9 @@ struct DirectShearOptions {
   const std::atomic<bool>* cancel = nullptr;
   LabProgressFn progress;  // stage "shear"
   std::int64_t progress_interval_steps = 500;
+  // Checkpoints within the shear stage (stage_checkpoint.h); a resumed stage must be of the
+  // same specimen and options.
+  StageCheckpoints<ShearStageState> checkpoints;
 };
 
 // Largest max_inertial_number accepted: 10× the quasi-static bound I ≈ 1e-3 (GDR MiDi 2004);
@@ -186,6 +191,26 @@ struct ShearResult {
   std::int64_t steps = 0;
   double wall_seconds = 0.0;
   DirectShearOptions options;
+};
+
+// The shear stage after one of its steps: everything RunDirectShear needs to go on from there
+// with the same result as an uninterrupted run (DirectShearOptions::checkpoints).
+struct ShearStageState {
+  WorldState world;  // world.step: the stage's steps run
+  ServoState servo;  // the top wall's
+  // The recorder: where the moving half and the top wall started, the next snapshot ratio due,
+  // the force sums of the sample interval under way, and the peak so far.
+  double moving_x0_m = 0.0;
+  double top_z0_m = 0.0;
+  std::int64_t next_snapshot = 0;  // index into the sorted snapshot_ratios
+  double moving_force_sum_n = 0.0, fixed_force_sum_n = 0.0, normal_force_sum_n = 0.0,
+         upper_force_sum_n = 0.0;
+  std::int64_t force_samples = 0;
+  double best_shear_stress_pa = 0.0;  // −max double: none yet
+  MicroSnapshot peak;                 // the snapshot at best_shear_stress_pa
+  std::vector<ShearSample> series;
+  std::vector<MicroSnapshot> snapshots;
+  double wall_seconds = 0.0;  // engine wall time of the stage before this state [s]
 };
 
 // Wall indices of the shear box.

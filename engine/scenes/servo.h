@@ -33,6 +33,15 @@ struct ServoOptions {
 // Field names prefixed by `where` (e.g. "consolidation.servo").
 Status ValidateServoOptions(const ServoOptions& options, const std::string& where);
 
+// What a servo carries from one step to the next (checkpoint / restart): the contact
+// stiffness it last evaluated (re-evaluated every stiffness_interval_steps) and its last
+// measurement and command.
+struct ServoState {
+  double stiffness = 0.0;      // [N/m]
+  double last_stress = 0.0;    // [Pa]
+  double last_velocity = 0.0;  // [m/s]
+};
+
 class WallServo {
  public:
   WallServo(Index wall, double area_m2, const ServoOptions& options);
@@ -52,6 +61,12 @@ class WallServo {
   double last_stress() const { return last_stress_; }
   double last_normal_velocity() const { return last_velocity_; }
   double stiffness() const { return stiffness_; }
+  ServoState state() const { return {stiffness_, last_stress_, last_velocity_}; }
+  void Restore(const ServoState& s) {
+    stiffness_ = s.stiffness;
+    last_stress_ = s.last_stress;
+    last_velocity_ = s.last_velocity;
+  }
 
  private:
   Index wall_;

@@ -66,6 +66,7 @@ class ConsolidationControl final : public StepElement {
   const char* name() const override { return "consolidation_control"; }
 
   Status Setup(World& world) override {
+    if (resumed_) return Status::Ok();  // the walls move as they did at the checkpoint
     world.walls()[kSpecimenTop].velocity = options_.wall_speed_m_s * world.walls()[kSpecimenTop].normal;
     world.walls()[kSpecimenBottom].velocity =
         options_.wall_speed_m_s * world.walls()[kSpecimenBottom].normal;
@@ -119,6 +120,36 @@ class ConsolidationControl final : public StepElement {
   int passed() const { return passed_; }
   std::int64_t servo_start_step() const { return servo_start_step_; }
 
+  void SaveState(ConsolidationStageState* s) const {
+    s->servo = servo_.state();
+    s->servo_on = servo_on_;
+    s->servo_start_step = servo_start_step_;
+    s->approach_time_s = approach_time_;
+    s->top_stress_sum_pa = top_sum_;
+    s->bottom_stress_sum_pa = bottom_sum_;
+    s->stress_samples = samples_;
+    s->checks = checks_;
+    s->checks_passed = passed_;
+    s->last_top_stress_pa = last_top_;
+    s->last_bottom_stress_pa = last_bottom_;
+    s->last_measures = last_;
+  }
+  void Restore(const ConsolidationStageState& s) {
+    resumed_ = true;
+    servo_.Restore(s.servo);
+    servo_on_ = s.servo_on;
+    servo_start_step_ = s.servo_start_step;
+    approach_time_ = s.approach_time_s;
+    top_sum_ = s.top_stress_sum_pa;
+    bottom_sum_ = s.bottom_stress_sum_pa;
+    samples_ = s.stress_samples;
+    checks_ = s.checks;
+    passed_ = s.checks_passed;
+    last_top_ = s.last_top_stress_pa;
+    last_bottom_ = s.last_bottom_stress_pa;
+    last_ = s.last_measures;
+  }
+
  private:
   static ServoOptions ServoWithTarget(const ConsolidationOptions& o) {
     ServoOptions s = o.servo;
@@ -129,7 +160,7 @@ class ConsolidationControl final : public StepElement {
   ConsolidationOptions options_;
   double area_;
   WallServo servo_;
-  bool servo_on_ = false, done_ = false;
+  bool servo_on_ = false, done_ = false, resumed_ = false;
   std::int64_t servo_start_step_ = 0;
   double approach_time_ = 0.0;
   double top_sum_ = 0.0, bottom_sum_ = 0.0;
@@ -453,8 +484,40 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   ConsolidationControl* ctrl = control.get();
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.max_time_s / settings.time_step));
   Stage stage("consolidation", max_steps);
+  double wall_before = 0.0;  // of the attempts before a checkpoint this stage goes on from
+  if (const std::shared_ptr<const ConsolidationStageState>& from = o.checkpoints.resume) {
+    if (from->world.step < 0 || from->world.step >= max_steps) {
+      return Status(StatusCode::kDataLoss,
+                    "consolidation: the checkpoint's step " + std::to_string(from->world.step) +
+                        " is outside this stage's [0, " + std::to_string(max_steps) + ")");
+    }
+    if (Status st = world.ImportState(from->world); !st.ok()) {
+      return Status(StatusCode::kDataLoss,
+                    "consolidation: the checkpoint does not fit this sample: " + st.message());
+    }
+    ctrl->Restore(*from);
+    stage.set_first_step(world.step_count());
+    wall_before = from->wall_seconds;
+  }
   AddDynamicsElements(stage);
   stage.Add(std::move(control));
+  if (o.checkpoints.enabled()) {
+    // After the control (the state after a whole step), before the cancellation check (a drain
+    // saves first, then stops). Never after the stage's last step.
+    stage.Add(MakePeriodic("checkpoint", o.checkpoints.poll_steps,
+                           [&o, ctrl, &start, wall_before, max_steps](World& w, std::int64_t) {
+      if (ctrl->done() || w.step_count() >= max_steps || !o.checkpoints.due()) {
+        return Status::Ok();
+      }
+      ConsolidationStageState state;
+      state.world = w.ExportState();
+      ctrl->SaveState(&state);
+      state.wall_seconds =
+          wall_before +
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      return o.checkpoints.save(state);
+    }));
+  }
   if (o.cancel != nullptr) stage.Add(MakeCancellationCheck(o.cancel, 200));
   if (o.progress) {
     double solid = 0.0, sum_d = 0.0;
@@ -551,6 +614,7 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   sp.run.servo_time_s = world.time() - ctrl->approach_time();
   sp.run.steps = world.step_count();
   sp.run.wall_seconds =
+      wall_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return sp;
 }

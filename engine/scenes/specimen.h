@@ -31,6 +31,7 @@
 #include "engine/scenes/lab_progress.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/servo.h"
+#include "engine/scenes/stage_checkpoint.h"
 
 namespace graindem {
 
@@ -77,6 +78,8 @@ struct EquilibriumCriterion {
   int consecutive_checks = 3;
 };
 
+struct ConsolidationStageState;
+
 struct ConsolidationOptions {
   double target_stress_pa = 50e3;  // σ_v, any value > 0 (paper: 25, 50, 75, 100 kPa)
   double wall_speed_m_s = 0.1;     // each of top and bottom, towards each other
@@ -110,6 +113,9 @@ struct SpecimenOptions {
   const std::atomic<bool>* cancel = nullptr;
   LabProgressFn progress;  // consolidation progress (stage "consolidation")
   std::int64_t progress_interval_steps = 500;
+  // Checkpoints within the consolidation (stage_checkpoint.h); a resumed consolidation must be
+  // of the same loose sample and options.
+  StageCheckpoints<ConsolidationStageState> checkpoints;
 };
 
 Status ValidateSpecimenOptions(const SpecimenOptions& options);
@@ -170,6 +176,28 @@ struct Specimen {
   SpecimenRun run;
 };
 
+struct EquilibriumMeasures {
+  double unbalanced_force_ratio = 0.0;
+  double kinetic_energy_ratio = 0.0;
+};
+
+// The consolidation after one of its steps: everything ConsolidateSpecimen needs to go on from
+// there with the same specimen as an uninterrupted run (SpecimenOptions::checkpoints).
+struct ConsolidationStageState {
+  WorldState world;  // world.step: the stage's steps run
+  ServoState servo;  // the top wall's (servo phase)
+  bool servo_on = false;               // the approach has ended
+  std::int64_t servo_start_step = 0;   // the stage step the servo phase began at
+  double approach_time_s = 0.0;
+  // The top and bottom stresses summed over the check interval under way, and the last check.
+  double top_stress_sum_pa = 0.0, bottom_stress_sum_pa = 0.0;
+  std::int64_t stress_samples = 0;
+  int checks = 0, checks_passed = 0;
+  double last_top_stress_pa = 0.0, last_bottom_stress_pa = 0.0;
+  EquilibriumMeasures last_measures;
+  double wall_seconds = 0.0;  // engine wall time of the stage before this state [s]
+};
+
 // Draws the particle sizes and inserts them (largest first) at random without overlaps.
 StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& options);
 
@@ -195,10 +223,6 @@ inline double ExpectedConsolidatedHeight(double solid_volume_m3, double box_area
   return solid_volume_m3 * (1.0 + kExpectedConsolidatedVoidRatio) / box_area_m2;
 }
 
-struct EquilibriumMeasures {
-  double unbalanced_force_ratio = 0.0;
-  double kinetic_energy_ratio = 0.0;
-};
 EquilibriumMeasures MeasureEquilibrium(const World& world,
                                        const std::vector<ContactRecord>& contacts);
 

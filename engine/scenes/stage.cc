@@ -63,7 +63,7 @@ Stage& Stage::Add(std::unique_ptr<StepElement> element) {
 }
 
 Status Stage::Run(World& world) {
-  steps_run_ = 0;
+  steps_run_ = first_step_;
   stopped_by_.clear();
   stop_reason_.clear();
   for (auto& e : elements_) {
@@ -71,7 +71,7 @@ Status Stage::Run(World& world) {
     e->stop_reason_.clear();
     if (Status s = e->Setup(world); !s.ok()) return s;
   }
-  for (std::int64_t step = 1; step <= steps_ && stopped_by_.empty(); ++step) {
+  for (std::int64_t step = first_step_ + 1; step <= steps_ && stopped_by_.empty(); ++step) {
     for (auto& e : elements_) {
       if (Status s = e->Run(world, step); !s.ok()) return s;
     }

@@ -50,6 +50,10 @@ class Stage {
   // Setup of every element, up to `steps` steps of the list, teardown. Returns the first
   // error; an element's StopStage() ends the stage after the current step with Ok.
   Status Run(World& world);
+  // A stage continued from a checkpoint taken after its step `step` (from a World whose state
+  // was saved then): Run goes on with step + 1, so that every element sees the step numbers of
+  // an uninterrupted run. 0 (the default): from the start.
+  void set_first_step(std::int64_t step) { first_step_ = step; }
   const std::string& name() const { return name_; }
   std::int64_t steps() const { return steps_; }
   std::vector<std::string> element_names() const;
@@ -62,6 +66,7 @@ class Stage {
  private:
   std::string name_;
   std::int64_t steps_;
+  std::int64_t first_step_ = 0;
   std::int64_t steps_run_ = 0;
   std::string stopped_by_;
   std::string stop_reason_;

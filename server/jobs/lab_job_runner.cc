@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <string>
 #include <string_view>
@@ -14,6 +15,7 @@
 #include "engine/io/specimen_file.h"
 #include "engine/scenes/accuracy_presets.h"
 #include "server/jobs/checkpoint_file.h"
+#include "server/jobs/lab_checkpoint_file.h"
 
 namespace graindem::jobs {
 
@@ -56,8 +58,11 @@ class ProgressRelay {
     if (s.ok() || s.code() != StatusCode::kCancelled) return s;
     if (o_.interrupt != nullptr && o_.interrupt->load()) {
       return Status(StatusCode::kUnavailable,
-                    "interrupted by a server shutdown; the job runs "
-                    "again from its start after the restart");
+                    o_.work_dir.empty()
+                        ? "interrupted by a server shutdown; the job runs again from its start "
+                          "after the restart"
+                        : "interrupted by a server shutdown; the job resumes from its last "
+                          "checkpoint after the restart");
     }
     return s;
   }
@@ -215,6 +220,143 @@ class ProgressRelay {
   Clock::time_point job_start_ = Clock::now(), stage_first_time_ = Clock::now(), last_{};
 };
 
+// A job's checkpoints within its stages: answers the engine's "due?" (the checkpoint interval
+// on the wall clock, or once at a drain), writes the stage state durably to the work folder,
+// and hands a stage the state it saved before, if it is of that stage and test.
+class StageCheckpointer {
+ public:
+  StageCheckpointer(const LabJobOptions& o, bool enabled) : o_(o), enabled_(enabled) {}
+
+  // Reads the work folder's stage checkpoint (if any). One of another job is DATA_LOSS (the
+  // folder is claimed by this job, so only a damaged folder has one).
+  Status Load() {
+    if (!enabled_) return Status::Ok();
+    StatusOr<LabStageCheckpoint> c = ReadLabStageCheckpoint(Path());
+    if (c.status().code() == StatusCode::kNotFound) return Status::Ok();
+    if (!c.ok()) return c.status();
+    if (c->job_id != o_.job_id || c->spec_digest != o_.spec_digest) {
+      return Status(StatusCode::kDataLoss, Path() + ": a stage checkpoint of '" + c->job_id +
+                                               "', not of '" + o_.job_id + "' with this spec");
+    }
+    saved_ = std::move(c.value());
+    has_saved_ = true;
+    return Status::Ok();
+  }
+
+  StageCheckpoints<ConsolidationStageState> Consolidation(int test, LabJobSummary* sum) {
+    StageCheckpoints<ConsolidationStageState> c;
+    if (!enabled_) return c;
+    if (Matches(LabStage::kConsolidation, test)) {
+      c.resume = saved_.consolidation;
+      Resumed(sum, "consolidation", test, c.resume->world.step);
+    }
+    c.due = [this] { return Due(); };
+    c.save = [this, test](const ConsolidationStageState& s) {
+      LabStageCheckpoint k = Header(LabStage::kConsolidation, test);
+      k.consolidation = std::shared_ptr<const ConsolidationStageState>(
+          std::shared_ptr<const ConsolidationStageState>(), &s);  // not owned
+      return Save(k, s.world.step);
+    };
+    return c;
+  }
+
+  StageCheckpoints<ShearStageState> Shear(int test, LabJobSummary* sum) {
+    StageCheckpoints<ShearStageState> c;
+    if (!enabled_) return c;
+    if (Matches(LabStage::kShear, test)) {
+      c.resume = saved_.shear;
+      Resumed(sum, "shear", test, c.resume->world.step);
+    }
+    c.due = [this] { return Due(); };
+    c.save = [this, test](const ShearStageState& s) {
+      LabStageCheckpoint k = Header(LabStage::kShear, test);
+      k.shear = std::shared_ptr<const ShearStageState>(std::shared_ptr<const ShearStageState>(), &s);
+      return Save(k, s.world.step);
+    };
+    return c;
+  }
+
+  bool enabled() const { return enabled_; }
+
+ private:
+  std::string Path() const { return o_.work_dir + "/stage.bin"; }
+  bool Interrupted() const { return o_.interrupt != nullptr && o_.interrupt->load(); }
+
+  bool Matches(LabStage stage, int test) const {
+    return has_saved_ && saved_.stage == stage && saved_.test == test &&
+           (stage == LabStage::kConsolidation ? saved_.consolidation != nullptr
+                                              : saved_.shear != nullptr);
+  }
+
+  void Resumed(LabJobSummary* sum, const char* stage, int test, std::int64_t step) {
+    sum->resumed_stage = stage;
+    sum->resumed_test = test;
+    sum->resumed_from_step = step;
+    has_saved_ = false;  // taken once
+  }
+
+  bool Due() const {
+    if (Interrupted()) return !saved_at_interrupt_;
+    return o_.checkpoint_interval_s > 0.0 &&
+           Seconds(Clock::now() - last_) >= o_.checkpoint_interval_s;
+  }
+
+  LabStageCheckpoint Header(LabStage stage, int test) const {
+    LabStageCheckpoint k;
+    k.job_id = o_.job_id;
+    k.spec_digest = o_.spec_digest;
+    k.test = test;
+    k.stage = stage;
+    return k;
+  }
+
+  Status Save(const LabStageCheckpoint& k, std::int64_t step) {
+    if (Status s = WriteLabStageCheckpoint(Path(), k); !s.ok()) return s;
+    last_ = Clock::now();
+    if (Interrupted()) saved_at_interrupt_ = true;
+    if (o_.checkpointed) o_.checkpointed(step);
+    return Status::Ok();
+  }
+
+  const LabJobOptions& o_;
+  bool enabled_;
+  LabStageCheckpoint saved_;
+  bool has_saved_ = false;
+  bool saved_at_interrupt_ = false;
+  Clock::time_point last_ = Clock::now();
+};
+
+// The checkpoint between a specimen's consolidation and what follows: the consolidated
+// specimen in `file` and then the mark `file + ".done"` that it is whole. With `keep` and the
+// mark there, the specimen is read back; otherwise made by `make` and (with `keep`) kept.
+StatusOr<Specimen> SpecimenStage(const std::string& file, bool keep, bool* from_checkpoint,
+                                 const std::function<StatusOr<Specimen>()>& make) {
+  const std::string done = file + ".done";
+  std::error_code ec;
+  *from_checkpoint = false;
+  if (keep && std::filesystem::exists(done, ec)) {
+    *from_checkpoint = true;
+    return ReadSpecimenFile(file);  // as it was written then, bit for bit
+  }
+  StatusOr<Specimen> made = make();
+  if (!made.ok() || !keep) return made;
+  if (Status s = WriteSpecimenFile(file, made.value()); !s.ok()) return s;
+  if (Status s = WriteFileAtomically(done, "specimen\n"); !s.ok()) return s;
+  return made;
+}
+
+std::string CampaignTestPath(const std::string& work_dir, size_t test) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/test-%02zu.bin", test);
+  return work_dir + name;
+}
+
+std::string CampaignSpecimenPath(const std::string& work_dir, size_t test) {
+  char name[32];
+  std::snprintf(name, sizeof name, "/specimen-%02zu.h5", test);
+  return work_dir + name;
+}
+
 }  // namespace
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
@@ -222,6 +364,14 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
   const auto start = Clock::now();
   LabJobSummary sum;
   ProgressRelay relay(job, o);
+  // Every kind keeps its checkpoints in the work folder, claimed for this job and spec.
+  bool resumable = false;
+  if (Status s = ClaimWorkDir(o.work_dir, o.job_id, o.spec_digest, &resumable); !s.ok()) return s;
+  const bool keep = !o.work_dir.empty();
+  StageCheckpointer checkpoints(o, keep);
+  if (resumable) {
+    if (Status s = checkpoints.Load(); !s.ok()) return s;
+  }
   // The engine's writers write a temporary file and rename it when complete.
   Status written = Status::Ok();
 
@@ -229,6 +379,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     SpecimenOptions so = job.specimen;
     so.cancel = relay.stop_flag();
     so.progress = relay.Callback();
+    so.checkpoints = checkpoints.Consolidation(0, &sum);
     StatusOr<Specimen> sp = MakeSpecimen(so);
     if (!sp.ok()) return relay.Outcome(sp.status());
     sum.file_name = "specimen.h5";
@@ -241,43 +392,29 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     written = WriteSpecimenFile(o.output_path, sp.value());
   } else if (job.kind == v1::JOB_KIND_SHEAR_TEST) {
     Specimen specimen;
-    bool resumable = false;
-    if (job.specimen_file.empty()) {
-      if (Status s = ClaimWorkDir(o.work_dir, o.job_id, o.spec_digest, &resumable); !s.ok()) return s;
-    }
-    const std::string stage_file = o.work_dir + "/specimen.h5";
-    const std::string stage_done = o.work_dir + "/specimen.done";
-    std::error_code ec;
-    if (resumable && std::filesystem::exists(stage_done, ec)) {
-      // The specimen stage ended before: its consolidated specimen, as written then.
-      StatusOr<Specimen> read = ReadSpecimenFile(stage_file);
-      if (!read.ok()) return read.status();
-      specimen = std::move(read.value());
-      sum.steps += specimen.run.steps;
-      sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
-      sum.resumed_after_specimen = true;
-    } else if (!job.specimen_file.empty()) {
+    if (!job.specimen_file.empty()) {
       StatusOr<Specimen> read = ReadSpecimenFile(job.specimen_file);
       if (!read.ok()) return read.status();
       specimen = std::move(read.value());
     } else {
-      SpecimenOptions so = job.specimen;
-      so.cancel = relay.stop_flag();
-      so.progress = relay.Callback();
-      StatusOr<Specimen> made = MakeSpecimen(so);
+      StatusOr<Specimen> made =
+          SpecimenStage(o.work_dir + "/specimen.h5", keep && resumable,
+                        &sum.resumed_after_specimen, [&]() -> StatusOr<Specimen> {
+            SpecimenOptions so = job.specimen;
+            so.cancel = relay.stop_flag();
+            so.progress = relay.Callback();
+            so.checkpoints = checkpoints.Consolidation(0, &sum);
+            return MakeSpecimen(so);
+          });
       if (!made.ok()) return relay.Outcome(made.status());
       specimen = std::move(made.value());
       sum.steps += specimen.run.steps;
       sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
-      if (!o.work_dir.empty()) {
-        // The checkpoint between the stages: the file first, then the mark that it is whole.
-        if (Status s = WriteSpecimenFile(stage_file, specimen); !s.ok()) return s;
-        if (Status s = WriteFileAtomically(stage_done, "specimen\n"); !s.ok()) return s;
-      }
     }
     DirectShearOptions ds = job.shear;
     ds.cancel = relay.stop_flag();
     ds.progress = relay.Callback();
+    ds.checkpoints = checkpoints.Shear(0, &sum);
     StatusOr<ShearResult> r = RunDirectShear(specimen, ds);
     if (!r.ok()) return relay.Outcome(r.status());
     sum.file_name = "shear_test.h5";
@@ -291,44 +428,69 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     sum.time_step_rule = r->time_step_rule;
     written = WriteShearResultFile(o.output_path, r.value());
   } else if (job.kind == v1::JOB_KIND_CAMPAIGN) {
-    CampaignOptions co = job.campaign;
-    co.specimen.cancel = relay.stop_flag();
-    co.shear.cancel = relay.stop_flag();
-    // Each test consolidates, then shears: the stage callbacks place themselves in the job by
-    // the test's stress (the campaign runs the stresses in the given order).
-    const std::vector<double> stresses = co.normal_stresses_pa;
-    auto index_of = [stresses](double sn) {
-      for (size_t k = 0; k < stresses.size(); ++k) {
-        if (stresses[k] == sn) return static_cast<int>(k);
+    // RunCampaign's steps (engine/scenes/campaign.h), with a checkpoint after each test and
+    // between and within each test's stages.
+    const CampaignOptions& co = job.campaign;
+    if (Status s = ValidateCampaignOptions(co); !s.ok()) return s;
+    StatusOr<LooseSample> sample = InsertLooseSample(co.specimen);  // one for every test
+    if (!sample.ok()) return sample.status();
+    CampaignResult result;
+    result.bodies = sample->bodies.size();
+    for (size_t k = 0; k < co.normal_stresses_pa.size(); ++k) {
+      relay.set_test(static_cast<int>(k) + 1);
+      const double sn = co.normal_stresses_pa[k];
+      DirectShearOptions ds = CampaignShearOptions(co, k);
+      if (keep && resumable) {
+        StatusOr<CampaignTest> done =
+            ReadCampaignTestFile(CampaignTestPath(o.work_dir, k), o.job_id, o.spec_digest, ds);
+        if (done.ok()) {
+          result.tests.push_back(std::move(done.value()));
+          ++sum.resumed_tests;
+          continue;
+        }
+        if (done.status().code() != StatusCode::kNotFound) return done.status();
       }
-      return 0;
-    };
-    LabProgressFn forward = relay.Callback();
-    co.specimen.progress = [&, forward](const World& w, const LabProgress& p) {
-      const int k = index_of(p.target_stress_pa);
-      relay.set_test(k + 1);
-      forward(w, p);
-    };
-    co.shear.progress = [&, forward](const World& w, const LabProgress& p) {
-      const int k = index_of(p.target_stress_pa);
-      relay.set_test(k + 1);
-      forward(w, p);
-    };
-    StatusOr<CampaignResult> r = RunCampaign(co);
-    if (!r.ok()) return relay.Outcome(r.status());
+      bool specimen_kept = false;
+      StatusOr<Specimen> specimen = SpecimenStage(
+          CampaignSpecimenPath(o.work_dir, k), keep && resumable, &specimen_kept,
+          [&]() -> StatusOr<Specimen> {
+            SpecimenOptions so = CampaignSpecimenOptions(co, k);
+            so.cancel = relay.stop_flag();
+            so.progress = relay.Callback();
+            so.checkpoints = checkpoints.Consolidation(static_cast<int>(k), &sum);
+            return ConsolidateSpecimen(sample.value(), so);
+          });
+      if (!specimen.ok()) return relay.Outcome(specimen.status());
+      if (specimen_kept) sum.resumed_after_specimen = true;
+      ds.cancel = relay.stop_flag();
+      ds.progress = relay.Callback();
+      ds.checkpoints = checkpoints.Shear(static_cast<int>(k), &sum);
+      StatusOr<ShearResult> shear = RunDirectShear(specimen.value(), ds);
+      if (!shear.ok()) return relay.Outcome(shear.status());
+      result.tests.push_back(MakeCampaignTest(sn, specimen.value(), std::move(shear.value())));
+      if (keep) {
+        if (Status s = WriteCampaignTestFile(CampaignTestPath(o.work_dir, k), o.job_id,
+                                             o.spec_digest, result.tests.back());
+            !s.ok()) {
+          return s;
+        }
+      }
+    }
+    if (Status s = FitCampaign(co, &result); !s.ok()) return s;
+    result.wall_seconds = Seconds(Clock::now() - start);
     sum.file_name = "campaign.h5";
-    for (const CampaignTest& t : r->tests) {
+    for (const CampaignTest& t : result.tests) {
       sum.steps += t.specimen_run.steps + t.shear.steps;
       sum.simulated_time_s += t.specimen_run.approach_time_s + t.specimen_run.servo_time_s;
       if (!t.shear.series.empty()) sum.simulated_time_s += t.shear.series.back().time_s;
     }
-    sum.bodies = static_cast<int>(r->bodies);
+    sum.bodies = static_cast<int>(result.bodies);
     sum.walls = static_cast<int>(kShearWallCount);
-    if (!r->tests.empty()) sum.void_ratio = r->tests.front().specimen.void_ratio;
-    sum.peak_friction_angle_deg = r->peak_fit.friction_angle_deg;
-    sum.residual_friction_angle_deg = r->residual_fit.friction_angle_deg;
-    if (!r->tests.empty()) sum.time_step_rule = r->tests.back().shear.time_step_rule;
-    written = WriteCampaignFile(o.output_path, r.value());
+    if (!result.tests.empty()) sum.void_ratio = result.tests.front().specimen.void_ratio;
+    sum.peak_friction_angle_deg = result.peak_fit.friction_angle_deg;
+    sum.residual_friction_angle_deg = result.residual_fit.friction_angle_deg;
+    if (!result.tests.empty()) sum.time_step_rule = result.tests.back().shear.time_step_rule;
+    written = WriteCampaignFile(o.output_path, result);
   } else {
     return InvalidArgument("spec: not a laboratory job kind");
   }

@@ -4,12 +4,18 @@
 // the stages with an overall fraction and ETA, cancellation, graceful interruption, and the
 // result file written under a temporary name and renamed.
 //
-// Durability: with a work folder, a shear test that makes its own specimen keeps the
-// consolidated specimen there (checkpoint between its two stages) and, run again after a
-// crash or a drain, shears that specimen instead of making it again. Nothing is checkpointed
-// within a stage, nor between a campaign's tests: those run again from their start. The engine
-// is deterministic (same seed, any thread count) and the specimen file holds the specimen bit
-// for bit, so the result is the same as an uninterrupted run's.
+// Durability: with a work folder (claimed for the job id and spec digest, ClaimWorkDir), every
+// laboratory job checkpoints
+//   - within its long stages, consolidation and shear: every checkpoint_interval_s of wall
+//     clock and once at a drain, the stage's whole state (World, servo, controller, counters,
+//     the series and snapshots recorded so far) in `stage.bin` (lab_checkpoint_file.h);
+//   - between its stages: a shear test that makes its own specimen keeps the consolidated
+//     specimen (`specimen.h5` + `.done`), a campaign each test's (`specimen-NN.h5`);
+//   - between a campaign's tests: each finished test (`test-NN.bin`).
+// Run again after a crash or a drain, the job takes the finished tests as they are, shears a
+// kept specimen instead of making it again, and continues a stage from its last checkpoint.
+// The engine is deterministic (same seed, any thread count) and every checkpoint holds its
+// state bit for bit, so the result is the same as an uninterrupted run's.
 #pragma once
 
 #include <atomic>
@@ -53,11 +59,15 @@ struct LabJobOptions {
   const std::atomic<bool>* cancel = nullptr;     // set → CANCELLED
   const std::atomic<bool>* interrupt = nullptr;  // set → UNAVAILABLE (the job runs again later)
   double progress_interval_s = 0.05;             // wall clock between progress calls [s]
-  // Stage checkpoints (see above); empty → none. The folder is claimed for job_id and
-  // spec_digest (ClaimWorkDir): another job's is cleared.
+  // Checkpoints (see above); empty → none. The folder is claimed for job_id and spec_digest
+  // (ClaimWorkDir): another job's is cleared.
   std::string work_dir;
   std::string job_id;
   std::string spec_digest;
+  // Wall clock between checkpoints within a stage [s]; ≤ 0 → only at a drain (interrupt).
+  double checkpoint_interval_s = 30.0;
+  // Called after each durable checkpoint within a stage with the stage's step.
+  std::function<void(std::int64_t step)> checkpointed;
   std::function<void(const World&, const LabJobProgress&)> progress;
 };
 
@@ -73,7 +83,13 @@ struct LabJobSummary {
   double peak_friction_angle_deg = 0.0;     // shear test: atan(τ_peak/σn); campaign: fit
   double residual_friction_angle_deg = 0.0;
   std::string time_step_rule;  // the last stage's TimeStepChoice::Describe()
-  bool resumed_after_specimen = false;  // the specimen stage was taken from its checkpoint
+  bool resumed_after_specimen = false;  // a consolidated specimen was taken from its checkpoint
+  int resumed_tests = 0;                // campaign: finished tests taken from their checkpoints
+  // The stage continued from a checkpoint within it ("consolidation", "shear"; empty: none),
+  // the campaign test it belongs to (0-based) and the step it went on after.
+  std::string resumed_stage;
+  int resumed_test = 0;
+  std::int64_t resumed_from_step = 0;
 };
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);

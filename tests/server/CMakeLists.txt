@@ -3,7 +3,7 @@
 add_library(graindem_service_test_support STATIC sphere_drop_scene.cc hdf5_compare.cc)
 target_link_libraries(graindem_service_test_support PUBLIC HDF5::HDF5 PRIVATE graindem_warnings)
 
-graindem_test(server_runner_tests SOURCES test_scene_job_runner.cc
+graindem_test(server_runner_tests SOURCES test_scene_job_runner.cc test_lab_job_runner.cc
   LIBS graindem_jobs graindem_service_test_support)
 
 # A seeded random mutator of valid job specs against the real validation path, for a bounded
