@@ -327,14 +327,16 @@ class StageCheckpointer {
 };
 
 // The checkpoint between a specimen's consolidation and what follows: the consolidated
-// specimen in `file` and then the mark `file + ".done"` that it is whole. With `keep` and the
-// mark there, the specimen is read back; otherwise made by `make` and (with `keep`) kept.
-StatusOr<Specimen> SpecimenStage(const std::string& file, bool keep, bool* from_checkpoint,
+// specimen in `file` and then the mark `file + ".done"` that it is whole. With `resumable` (a
+// work folder this job had before) and the mark there, the specimen is read back; otherwise
+// made by `make` and (with `keep`: a work folder) kept.
+StatusOr<Specimen> SpecimenStage(const std::string& file, bool keep, bool resumable,
+                                 bool* from_checkpoint,
                                  const std::function<StatusOr<Specimen>()>& make) {
   const std::string done = file + ".done";
   std::error_code ec;
   *from_checkpoint = false;
-  if (keep && std::filesystem::exists(done, ec)) {
+  if (keep && resumable && std::filesystem::exists(done, ec)) {
     *from_checkpoint = true;
     return ReadSpecimenFile(file);  // as it was written then, bit for bit
   }
@@ -398,7 +400,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       specimen = std::move(read.value());
     } else {
       StatusOr<Specimen> made =
-          SpecimenStage(o.work_dir + "/specimen.h5", keep && resumable,
+          SpecimenStage(o.work_dir + "/specimen.h5", keep, resumable,
                         &sum.resumed_after_specimen, [&]() -> StatusOr<Specimen> {
             SpecimenOptions so = job.specimen;
             so.cancel = relay.stop_flag();
@@ -452,7 +454,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       }
       bool specimen_kept = false;
       StatusOr<Specimen> specimen = SpecimenStage(
-          CampaignSpecimenPath(o.work_dir, k), keep && resumable, &specimen_kept,
+          CampaignSpecimenPath(o.work_dir, k), keep, resumable, &specimen_kept,
           [&]() -> StatusOr<Specimen> {
             SpecimenOptions so = CampaignSpecimenOptions(co, k);
             so.cancel = relay.stop_flag();

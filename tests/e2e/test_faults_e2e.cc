@@ -644,5 +644,98 @@ TEST_F(FaultsE2E, AShearTestAndATemplateJobResumeAfterTheirLastStageWithTheSameR
   }
 }
 
+// kill -9 within a stage: a specimen job in its consolidation, a shear test in its shear stage
+// and a campaign in its second test's shear stage, each killed right after a checkpoint within
+// that stage. After the restart each goes on from that checkpoint (the log names the stage and
+// the step, which is the job's checkpoint_step at the kill, not 0) and its result equals the
+// uninterrupted run's bit for bit.
+TEST_F(FaultsE2E, LabJobsKilledWithinAStageResumeFromItsCheckpointWithTheSameResults) {
+  const std::string box =
+      R"("particle_count": 12, "box_size_m": {"x": 0.006, "y": 0.006, "z": 0.01}, "wall_speed_m_s": 0.5)";
+  struct Case {
+    std::string id;
+    std::string json;
+    std::string stage;  // the stage to kill it in
+    int test = 0;       // campaign: the test (1-based) to kill it in
+    std::string resumed;  // what the log says after the restart
+  };
+  const std::vector<Case> cases = {
+      {"jobs/kill-specimen", "{\"specimen\": {" + box + "}}", "consolidation", 0,
+       "resumed its consolidation stage from its checkpoint at step "},
+      {"jobs/kill-shear",
+       "{\"shear_test\": {\"specimen\": {" + box + "}, \"shear\": {\"max_shear_ratio\": 0.01}}}",
+       "shear", 0, "resumed its shear stage from its checkpoint at step "},
+      {"jobs/kill-campaign",
+       "{\"campaign\": {\"specimen\": {" + box +
+           "}, \"normal_stresses_pa\": [25000, 50000], \"shear\": {\"max_shear_ratio\": 0.01}}}",
+       "shear", 2, "resumed its shear stage (test 2) from its checkpoint at step "}};
+  auto submit = [&](const Case& c) {
+    v1::SubmitJobRequest req;
+    EXPECT_TRUE(google::protobuf::util::JsonStringToMessage(c.json, req.mutable_spec()).ok()) << c.json;
+    req.set_job_id(c.id);
+    grpc::ClientContext ctx;
+    v1::Job job;
+    return server_->Jobs()->SubmitJob(&ctx, req, &job);
+  };
+  // Uninterrupted, on one server (checkpoints within stages at the default 30 s: none).
+  server_ = std::make_unique<ServerProcess>(Path("reference"), std::vector<std::string>{});
+  ASSERT_TRUE(server_->Start()) << server_->log();
+  for (const Case& c : cases) ASSERT_TRUE(submit(c).ok());
+  for (const Case& c : cases) {
+    ASSERT_EQ(WaitTerminal(c.id, 60.0).state(), v1::SUCCEEDED) << c.id << "\n" << server_->log();
+  }
+  server_->Kill();
+
+  const std::vector<std::string> args = {"--checkpoint-interval", "0.05", "--progress-interval",
+                                         "0.01"};
+  for (const Case& c : cases) {
+    server_ = std::make_unique<ServerProcess>(Path("data"), args);
+    ASSERT_TRUE(server_->Start()) << server_->log();
+    ASSERT_TRUE(submit(c).ok());
+    // In the stage (and test), then a checkpoint saved within it: kill -9.
+    const auto deadline = Clock::now() + std::chrono::seconds(60);
+    std::int64_t seen = -1;
+    v1::Job job;
+    for (job = Get(c.id); Clock::now() < deadline && job.state() != v1::SUCCEEDED; job = Get(c.id)) {
+      const bool in_stage = job.progress().stage() == c.stage &&
+                            (c.test == 0 || job.progress().test_index() == c.test);
+      if (in_stage && seen < 0) seen = job.checkpoint_step();
+      if (in_stage && job.checkpoint_step() != seen) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    ASSERT_EQ(job.state(), v1::RUNNING) << c.id << ": the stage must be under way at the kill";
+    const std::int64_t checkpoint = job.checkpoint_step();
+    ASSERT_GT(checkpoint, 0);
+    server_->Kill();
+    server_ = std::make_unique<ServerProcess>(Path("data"), args);
+    ASSERT_TRUE(server_->Start()) << server_->log();
+    job = WaitTerminal(c.id, 60.0);
+    EXPECT_EQ(job.state(), v1::SUCCEEDED) << server_->log();
+    EXPECT_EQ(job.attempts(), 2);
+    // It went on from a checkpoint within the stage: the one seen at the kill, or a later one
+    // saved before the kill landed.
+    const std::string log = server_->log();
+    const size_t at = log.find(c.id + ": " + c.resumed);
+    ASSERT_NE(at, std::string::npos) << log;
+    const std::int64_t from = std::stoll(log.substr(at + c.id.size() + 2 + c.resumed.size()));
+    EXPECT_GE(from, checkpoint) << log;
+    if (c.stage == "shear") {
+      EXPECT_NE(log.find(c.id + ": resumed after its specimen stage"), std::string::npos) << log;
+    }
+    if (c.test == 2) {
+      EXPECT_NE(log.find(c.id + ": 1 finished campaign test(s) taken from their checkpoints"),
+                std::string::npos)
+          << log;
+    }
+    const std::string file = "/jobs/" + c.id.substr(5) + "/result.h5";
+    EXPECT_EQ(CompareResultFiles(Path("reference") + file, Path("data") + file), "") << c.id;
+    std::printf("%s: killed in its %s stage%s after the checkpoint at step %lld; resumed from "
+                "step %lld, result equal\n",
+                c.id.c_str(), c.stage.c_str(), c.test == 2 ? " (test 2)" : "",
+                static_cast<long long>(checkpoint), static_cast<long long>(from));
+    server_->Kill();
+  }
+}
+
 }  // namespace
 }  // namespace graindem::testing

@@ -69,8 +69,11 @@ class LabResume : public ::testing::Test {
 
   // Runs `job` uninterrupted and then in attempts each stopped after a few checkpoints until
   // it succeeds; the files must be equal and every attempt after the first must have resumed.
+  // The last attempt resumes the last stage, so it takes the specimen (`after_specimen`) and
+  // the finished tests (`finished_tests`) from their checkpoints.
   void ExpectResumedRunsEqualUninterrupted(const std::string& name, const LabJob& job,
-                                           int expect_interruptions) {
+                                           int expect_interruptions, bool after_specimen,
+                                           int finished_tests) {
     LabJobOptions reference = Options(name + "-reference");
     StatusOr<LabJobSummary> ref = RunLabJob(job, reference);
     ASSERT_TRUE(ref.ok()) << ref.status().message();
@@ -97,6 +100,8 @@ class LabResume : public ::testing::Test {
       }
       if (r.ok()) {
         EXPECT_EQ(r->steps, ref->steps);
+        EXPECT_EQ(r->resumed_after_specimen, after_specimen) << name;
+        EXPECT_EQ(r->resumed_tests, finished_tests) << name;
         EXPECT_EQ(graindem::testing::CompareResultFiles(reference.output_path, o.output_path), "")
             << name << " after " << interruptions << " interruptions";
         succeeded = true;
@@ -125,19 +130,19 @@ class LabResume : public ::testing::Test {
 TEST_F(LabResume, AShearTestInterruptedWithinBothStagesGivesTheUninterruptedResult) {
   const LabJob job = LabJobOfJson("{\"shear_test\": {\"specimen\": {" + kBox +
                                   "}, \"shear\": {\"max_shear_ratio\": 0.01}}}");
-  ExpectResumedRunsEqualUninterrupted("shear", job, 6);
+  ExpectResumedRunsEqualUninterrupted("shear", job, 6, true, 0);
 }
 
 TEST_F(LabResume, ASpecimenJobInterruptedWithinItsConsolidationGivesTheUninterruptedSpecimen) {
   const LabJob job = LabJobOfJson("{\"specimen\": {" + kBox + "}}");
-  ExpectResumedRunsEqualUninterrupted("specimen", job, 3);
+  ExpectResumedRunsEqualUninterrupted("specimen", job, 3, false, 0);
 }
 
 TEST_F(LabResume, ACampaignInterruptedWithinAndBetweenItsTestsGivesTheUninterruptedResult) {
   const LabJob job = LabJobOfJson("{\"campaign\": {\"specimen\": {" + kBox +
                                   "}, \"normal_stresses_pa\": [25000, 50000], "
                                   "\"shear\": {\"max_shear_ratio\": 0.01}}}");
-  ExpectResumedRunsEqualUninterrupted("campaign", job, 8);
+  ExpectResumedRunsEqualUninterrupted("campaign", job, 8, true, 1);
 }
 
 TEST_F(LabResume, AStageCheckpointOfAnotherJobIsRefused) {

@@ -120,6 +120,44 @@ TEST_F(SceneJobRunner, InterruptedAndResumedRunsEqualAnUninterruptedOne) {
   EXPECT_EQ(testing::CompareResultFiles(plain.output_path, job.output_path), "");
 }
 
+// A world of clumps carries its bodies' angular momentum from step to step: the checkpoint
+// holds it (format 03), so a clump scene resumes too, bit for bit.
+TEST_F(SceneJobRunner, AClumpSceneInterruptedAndResumedGivesTheUninterruptedDatasets) {
+  std::string json;
+  auto scene = LoadSceneFile(std::string(GRAINDEM_SOURCE_DIR) + "/docs/examples/clump_drop.json", &json);
+  ASSERT_TRUE(scene.ok()) << scene.status().message();
+  SceneJobOptions plain;
+  plain.output_path = Path("plain.h5");
+  plain.scene_json = json;
+  auto reference = RunSceneJob(scene.value(), plain);
+  ASSERT_TRUE(reference.ok()) << reference.status().message();
+
+  SceneJobOptions job;
+  job.output_path = Path("resumed.h5");
+  job.scene_json = json;
+  job.work_dir = Path("work");
+  job.checkpoint_interval_s = 0.0;
+  job.progress_interval_s = 0.0;
+  std::atomic<bool> interrupt{false};
+  job.interrupt = &interrupt;
+  const std::int64_t stop_at = reference->summary.steps / 2;
+  job.progress = [&](const World& w, const SceneJobProgress&) {
+    if (w.step_count() >= stop_at) interrupt = true;
+  };
+  auto first = RunSceneJob(scene.value(), job);
+  ASSERT_EQ(first.status().code(), StatusCode::kUnavailable) << first.status().message();
+  auto saved = ReadCheckpointFile(CheckpointPath(job.work_dir));
+  ASSERT_TRUE(saved.ok()) << saved.status().message();
+  EXPECT_FALSE(saved->state.angular_momentum.empty());
+  interrupt = false;
+  job.interrupt = nullptr;
+  auto resumed = RunSceneJob(scene.value(), job);
+  ASSERT_TRUE(resumed.ok()) << resumed.status().message();
+  EXPECT_TRUE(resumed->resumed);
+  EXPECT_GE(resumed->resumed_from_step, stop_at);
+  EXPECT_EQ(testing::CompareResultFiles(plain.output_path, job.output_path), "");
+}
+
 TEST_F(SceneJobRunner, ACheckpointOfAnotherJobOrSpecIsRefusedAndTheRunStartsOver) {
   SceneJobOptions plain;
   plain.output_path = Path("plain.h5");
