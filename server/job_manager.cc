@@ -580,29 +580,43 @@ void JobManager::RunJob(Entry& entry) {
                  entry.job.checkpoint_step());
     return;
   }
+  // The outcome is stored before anyone can see it: a GetJob that answers SUCCEEDED, FAILED or
+  // CANCELLED is answered from a durable record, so a crash right after it cannot bring the job
+  // back as RUNNING (and run a cancelled job again).
+  v1::Job job;
   {
     std::lock_guard lock(mu_);
-    v1::Job& job = entry.job;
-    job.set_end_time_unix_ms(NowUnixMs());
-    if (status.ok()) {
-      job.set_state(v1::SUCCEEDED);
-      *job.mutable_result() = info;
-      job.mutable_progress()->set_stage("done");
-      job.mutable_progress()->set_fraction(1.0);
-      job.mutable_progress()->set_eta_s(0.0);
-    } else {
-      job.set_state(status.error_code() == grpc::StatusCode::CANCELLED ? v1::CANCELLED
-                                                                       : v1::FAILED);
-      job.mutable_progress()->set_stage(job.state() == v1::CANCELLED ? "cancelled" : "failed");
-      *job.mutable_error() = ToErrorStatus(status);
-    }
+    job = entry.job;
+  }
+  job.set_end_time_unix_ms(NowUnixMs());
+  if (status.ok()) {
+    job.set_state(v1::SUCCEEDED);
+    *job.mutable_result() = info;
+    job.mutable_progress()->set_stage("done");
+    job.mutable_progress()->set_fraction(1.0);
+    job.mutable_progress()->set_eta_s(0.0);
+  } else {
+    job.set_state(status.error_code() == grpc::StatusCode::CANCELLED ? v1::CANCELLED
+                                                                     : v1::FAILED);
+    job.mutable_progress()->set_stage(job.state() == v1::CANCELLED ? "cancelled" : "failed");
+    *job.mutable_error() = ToErrorStatus(status);
+  }
+  Status saved;
+  {
+    std::lock_guard save_lock(entry.save_mutex);
+    saved = store_.Save(job);
+    if (!saved.ok()) ProbeStoreSoon();
+  }
+  {
+    std::lock_guard lock(mu_);
+    entry.job = std::move(job);
   }
   // The checkpoint and segments are no longer needed once the outcome is durable — and only
   // then: if the record cannot be written, the store still says RUNNING and a restart resumes
   // from them.
-  if (Status s = SaveEntry(entry); !s.ok()) {
+  if (!saved.ok()) {
     spdlog::error("{}: the outcome cannot be stored ({}); its work folder is kept",
-                  entry.job.name(), s.message());
+                  entry.job.name(), saved.message());
   } else {
     std::error_code ec;
     std::filesystem::remove_all(store_.WorkDir(id), ec);
