@@ -49,6 +49,12 @@ class ProgressRelay {
 
   const std::atomic<bool>* stop_flag() const { return &stop_; }
   void set_test(int index) { test_index_ = index; }  // campaign: 1-based
+  // Steps of stages this attempt takes from checkpoints instead of running them (a kept
+  // specimen, a campaign's finished tests): done, for the job's fraction.
+  void AddDoneSteps(std::int64_t steps, std::int64_t consolidation_steps) {
+    done_steps_ += steps;
+    if (measured_consolidation_steps_ == 0) measured_consolidation_steps_ = consolidation_steps;
+  }
 
   LabProgressFn Callback() {
     return [this](const World& w, const LabProgress& p) { OnStage(w, p); };
@@ -410,6 +416,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
           });
       if (!made.ok()) return relay.Outcome(made.status());
       specimen = std::move(made.value());
+      if (sum.resumed_after_specimen) relay.AddDoneSteps(specimen.run.steps, specimen.run.steps);
       sum.steps += specimen.run.steps;
       sum.simulated_time_s += specimen.run.approach_time_s + specimen.run.servo_time_s;
     }
@@ -446,6 +453,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
         StatusOr<CampaignTest> done =
             ReadCampaignTestFile(CampaignTestPath(o.work_dir, k), o.job_id, o.spec_digest, ds);
         if (done.ok()) {
+          relay.AddDoneSteps(done->specimen_run.steps + done->shear.steps, done->specimen_run.steps);
           result.tests.push_back(std::move(done.value()));
           ++sum.resumed_tests;
           continue;
@@ -463,7 +471,10 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
             return ConsolidateSpecimen(sample.value(), so);
           });
       if (!specimen.ok()) return relay.Outcome(specimen.status());
-      if (specimen_kept) sum.resumed_after_specimen = true;
+      if (specimen_kept) {
+        sum.resumed_after_specimen = true;
+        relay.AddDoneSteps(specimen->run.steps, specimen->run.steps);
+      }
       ds.cancel = relay.stop_flag();
       ds.progress = relay.Callback();
       ds.checkpoints = checkpoints.Shear(static_cast<int>(k), &sum);
