@@ -1,4 +1,4 @@
-// Stage early stop, the per-pair friction override of MaterialTable, and the peak pick of a
+// Stage early stop and continuation after a step, the per-pair friction override of MaterialTable, and the peak pick of a
 // shear series (moving average) against hand values.
 #include <gtest/gtest.h>
 
@@ -46,6 +46,26 @@ World EmptyWorld() {
   WorldSettings settings;
   settings.time_step = 1e-6;
   return testing::MakeWorld({testing::PaperMaterial()}, {}, {}, settings);
+}
+
+// A stage continued after its step 40 (from a checkpoint) runs steps 41…100 with their own
+// numbers: a periodic element fires on the steps it fires on in an uninterrupted run.
+TEST(Stage, AStageContinuedAfterAStepRunsTheRestWithTheSameStepNumbers) {
+  World world = EmptyWorld();
+  std::vector<std::int64_t> fired;
+  Stage stage("test", 100);
+  stage.Add(MakePeriodic("every_25", 25, [&fired](World&, std::int64_t step) {
+    fired.push_back(step);
+    return Status::Ok();
+  }));
+  auto counter = std::make_unique<Counter>();
+  Counter* c = counter.get();
+  stage.Add(std::move(counter));
+  stage.set_first_step(40);
+  ASSERT_TRUE(stage.Run(world).ok());
+  EXPECT_EQ(c->runs, 60);
+  EXPECT_EQ(stage.steps_run(), 100);
+  EXPECT_EQ(fired, (std::vector<std::int64_t>{50, 75, 100}));
 }
 
 TEST(Stage, AnElementStopsItsStageAfterTheCurrentStepWithoutAnError) {
