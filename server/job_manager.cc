@@ -206,6 +206,18 @@ Status JobManager::SaveEntry(Entry& entry) {
   return s;
 }
 
+Status JobManager::SaveOutcome(Entry& entry, const v1::Job& job) {
+  Status s;
+  {
+    std::lock_guard save_lock(entry.save_mutex);
+    s = store_.Save(job);
+    if (!s.ok()) ProbeStoreSoon();
+  }
+  std::lock_guard lock(mu_);
+  entry.job = job;
+  return s;
+}
+
 JobManager::Entry* JobManager::Find(const std::string& name, grpc::Status* status) const {
   std::string id;
   *status = ParseJobName(name, "name", &id);
@@ -396,42 +408,54 @@ grpc::Status JobManager::List(const v1::ListJobsRequest& request,
 grpc::Status JobManager::Cancel(const std::string& name, v1::Job* out) {
   Entry* e = nullptr;
   bool save = false;
-  v1::Job queued_before;  // restored when the cancellation cannot be stored
+  v1::Job cancelled;  // a QUEUED job's outcome, shown once it is stored
   {
     std::lock_guard lock(mu_);
     grpc::Status s;
     e = Find(name, &s);
     if (e == nullptr) return s;
-    v1::Job& job = e->job;
+    const v1::Job& job = e->job;
     if (IsTerminal(job.state())) {
       return FailedPreconditionError("name: " + name + " is already " + StateName(job.state()) +
                                      "; only QUEUED or RUNNING jobs can be cancelled");
     }
     e->cancel = true;
+    *out = job;  // a RUNNING job turns CANCELLED within milliseconds (AIP-151: asynchronous)
     if (job.state() == v1::QUEUED) {
-      queued_before = job;
+      // Out of the queue now (no worker takes it); CANCELLED for everyone once it is stored.
       std::erase(queue_, job.name().substr(5));
-      job.set_state(v1::CANCELLED);
-      job.set_end_time_unix_ms(NowUnixMs());
-      job.mutable_progress()->set_stage("cancelled");
-      *job.mutable_error() = ToErrorStatus({grpc::StatusCode::CANCELLED, "cancelled while queued"});
+      cancelled = job;
+      cancelled.set_state(v1::CANCELLED);
+      cancelled.set_end_time_unix_ms(NowUnixMs());
+      cancelled.mutable_progress()->set_stage("cancelled");
+      *cancelled.mutable_error() =
+          ToErrorStatus({grpc::StatusCode::CANCELLED, "cancelled while queued"});
       save = true;
     }
-    *out = job;  // a RUNNING job turns CANCELLED within milliseconds (AIP-151: asynchronous)
   }
   if (save) {
-    if (Status s = SaveEntry(*e); !s.ok()) {
-      // The store still says QUEUED: so does memory, or a restart would run a job this call
-      // reported cancelled. It keeps its turn at the head of the queue.
+    Status s;
+    {
+      std::lock_guard save_lock(e->save_mutex);
+      s = store_.Save(cancelled);
+      if (!s.ok()) ProbeStoreSoon();
+    }
+    if (!s.ok()) {
+      // The store still says QUEUED, and so does memory (or a restart would run a job this
+      // call reported cancelled). It keeps its turn at the head of the queue.
       {
         std::lock_guard lock(mu_);
-        e->job = queued_before;
         e->cancel = false;
-        queue_.push_front(queued_before.name().substr(5));
+        queue_.push_front(cancelled.name().substr(5));
       }
       cv_.notify_one();
       return ToGrpcStatus(s);
     }
+    {
+      std::lock_guard lock(mu_);
+      e->job = cancelled;
+    }
+    *out = cancelled;
     PublishTerminal(*e);
   }
   return grpc::Status::OK;
@@ -601,16 +625,7 @@ void JobManager::RunJob(Entry& entry) {
     job.mutable_progress()->set_stage(job.state() == v1::CANCELLED ? "cancelled" : "failed");
     *job.mutable_error() = ToErrorStatus(status);
   }
-  Status saved;
-  {
-    std::lock_guard save_lock(entry.save_mutex);
-    saved = store_.Save(job);
-    if (!saved.ok()) ProbeStoreSoon();
-  }
-  {
-    std::lock_guard lock(mu_);
-    entry.job = std::move(job);
-  }
+  const Status saved = SaveOutcome(entry, job);
   // The checkpoint and segments are no longer needed once the outcome is durable — and only
   // then: if the record cannot be written, the store still says RUNNING and a restart resumes
   // from them.

@@ -115,6 +115,9 @@ class JobManager {
   Status InstallTemplates(const std::string& job_name, const std::vector<ShapeTemplate>& built);
   // Writes the newest state of the job (copied under the lock) to the store.
   Status SaveEntry(Entry& entry);
+  // Stores a job's outcome, then (stored or not) makes it the job's in memory: what GetJob
+  // shows as finished is on disk unless the store failed (logged).
+  Status SaveOutcome(Entry& entry, const v1::Job& job);
   void PublishTerminal(Entry& entry);
   Entry* Find(const std::string& name, grpc::Status* status) const;
   std::string NewJobId();
