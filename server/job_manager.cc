@@ -734,6 +734,10 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const jobs::EngineJob&
   OnProgress(entry, nullptr, [first](v1::Progress* pr) { pr->set_stage(first); });
   StatusOr<jobs::LabJobSummary> r = jobs::RunLabJob(job, o);
   if (!r.ok()) return r.status();
+  if (!r->refused_checkpoint.empty()) {
+    spdlog::warn("{}: {}; it was discarded and that part of the job ran again from its start",
+                 entry.job.name(), r->refused_checkpoint);
+  }
   if (r->resumed_tests > 0) {
     spdlog::info("{}: {} finished campaign test(s) taken from their checkpoints",
                  entry.job.name(), r->resumed_tests);

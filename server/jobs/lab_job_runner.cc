@@ -233,19 +233,26 @@ class StageCheckpointer {
  public:
   StageCheckpointer(const LabJobOptions& o, bool enabled) : o_(o), enabled_(enabled) {}
 
-  // Reads the work folder's stage checkpoint (if any). One of another job is DATA_LOSS (the
-  // folder is claimed by this job, so only a damaged folder has one).
-  Status Load() {
+  // Reads the work folder's stage checkpoint (if any). One that cannot be read (another
+  // build's format, a damaged disk) or names another job (only a damaged folder has one: the
+  // folder is claimed by this job) is removed, and why is kept in *refused; the stage then
+  // runs from its start, with the same result.
+  Status Load(std::string* refused) {
     if (!enabled_) return Status::Ok();
     StatusOr<LabStageCheckpoint> c = ReadLabStageCheckpoint(Path());
     if (c.status().code() == StatusCode::kNotFound) return Status::Ok();
-    if (!c.ok()) return c.status();
-    if (c->job_id != o_.job_id || c->spec_digest != o_.spec_digest) {
-      return Status(StatusCode::kDataLoss, Path() + ": a stage checkpoint of '" + c->job_id +
-                                               "', not of '" + o_.job_id + "' with this spec");
+    if (c.ok() && c->job_id == o_.job_id && c->spec_digest == o_.spec_digest) {
+      saved_ = std::move(c.value());
+      has_saved_ = true;
+      return Status::Ok();
     }
-    saved_ = std::move(c.value());
-    has_saved_ = true;
+    if (!c.ok() && c.status().code() != StatusCode::kDataLoss) return c.status();
+    *refused = !c.ok() ? "the stage checkpoint cannot be read (" + c.status().message() + ")"
+                       : "the stage checkpoint is of '" + c->job_id + "', not of '" + o_.job_id +
+                             "' with this spec";
+    std::error_code ec;
+    std::filesystem::remove(Path(), ec);
+    if (ec) return Internal("stage checkpoint '" + Path() + "': " + ec.message());
     return Status::Ok();
   }
 
@@ -378,7 +385,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
   const bool keep = !o.work_dir.empty();
   StageCheckpointer checkpoints(o, keep);
   if (resumable) {
-    if (Status s = checkpoints.Load(); !s.ok()) return s;
+    if (Status s = checkpoints.Load(&sum.refused_checkpoint); !s.ok()) return s;
   }
   // The engine's writers write a temporary file and rename it when complete.
   Status written = Status::Ok();
@@ -458,7 +465,12 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
           ++sum.resumed_tests;
           continue;
         }
-        if (done.status().code() != StatusCode::kNotFound) return done.status();
+        if (done.status().code() == StatusCode::kDataLoss) {
+          // Unreadable (another build's format, a damaged disk): the test runs again.
+          sum.refused_checkpoint = done.status().message();
+        } else if (done.status().code() != StatusCode::kNotFound) {
+          return done.status();
+        }
       }
       bool specimen_kept = false;
       StatusOr<Specimen> specimen = SpecimenStage(

@@ -90,6 +90,8 @@ struct LabJobSummary {
   std::string resumed_stage;
   int resumed_test = 0;
   std::int64_t resumed_from_step = 0;
+  // Why a checkpoint found was not taken (unreadable, or of another job); empty if none was.
+  std::string refused_checkpoint;
 };
 
 StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& options);

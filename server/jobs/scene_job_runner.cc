@@ -77,10 +77,15 @@ StatusOr<SceneJobResult> RunSceneJob(const SceneDescription& scene,
     std::filesystem::create_directories(options.work_dir, ec);
     if (ec) return Internal("work folder '" + options.work_dir + "': " + ec.message());
     StatusOr<Checkpoint> saved = ReadCheckpointFile(CheckpointPath(options.work_dir));
-    if (saved.ok() && (saved->job_id != options.job_id || saved->spec_digest != options.spec_digest)) {
-      // Another job's (or another spec's) state must never continue as this one's.
+    if (saved.status().code() == StatusCode::kDataLoss ||
+        (saved.ok() && (saved->job_id != options.job_id || saved->spec_digest != options.spec_digest))) {
+      // Another job's (or another spec's) state must never continue as this one's; one that
+      // cannot be read (another build's format, a damaged disk) is no start either. The run
+      // from step 0 gives the same result.
       result.refused_checkpoint =
-          saved->job_id != options.job_id
+          !saved.ok() ? "the checkpoint in the work folder cannot be read (" +
+                            saved.status().message() + ")"
+          : saved->job_id != options.job_id
               ? "the checkpoint in the work folder is of '" + saved->job_id + "', not '" + options.job_id + "'"
               : "the checkpoint in the work folder is of another spec (digest " +
                     saved->spec_digest.substr(0, 12) + "…, this job's " +

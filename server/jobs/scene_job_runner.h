@@ -38,8 +38,9 @@ struct SceneJobOptions {
   // Set → write a checkpoint and stop with UNAVAILABLE (the job resumes later).
   const std::atomic<bool>* interrupt = nullptr;
   std::string work_dir;                 // checkpoints and result segments; empty → none
-  // Written into every checkpoint; a checkpoint in work_dir with another job id or spec digest
-  // is refused (the work folder is cleared and the run starts from step 0).
+  // Written into every checkpoint; a checkpoint in work_dir with another job id or spec digest,
+  // or one that cannot be read (another build's format), is refused (the work folder is
+  // cleared and the run starts from step 0).
   std::string job_id;
   std::string spec_digest;
   double checkpoint_interval_s = 30.0;  // wall clock between checkpoints [s]; ≤ 0 → only on interrupt

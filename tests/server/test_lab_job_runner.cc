@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -145,23 +146,41 @@ TEST_F(LabResume, ACampaignInterruptedWithinAndBetweenItsTestsGivesTheUninterrup
   ExpectResumedRunsEqualUninterrupted("campaign", job, 8, true, 1);
 }
 
-TEST_F(LabResume, AStageCheckpointOfAnotherJobIsRefused) {
+TEST_F(LabResume, AStageCheckpointOfAnotherJobOrUnreadableIsDiscardedAndTheStageRunsFromItsStart) {
   const LabJob job = LabJobOfJson("{\"specimen\": {" + kBox + "}}");
   LabJobOptions o = Options("first");
   std::vector<std::int64_t> steps;
   ASSERT_EQ(Attempt(job, o, 2, &steps).status().code(), StatusCode::kUnavailable);
-  // A stage checkpoint in the claimed folder that names another job: DATA_LOSS, never taken.
   StatusOr<LabStageCheckpoint> c = ReadLabStageCheckpoint(o.work_dir + "/stage.bin");
   ASSERT_TRUE(c.ok()) << c.status().message();
   EXPECT_EQ(c->job_id, "jobs/first");
+  ASSERT_NE(c->consolidation, nullptr);
   EXPECT_GT(c->consolidation->world.step, 0);
+  // A stage checkpoint in the claimed folder that names another job is never taken: it is
+  // discarded and the consolidation runs from its start, to the uninterrupted specimen.
+  LabJobOptions reference = Options("reference");
+  ASSERT_TRUE(RunLabJob(job, reference).ok());
   LabStageCheckpoint foreign = c.value();
   foreign.job_id = "jobs/other";
   ASSERT_TRUE(WriteLabStageCheckpoint(o.work_dir + "/stage.bin", foreign).ok());
   StatusOr<LabJobSummary> r = RunLabJob(job, o);
-  EXPECT_EQ(r.status().code(), StatusCode::kDataLoss);
-  EXPECT_NE(r.status().message().find("jobs/other"), std::string::npos) << r.status().message();
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->resumed_stage.empty());
+  EXPECT_NE(r->refused_checkpoint.find("jobs/other"), std::string::npos) << r->refused_checkpoint;
+  EXPECT_EQ(graindem::testing::CompareResultFiles(reference.output_path, o.output_path), "");
+  // So is one that cannot be read (a damaged file, another build's format).
+  ASSERT_EQ(Attempt(job, o, 2, &steps).status().code(), StatusCode::kUnavailable);
+  {
+    std::ofstream damaged(o.work_dir + "/stage.bin", std::ios::binary | std::ios::trunc);
+    damaged << "GDLABS01 and then nothing a checkpoint holds";
+  }
+  r = RunLabJob(job, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_TRUE(r->resumed_stage.empty());
+  EXPECT_NE(r->refused_checkpoint.find("cannot be read"), std::string::npos) << r->refused_checkpoint;
+  EXPECT_EQ(graindem::testing::CompareResultFiles(reference.output_path, o.output_path), "");
   // Another spec's work folder is cleared (ClaimWorkDir): the job runs from step 0.
+  ASSERT_EQ(Attempt(job, o, 2, &steps).status().code(), StatusCode::kUnavailable);
   o.spec_digest = "another-digest";
   r = RunLabJob(job, o);
   ASSERT_TRUE(r.ok()) << r.status().message();

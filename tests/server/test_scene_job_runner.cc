@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 
 #include "engine/io/h5.h"
 #include "engine/scenes/scene.h"
@@ -204,6 +205,18 @@ TEST_F(SceneJobRunner, ACheckpointOfAnotherJobOrSpecIsRefusedAndTheRunStartsOver
     EXPECT_EQ(r->summary.kinetic_energy_final, reference->summary.kinetic_energy_final);
     fs::remove_all(job.work_dir);
   }
+  // A checkpoint that cannot be read (another build's format, a damaged disk) is no start
+  // either: discarded, and the run from step 0 gives the uninterrupted result.
+  interrupt = false;
+  job.output_path = Path("first.h5");
+  ASSERT_EQ(RunSceneJob(scene_, job).status().code(), StatusCode::kUnavailable);
+  std::ofstream(CheckpointPath(job.work_dir), std::ios::binary | std::ios::trunc) << "GDCKPT02";
+  job.interrupt = nullptr;
+  auto r = RunSceneJob(scene_, job);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->resumed);
+  EXPECT_NE(r->refused_checkpoint.find("cannot be read"), std::string::npos) << r->refused_checkpoint;
+  EXPECT_EQ(testing::CompareResultFiles(plain.output_path, job.output_path), "");
 }
 
 TEST_F(SceneJobRunner, CancelledRunLeavesNoResult) {
