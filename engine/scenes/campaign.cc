@@ -31,7 +31,8 @@ DirectShearOptions CampaignShearOptions(const CampaignOptions& o, size_t test) {
   return ds;
 }
 
-CampaignTest MakeCampaignTest(double normal_stress_pa, const Specimen& specimen, ShearResult shear) {
+CampaignTest MakeCampaignTest(double normal_stress_pa, const Specimen& specimen,
+                              ShearResult shear) {
   CampaignTest t;
   t.normal_stress_pa = normal_stress_pa;
   t.specimen = specimen.state;
@@ -66,13 +67,14 @@ StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
   result.bodies = sample->bodies.size();
   for (size_t k = 0; k < o.normal_stresses_pa.size(); ++k) {
     const double sn = o.normal_stresses_pa[k];
-    StatusOr<Specimen> specimen = ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(o, k));
+    StatusOr<Specimen> specimen =
+        ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(o, k));
     if (!specimen.ok()) return specimen.status();
     char line[256];
     if (o.progress) {
       std::snprintf(line, sizeof line,
-                    "specimen %.0f kPa: e = %.4f, Z = %.2f, equilibrium %s, %.1f s wall",
-                    sn / 1e3, specimen->state.void_ratio, specimen->state.coordination.z,
+                    "specimen %.0f kPa: e = %.4f, Z = %.2f, equilibrium %s, %.1f s wall", sn / 1e3,
+                    specimen->state.void_ratio, specimen->state.coordination.z,
                     specimen->state.equilibrium ? "yes" : "no", specimen->run.wall_seconds);
       o.progress(line);
     }

@@ -96,7 +96,8 @@ class BinaryReader {
     std::vector<double> flat;
     if (!Array(flat) || flat.size() % 3 != 0) return false;
     v.resize(flat.size() / 3);
-    for (size_t k = 0; k < v.size(); ++k) v[k] = Vec3(flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]);
+    for (size_t k = 0; k < v.size(); ++k)
+      v[k] = Vec3(flat[3 * k], flat[3 * k + 1], flat[3 * k + 2]);
     return true;
   }
   bool Array(std::vector<Quat>& v) {
@@ -157,7 +158,8 @@ bool WorldStateFields(Io& io, S& s) {
 
 // Guards a file against a build whose types differ in size.
 inline std::uint32_t BinaryLayoutGuard() {
-  return static_cast<std::uint32_t>(sizeof(double) * 100 + sizeof(std::int64_t) * 10 + sizeof(Index));
+  return static_cast<std::uint32_t>(sizeof(double) * 100 + sizeof(std::int64_t) * 10 +
+                                    sizeof(Index));
 }
 
 }  // namespace graindem::jobs

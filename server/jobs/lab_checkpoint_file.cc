@@ -109,21 +109,22 @@ bool CampaignTestFields(Io& io, S& t) {
          io.Value(s.solid_volume_m3) && io.Value(s.void_ratio) && io.Value(s.coordination.z) &&
          io.Value(s.coordination.z_mechanical) && io.Value(s.coordination.contacts) &&
          io.Value(s.coordination.rattlers) && io.Value(s.unbalanced_force_ratio) &&
-         io.Value(s.kinetic_energy_ratio) && io.Value(s.equilibrium) &&
-         io.Value(run.time_step_s) && io.Value(run.rayleigh_time_s) &&
-         io.Text(run.time_step_rule) && io.Value(run.approach_time_s) &&
-         io.Value(run.servo_time_s) && io.Value(run.steps) && io.Value(run.wall_seconds) &&
-         ShearResultFields(io, t.shear);
+         io.Value(s.kinetic_energy_ratio) && io.Value(s.equilibrium) && io.Value(run.time_step_s) &&
+         io.Value(run.rayleigh_time_s) && io.Text(run.time_step_rule) &&
+         io.Value(run.approach_time_s) && io.Value(run.servo_time_s) && io.Value(run.steps) &&
+         io.Value(run.wall_seconds) && ShearResultFields(io, t.shear);
 }
 
 StatusOr<std::string> ReadIfThere(const std::string& path, const char* what) {
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec)) return NotFound(std::string("no ") + what + " at '" + path + "'");
+  if (!std::filesystem::exists(path, ec))
+    return NotFound(std::string("no ") + what + " at '" + path + "'");
   return ReadWholeFile(path);
 }
 
 Status Corrupt(const std::string& path, const char* what) {
-  return Status(StatusCode::kDataLoss, path + ": " + what + " truncated, corrupt or of another build");
+  return Status(StatusCode::kDataLoss,
+                path + ": " + what + " truncated, corrupt or of another build");
 }
 
 }  // namespace
@@ -196,8 +197,8 @@ StatusOr<CampaignTest> ReadCampaignTestFile(const std::string& path, const std::
     return Corrupt(path, "campaign test");
   }
   if (id != job_id || digest != spec_digest) {
-    return Status(StatusCode::kDataLoss, path + ": a campaign test of '" + id + "', not of '" + job_id +
-                                             "' with this spec");
+    return Status(StatusCode::kDataLoss, path + ": a campaign test of '" + id + "', not of '" +
+                                             job_id + "' with this spec");
   }
   // As RunDirectShear keeps them: the options given, at the velocity it ran at.
   t.shear.options = shear_options;

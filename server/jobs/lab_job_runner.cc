@@ -342,16 +342,22 @@ class StageCheckpointer {
 // The checkpoint between a specimen's consolidation and what follows: the consolidated
 // specimen in `file` and then the mark `file + ".done"` that it is whole. With `resumable` (a
 // work folder this job had before) and the mark there, the specimen is read back; otherwise
-// made by `make` and (with `keep`: a work folder) kept.
+// made by `make` and (with `keep`: a work folder) kept. A kept specimen that cannot be read
+// back is made again (why: in *refused).
 StatusOr<Specimen> SpecimenStage(const std::string& file, bool keep, bool resumable,
-                                 bool* from_checkpoint,
+                                 bool* from_checkpoint, std::string* refused,
                                  const std::function<StatusOr<Specimen>()>& make) {
   const std::string done = file + ".done";
   std::error_code ec;
   *from_checkpoint = false;
   if (keep && resumable && std::filesystem::exists(done, ec)) {
-    *from_checkpoint = true;
-    return ReadSpecimenFile(file);  // as it was written then, bit for bit
+    StatusOr<Specimen> read = ReadSpecimenFile(file);  // as it was written then, bit for bit
+    if (read.ok()) {
+      *from_checkpoint = true;
+      return read;
+    }
+    *refused = "the kept specimen cannot be read (" + read.status().message() + ")";
+    std::filesystem::remove(done, ec);
   }
   StatusOr<Specimen> made = make();
   if (!made.ok() || !keep) return made;
@@ -412,9 +418,9 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       if (!read.ok()) return read.status();
       specimen = std::move(read.value());
     } else {
-      StatusOr<Specimen> made =
-          SpecimenStage(o.work_dir + "/specimen.h5", keep, resumable,
-                        &sum.resumed_after_specimen, [&]() -> StatusOr<Specimen> {
+      StatusOr<Specimen> made = SpecimenStage(
+          o.work_dir + "/specimen.h5", keep, resumable, &sum.resumed_after_specimen,
+          &sum.refused_checkpoint, [&]() -> StatusOr<Specimen> {
             SpecimenOptions so = job.specimen;
             so.cancel = relay.stop_flag();
             so.progress = relay.Callback();
@@ -475,6 +481,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
       bool specimen_kept = false;
       StatusOr<Specimen> specimen = SpecimenStage(
           CampaignSpecimenPath(o.work_dir, k), keep, resumable, &specimen_kept,
+          &sum.refused_checkpoint,
           [&]() -> StatusOr<Specimen> {
             SpecimenOptions so = CampaignSpecimenOptions(co, k);
             so.cancel = relay.stop_flag();

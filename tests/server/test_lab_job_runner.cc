@@ -91,7 +91,8 @@ class LabResume : public ::testing::Test {
       if (attempt > 0 && (r.ok() || r.status().code() == StatusCode::kUnavailable)) {
         // Every attempt after one that saved a checkpoint goes on from something kept.
         if (r.ok()) {
-          EXPECT_TRUE(!r->resumed_stage.empty() || r->resumed_after_specimen || r->resumed_tests > 0)
+          EXPECT_TRUE(!r->resumed_stage.empty() || r->resumed_after_specimen ||
+                      r->resumed_tests > 0)
               << "attempt " << attempt;
           if (!r->resumed_stage.empty()) {
             resumed_stages += r->resumed_stage + " ";
@@ -177,7 +178,8 @@ TEST_F(LabResume, AStageCheckpointOfAnotherJobOrUnreadableIsDiscardedAndTheStage
   r = RunLabJob(job, o);
   ASSERT_TRUE(r.ok()) << r.status().message();
   EXPECT_TRUE(r->resumed_stage.empty());
-  EXPECT_NE(r->refused_checkpoint.find("cannot be read"), std::string::npos) << r->refused_checkpoint;
+  EXPECT_NE(r->refused_checkpoint.find("cannot be read"), std::string::npos)
+      << r->refused_checkpoint;
   EXPECT_EQ(graindem::testing::CompareResultFiles(reference.output_path, o.output_path), "");
   // Another spec's work folder is cleared (ClaimWorkDir): the job runs from step 0.
   ASSERT_EQ(Attempt(job, o, 2, &steps).status().code(), StatusCode::kUnavailable);
@@ -187,6 +189,30 @@ TEST_F(LabResume, AStageCheckpointOfAnotherJobOrUnreadableIsDiscardedAndTheStage
   EXPECT_TRUE(r->resumed_stage.empty());
 }
 
+// A kept specimen that cannot be read back (a damaged disk) is made again; the shear stage then
+// goes on from its own checkpoint (the specimen made again is the same), to the same result.
+TEST_F(LabResume, AKeptSpecimenThatCannotBeReadIsMadeAgain) {
+  const LabJob job = LabJobOfJson("{\"shear_test\": {\"specimen\": {" + kBox +
+                                  "}, \"shear\": {\"max_shear_ratio\": 0.01}}}");
+  LabJobOptions reference = Options("reference");
+  ASSERT_TRUE(RunLabJob(job, reference).ok());
+  const LabJobOptions o = Options("damaged");
+  std::vector<std::int64_t> steps;
+  // Consolidation takes about 180 checkpoints: stopped after 220, the job is shearing.
+  ASSERT_EQ(Attempt(job, o, 220, &steps).status().code(), StatusCode::kUnavailable);
+  StatusOr<LabStageCheckpoint> c = ReadLabStageCheckpoint(o.work_dir + "/stage.bin");
+  ASSERT_TRUE(c.ok()) << c.status().message();
+  ASSERT_EQ(c->stage, LabStage::kShear);
+  ASSERT_TRUE(fs::exists(o.work_dir + "/specimen.h5.done"));
+  std::ofstream(o.work_dir + "/specimen.h5", std::ios::binary | std::ios::trunc) << "not HDF5";
+  StatusOr<LabJobSummary> r = RunLabJob(job, o);
+  ASSERT_TRUE(r.ok()) << r.status().message();
+  EXPECT_FALSE(r->resumed_after_specimen);
+  EXPECT_EQ(r->resumed_stage, "shear");
+  EXPECT_NE(r->refused_checkpoint.find("kept specimen cannot be read"), std::string::npos)
+      << r->refused_checkpoint;
+  EXPECT_EQ(graindem::testing::CompareResultFiles(reference.output_path, o.output_path), "");
+}
+
 }  // namespace
 }  // namespace graindem::jobs
-
