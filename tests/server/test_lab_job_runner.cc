@@ -4,6 +4,7 @@
 // stopped, not from step 0.
 #include <google/protobuf/util/json_util.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <filesystem>
@@ -38,7 +39,19 @@ LabJob LabJobOfJson(const std::string& json) {
 
 class LabResume : public ::testing::Test {
  protected:
-  void SetUp() override { dir_ = graindem::testing::FreshTestDir("graindem_lab_resume_"); }
+  // In memory where the machine has a tmpfs at /dev/shm: these tests write a thousand durable
+  // checkpoints, and an fsync on a busy disk costs milliseconds each (the code path is the same).
+  void SetUp() override {
+    const char* name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    std::error_code ec;
+    const fs::path shm = "/dev/shm";
+    if (fs::is_directory(shm, ec)) {
+      dir_ = shm / ("graindem_lab_resume_" + std::to_string(::getpid()) + "_" + name);
+      fs::remove_all(dir_, ec);
+      if (fs::create_directories(dir_, ec) && !ec) return;
+    }
+    dir_ = graindem::testing::FreshTestDir("graindem_lab_resume_");
+  }
   void TearDown() override {
     if (!HasFailure()) fs::remove_all(dir_);
   }
