@@ -1,4 +1,6 @@
-add_executable(graindem main.cc templates_command.cc templates_service_commands.cc service_commands.cc lab_submit.cc report_command.cc)
+add_executable(graindem main.cc templates_command.cc templates_service_commands.cc service_commands.cc lab_submit.cc report_command.cc
+  report/write_report.cc report/html_page.cc report/gnuplot.cc report/figures_shear.cc
+  report/figures_run.cc report/figures_templates.cc)
 target_link_libraries(graindem PRIVATE graindem_jobs graindem_digest graindem_shape
   gRPC::grpc++ CLI11::CLI11 spdlog::spdlog graindem_warnings)
 # The CLI lands next to the build root so the README's commands stay short.

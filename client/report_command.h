@@ -1,10 +1,9 @@
 // `graindem report RESULT.h5 -o DIR` and `graindem xdmf FILE.h5...` (docs/report.md,
 // docs/visualisation.md).
 //
-// The report reads a graindem HDF5 file (direct shear campaign, single shear result, scene run
-// or template library), writes one data file per figure (plain columns, SI units, full
-// precision), drives gnuplot (pngcairo and svg terminals) on a script it writes, and writes a
-// self-contained DIR/index.html with the figures beside it and the job's parameters in tables.
+// The report of a graindem HDF5 file (direct shear campaign, single shear result, scene run or
+// template library) is written by client/report/ (write_report.h: the whole report;
+// figures_*.h: what is drawn of each kind of file; gnuplot.h, html_page.h: drawing and the page).
 // `graindem report jobs/ID --server ADDR` first downloads the job's result (FetchResult).
 #pragma once
 
@@ -13,14 +12,8 @@
 #include <vector>
 
 #include "client/service_commands.h"
-#include "engine/core/status.h"
 
 namespace graindem::client {
-
-// Writes the report of `h5_path` into `out_dir` (created if missing; files of the same names
-// are replaced, others left alone). Returns the path of index.html. The figures are made in a
-// temporary folder and moved into `out_dir` only when gnuplot succeeded for all of them.
-StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir);
 
 class ReportCommand {
  public:

@@ -75,6 +75,7 @@ target_link_libraries(graindem_scenes
 # test and campaign results, template libraries, and their XDMF sidecars.
 add_library(graindem_io
   io/h5.cc
+  io/file_info.cc
   io/durable_file.cc
   io/run_file.cc
   io/specimen_file.cc

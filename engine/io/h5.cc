@@ -107,6 +107,34 @@ std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name
   return v;
 }
 
+std::string ReadTextAttribute(const H5::H5Object& obj, const std::string& name) {
+  std::string v = ReadStringAttribute(obj, name);
+  return v == " " ? std::string() : v;
+}
+
+FileAttributes ReadScalarAttributes(const H5::H5Object& obj) {
+  FileAttributes out;
+  for (int k = 0; k < obj.getNumAttrs(); ++k) {
+    H5::Attribute a = obj.openAttribute(static_cast<unsigned>(k));
+    if (a.getSpace().getSimpleExtentNpoints() != 1) continue;
+    const H5T_class_t cls = a.getTypeClass();
+    if (cls == H5T_STRING) {
+      std::string v;
+      a.read(a.getStrType(), v);
+      out.push_back({a.getName(), v});
+    } else if (cls == H5T_FLOAT) {
+      double v = 0.0;
+      a.read(H5::PredType::NATIVE_DOUBLE, &v);
+      out.push_back({a.getName(), v});
+    } else if (cls == H5T_INTEGER) {
+      std::int64_t v = 0;
+      a.read(H5::PredType::NATIVE_INT64, &v);
+      out.push_back({a.getName(), v});
+    }
+  }
+  return out;
+}
+
 bool PathExists(const H5::H5File& file, const std::string& path) {
   std::string prefix;
   std::stringstream ss(path);

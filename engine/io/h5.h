@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "engine/io/file_info.h"
+
 namespace graindem::h5 {
 
 void WriteAttribute(H5::H5Object& obj, const std::string& name, const std::string& value);
@@ -45,5 +47,10 @@ std::vector<std::int64_t> ReadInt64s(const H5::H5File& file, const std::string& 
 std::string ReadStringAttribute(const H5::H5Object& obj, const std::string& name);
 double ReadDoubleAttribute(const H5::H5Object& obj, const std::string& name);
 std::int64_t ReadInt64Attribute(const H5::H5Object& obj, const std::string& name);
+// A string attribute as the writer meant it: WriteAttribute stores "" as " " (HDF5 has no
+// empty fixed-length strings), read back as "".
+std::string ReadTextAttribute(const H5::H5Object& obj, const std::string& name);
+// Every scalar string, floating-point and integer attribute of `obj`, in the file's order.
+FileAttributes ReadScalarAttributes(const H5::H5Object& obj);
 
 }  // namespace graindem::h5

@@ -92,7 +92,7 @@ StatusOr<std::unique_ptr<RunFileWriter>> RunFileWriter::Create(const std::string
         m.file = H5::H5File(m.tmp_path, H5F_ACC_TRUNC, H5::FileCreatPropList::DEFAULT, access);
         m.open = true;
         H5::Group root = m.file.openGroup("/");
-        h5::WriteAttribute(root, "format", std::string("graindem.run"));
+        h5::WriteAttribute(root, "format", std::string(kRunFileFormat));
         h5::WriteAttribute(root, "format_version", std::int64_t{1});
         h5::WriteAttribute(root, "units", std::string("SI (m, kg, s, N, J, rad)"));
         h5::WriteAttribute(root, "time_step_s", world.time_step());
@@ -420,6 +420,92 @@ void RunFileWriter::Abandon() {
     std::error_code ec;
     std::filesystem::remove(impl_->tmp_path, ec);
     impl_->tmp_path.clear();
+  }
+}
+
+}  // namespace graindem
+
+namespace graindem {
+namespace {
+
+std::vector<std::vector<Vec3>> PerWall(const std::vector<double>& flat, size_t samples,
+                                       size_t walls) {
+  std::vector<std::vector<Vec3>> out(samples, std::vector<Vec3>(walls));
+  for (size_t i = 0; i < samples; ++i) {
+    for (size_t w = 0; w < walls; ++w) {
+      const double* v = &flat[(i * walls + w) * 3];
+      out[i][w] = Vec3(v[0], v[1], v[2]);
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+StatusOr<RunFileContents> ReadRunFile(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return NotFound("run file '" + path + "' does not exist");
+  }
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::Group root = file.openGroup("/");
+    const std::string format =
+        root.attrExists("format") ? h5::ReadStringAttribute(root, "format") : std::string();
+    if (format != kRunFileFormat) {
+      return InvalidArgument("run file '" + path + "': format '" + format + "', expected " +
+                             kRunFileFormat);
+    }
+    RunFileContents r;
+    r.attributes = h5::ReadScalarAttributes(root);
+    r.scene_json = h5::ReadTextAttribute(root, "scene_json");
+    r.kernel = h5::ReadTextAttribute(root, "kernel");
+    r.time_step_rule = h5::ReadTextAttribute(root, "time_step_rule");
+    r.time_step_s = h5::ReadDoubleAttribute(root, "time_step_s");
+    r.rayleigh_time_s = h5::ReadDoubleAttribute(root, "rayleigh_time_s");
+    r.rayleigh_fraction = h5::ReadDoubleAttribute(root, "rayleigh_fraction");
+    r.neighbor_skin_m = h5::ReadDoubleAttribute(root, "neighbor_skin_m");
+    r.steps = h5::ReadInt64Attribute(root, "steps");
+    r.simulated_time_s = h5::ReadDoubleAttribute(root, "simulated_time_s");
+    r.wall_time_s = h5::ReadDoubleAttribute(root, "wall_time_s");
+    r.neighbor_rebuilds = h5::ReadInt64Attribute(root, "neighbor_rebuilds");
+
+    RunTimeSeries& ts = r.timeseries;
+    ts.time_s = h5::ReadDoubles(file, "/timeseries/time_s");
+    ts.step = h5::ReadInt64s(file, "/timeseries/step");
+    ts.kinetic_energy_translational_j =
+        h5::ReadDoubles(file, "/timeseries/kinetic_energy_translational_J");
+    ts.kinetic_energy_rotational_j =
+        h5::ReadDoubles(file, "/timeseries/kinetic_energy_rotational_J");
+    ts.contact_count = h5::ReadInt64s(file, "/timeseries/contact_count");
+    std::vector<hsize_t> dims;
+    const std::vector<double> force = h5::ReadDoubles(file, "/timeseries/wall_force_N", &dims);
+    const std::vector<double> position = h5::ReadDoubles(file, "/timeseries/wall_position_m");
+    const size_t n = ts.time_s.size();
+    ts.walls = dims.size() == 3 ? static_cast<size_t>(dims[1]) : 0;
+    if (ts.step.size() != n || ts.kinetic_energy_translational_j.size() != n ||
+        ts.kinetic_energy_rotational_j.size() != n || ts.contact_count.size() != n ||
+        force.size() != n * ts.walls * 3 || position.size() != n * ts.walls * 3) {
+      return InvalidArgument("run file '" + path + "': the /timeseries datasets differ in length");
+    }
+    ts.wall_force_n = PerWall(force, n, ts.walls);
+    ts.wall_position_m = PerWall(position, n, ts.walls);
+
+    // Written joined by "," (a name with a comma in it comes back as two).
+    const std::string names = h5::ReadTextAttribute(file.openGroup("/walls"), "names");
+    if (ts.walls > 0 || !names.empty()) {
+      size_t start = 0;
+      for (;;) {
+        const size_t comma = names.find(',', start);
+        r.wall_names.push_back(names.substr(start, comma - start));
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
+    }
+    return r;
+  } catch (const H5::Exception& e) {
+    return InvalidArgument("run file '" + path + "': HDF5 error: " + e.getDetailMsg());
   }
 }
 

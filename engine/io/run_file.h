@@ -9,10 +9,13 @@
 #include <vector>
 
 #include "engine/core/status.h"
+#include "engine/io/file_info.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/scene.h"
 
 namespace graindem {
+
+inline constexpr const char* kRunFileFormat = "graindem.run";
 
 struct RunFileMetadata {
   std::string scene_json;  // the input, verbatim
@@ -49,5 +52,39 @@ class RunFileWriter {
   explicit RunFileWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// A run file read back without its trajectory and contacts (viewers read those through the
+// XDMF sidecar): the time series, the walls' names, the run's parameters and totals.
+struct RunTimeSeries {
+  std::vector<double> time_s;
+  std::vector<std::int64_t> step;
+  std::vector<double> kinetic_energy_translational_j;
+  std::vector<double> kinetic_energy_rotational_j;
+  std::vector<std::int64_t> contact_count;  // contacts with overlap > 0
+  size_t walls = 0;
+  std::vector<std::vector<Vec3>> wall_force_n;     // [sample][wall], on the wall from the spheres
+  std::vector<std::vector<Vec3>> wall_position_m;  // [sample][wall], the wall's reference point
+};
+
+struct RunFileContents {
+  std::string scene_json;  // the input, verbatim
+  std::string kernel;
+  std::string time_step_rule;
+  double time_step_s = 0.0;
+  double rayleigh_time_s = 0.0;
+  double rayleigh_fraction = 0.0;
+  double neighbor_skin_m = 0.0;
+  std::int64_t steps = 0;
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;
+  std::int64_t neighbor_rebuilds = 0;
+  std::vector<std::string> wall_names;  // one per wall, in the world's order
+  RunTimeSeries timeseries;
+  FileAttributes attributes;  // of the root, for parameter listings
+};
+
+// NotFound when there is no file; InvalidArgument when it is not a committed run file (format
+// graindem.run) or cannot be read.
+StatusOr<RunFileContents> ReadRunFile(const std::string& path);
 
 }  // namespace graindem

@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <stdexcept>
 #include <system_error>
 #include <vector>
 
@@ -231,6 +232,185 @@ void WriteFit(H5::Group& g, const std::string& prefix, const MohrCoulombFit& f) 
   h5::WriteAttribute(g, prefix + "r_squared", f.r_squared);
 }
 
+// ---- reading ------------------------------------------------------------------------------------
+
+std::vector<double> ReadVector(const H5::Group& g, const std::string& name) {
+  H5::DataSet ds = g.openDataSet(name);
+  const auto n = static_cast<size_t>(ds.getSpace().getSimpleExtentNpoints());
+  std::vector<double> v(n);
+  if (n > 0) ds.read(v.data(), D());
+  return v;
+}
+
+Vec3 ReadVec3(const H5::Group& g, const std::string& name) {
+  const std::vector<double> v = ReadVector(g, name);
+  if (v.size() != 3)
+    throw std::runtime_error(name + ": expected 3 values, found " + std::to_string(v.size()));
+  return {v[0], v[1], v[2]};
+}
+
+Fabric ReadFabric(const H5::Group& g, const std::string& prefix) {
+  Fabric f;
+  const std::vector<double> t = ReadVector(g, prefix + "tensor");
+  if (t.size() != 9) throw std::runtime_error(prefix + "tensor: expected 9 values");
+  std::copy(t.begin(), t.end(), f.tensor.data());
+  f.principal_direction = ReadVec3(g, prefix + "principal_direction");
+  f.anisotropy = h5::ReadDoubleAttribute(g, prefix + "anisotropy");
+  f.anisotropy_shear_plane = h5::ReadDoubleAttribute(g, prefix + "anisotropy_shear_plane");
+  f.principal_angle_shear_plane_deg =
+      h5::ReadDoubleAttribute(g, prefix + "principal_angle_shear_plane_deg");
+  f.count = h5::ReadInt64Attribute(g, prefix + "count");
+  return f;
+}
+
+MicroSnapshot ReadSnapshot(const H5::Group& g, const std::string& label) {
+  MicroSnapshot m;
+  m.label = label;
+  m.shear_ratio = h5::ReadDoubleAttribute(g, "shear_ratio");
+  m.shear_stress_pa = h5::ReadDoubleAttribute(g, "shear_stress_pa");
+  m.contacts = h5::ReadInt64Attribute(g, "contacts");
+  m.strong_contacts = h5::ReadInt64Attribute(g, "strong_contacts");
+  m.strong_threshold_n = h5::ReadDoubleAttribute(g, "strong_threshold_n");
+  m.strong_fabric = ReadFabric(g, "strong_fabric_");
+  m.fabric = ReadFabric(g, "fabric_");
+  m.strong_rose.fraction = ReadVector(g, "strong_rose_fraction");
+  m.strong_rose.mean_force = ReadVector(g, "strong_rose_mean_force_n");
+  m.strong_rose.bin_width_deg = h5::ReadDoubleAttribute(g, "rose_bin_width_deg");
+  m.mobilisation.probability = ReadVector(g, "mobilisation_probability");
+  m.mobilisation.density = ReadVector(g, "mobilisation_density");
+  m.mobilisation.mean = h5::ReadDoubleAttribute(g, "mobilisation_mean");
+  m.mobilisation.sliding_fraction = h5::ReadDoubleAttribute(g, "sliding_fraction");
+  return m;
+}
+
+// The series columns in the writer's order, each with its field.
+struct SeriesColumn {
+  const char* name;
+  double ShearSample::*field;
+};
+constexpr SeriesColumn kSeries[] = {
+    {"time_s", &ShearSample::time_s},
+    {"shear_ratio", &ShearSample::shear_ratio},
+    {"displacement_m", &ShearSample::displacement_m},
+    {"shear_stress_pa", &ShearSample::shear_stress_pa},
+    {"shear_stress_moving_nominal_pa", &ShearSample::shear_stress_moving_nominal_pa},
+    {"shear_stress_moving_corrected_pa", &ShearSample::shear_stress_moving_corrected_pa},
+    {"shear_stress_fixed_nominal_pa", &ShearSample::shear_stress_fixed_nominal_pa},
+    {"normal_stress_pa", &ShearSample::normal_stress_pa},
+    {"normal_stress_corrected_pa", &ShearSample::normal_stress_corrected_pa},
+    {"top_wall_z_m", &ShearSample::top_wall_z_m},
+    {"upper_box_vertical_stress_pa", &ShearSample::upper_box_vertical_stress_pa},
+    {"volume_change_m3", &ShearSample::volume_change_m3},
+    {"dilation", &ShearSample::dilation},
+    {"void_ratio", &ShearSample::void_ratio},
+    {"coordination_number", &ShearSample::coordination_number},
+    {"mean_mobilisation", &ShearSample::mean_mobilisation},
+    {"inertial_number", &ShearSample::inertial_number},
+    {"kinetic_energy_j", &ShearSample::kinetic_energy_j},
+};
+
+ShearResultFile ReadShear(const H5::Group& root) {
+  ShearResultFile file;
+  file.attributes = h5::ReadScalarAttributes(root);
+  ShearResult& r = file.result;
+  auto num = [&](const char* name) { return h5::ReadDoubleAttribute(root, name); };
+  auto text = [&](const char* name) { return h5::ReadTextAttribute(root, name); };
+  r.normal_stress_target_pa = num("normal_stress_target_pa");
+  r.peak_shear_stress_pa = num("peak_shear_stress_pa");
+  r.peak_shear_ratio = num("peak_shear_ratio");
+  r.peak_shear_stress_raw_pa = num("peak_shear_stress_raw_pa");
+  r.shear_stress_noise_pa = num("shear_stress_noise_pa");
+  r.residual_shear_stress_pa = num("residual_shear_stress_pa");
+  r.peak_friction_angle_deg = num("peak_friction_angle_deg");
+  r.residual_friction_angle_deg = num("residual_friction_angle_deg");
+  r.max_dilation = num("max_dilation");
+  r.normal_stress_mean_pa = num("normal_stress_mean_pa");
+  r.normal_stress_rms_deviation = num("normal_stress_rms_deviation");
+  r.normal_stress_max_deviation = num("normal_stress_max_deviation");
+  r.initial_void_ratio = num("initial_void_ratio");
+  r.bodies = static_cast<Index>(h5::ReadInt64Attribute(root, "bodies"));
+  r.escaped_bodies = static_cast<Index>(h5::ReadInt64Attribute(root, "escaped_bodies"));
+  r.time_step_s = num("time_step_s");
+  r.rayleigh_fraction = num("rayleigh_fraction");
+  r.time_step_rule = text("time_step_rule");
+  r.steps = h5::ReadInt64Attribute(root, "steps");
+  r.wall_seconds = num("wall_time_s");
+  DirectShearOptions& o = r.options;
+  o.friction = num("friction");
+  o.wall_friction = num("wall_friction");
+  o.shear_velocity_m_s = num("shear_velocity_m_s");
+  r.rate.velocity_m_s = o.shear_velocity_m_s;
+  r.rate.from_inertial_number = text("shear_velocity_source") == "max_inertial_number";
+  o.max_inertial_number = num("max_inertial_number");
+  r.rate.inertial_number = num("start_inertial_number");
+  r.rate.height_m = num("start_height_m");
+  r.rate.mean_diameter_m = num("mean_diameter_m");
+  o.accuracy = text("accuracy");
+  if (o.accuracy == "none") o.accuracy.clear();
+  o.max_shear_ratio = num("max_shear_ratio");
+  o.peak_window_ratio = num("peak_window_ratio");
+  o.moving_half = text("moving_half") == "upper" ? ShearedHalf::kUpper : ShearedHalf::kLower;
+  const std::string measure = text("shear_force_measure");
+  o.force_measure = measure == "fixed_half"       ? ShearForceMeasure::kFixedHalf
+                    : measure == "mean_of_halves" ? ShearForceMeasure::kMeanOfHalves
+                                                  : ShearForceMeasure::kMovingHalf;
+  o.area = text("shear_area") == "corrected" ? ShearArea::kCorrected : ShearArea::kNominal;
+  o.servo.gain_fraction = num("servo_gain_fraction");
+  o.servo.max_speed_m_s = num("servo_max_speed_m_s");
+  o.strong_fraction = num("strong_fraction");
+  o.residual_from_ratio = num("residual_from_ratio");
+
+  const H5::Group s = root.openGroup("series");
+  for (const SeriesColumn& c : kSeries) {
+    const std::vector<double> v = ReadVector(s, c.name);
+    if (&c == &kSeries[0]) r.series.resize(v.size());
+    if (v.size() != r.series.size()) {
+      throw std::runtime_error(std::string("series/") + c.name + ": " + std::to_string(v.size()) +
+                               " values, time_s has " + std::to_string(r.series.size()));
+    }
+    for (size_t k = 0; k < v.size(); ++k) r.series[k].*c.field = v[k];
+  }
+  const H5::Group snaps = root.openGroup("snapshots");
+  for (hsize_t k = 0; k < snaps.getNumObjs(); ++k) {
+    const std::string name = snaps.getObjnameByIdx(k);
+    r.snapshots.push_back(ReadSnapshot(snaps.openGroup(name), name));
+  }
+  return file;
+}
+
+MohrCoulombFit ReadFit(const H5::Group& g, const std::string& prefix) {
+  MohrCoulombFit f;
+  f.friction_angle_deg = h5::ReadDoubleAttribute(g, prefix + "friction_angle_deg");
+  f.cohesion_pa = h5::ReadDoubleAttribute(g, prefix + "cohesion_pa");
+  f.r_squared = h5::ReadDoubleAttribute(g, prefix + "r_squared");
+  return f;
+}
+
+// Opens `path`, checks its format and reads it with `body`; errors as Status.
+template <class T, class F>
+StatusOr<T> ReadFile(const std::string& path, const char* format, F&& body) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    return NotFound("result file '" + path + "' does not exist");
+  }
+  H5::Exception::dontPrint();
+  try {
+    H5::H5File file(path, H5F_ACC_RDONLY);
+    H5::Group root = file.openGroup("/");
+    const std::string found =
+        root.attrExists("format") ? h5::ReadStringAttribute(root, "format") : std::string();
+    if (found != format) {
+      return InvalidArgument("result file '" + path + "': format '" + found + "', expected " +
+                             format);
+    }
+    return body(file, root);
+  } catch (const H5::Exception& e) {
+    return InvalidArgument("result file '" + path + "': HDF5 error: " + e.getDetailMsg());
+  } catch (const std::exception& e) {
+    return InvalidArgument("result file '" + path + "': " + e.what());
+  }
+}
+
 }  // namespace
 
 Status WriteShearResultFile(const std::string& path, const ShearResult& result) {
@@ -266,6 +446,42 @@ Status WriteCampaignFile(const std::string& path, const CampaignResult& r) {
     }
   });
   return s.ok() ? WriteXdmfSidecar(path) : s;
+}
+
+}  // namespace graindem
+
+namespace graindem {
+
+StatusOr<ShearResultFile> ReadShearResultFile(const std::string& path) {
+  return ReadFile<ShearResultFile>(path, kShearResultFormat,
+                                   [](H5::H5File&, H5::Group& root) { return ReadShear(root); });
+}
+
+StatusOr<CampaignFile> ReadCampaignFile(const std::string& path) {
+  return ReadFile<CampaignFile>(path, kCampaignFormat, [](H5::H5File& file, H5::Group& root) {
+    CampaignFile c;
+    c.attributes = h5::ReadScalarAttributes(root);
+    c.bodies = static_cast<Index>(h5::ReadInt64Attribute(root, "bodies"));
+    c.wall_seconds = h5::ReadDoubleAttribute(root, "wall_time_s");
+    c.peak_fit = ReadFit(root, "peak_");
+    c.residual_fit = ReadFit(root, "residual_");
+    const std::vector<double> sn = h5::ReadDoubles(file, "/table/normal_stress_pa");
+    const H5::Group tests = file.openGroup("/tests");
+    if (tests.getNumObjs() != sn.size()) {
+      throw std::runtime_error("/tests holds " + std::to_string(tests.getNumObjs()) +
+                               " tests, /table " + std::to_string(sn.size()));
+    }
+    for (size_t k = 0; k < sn.size(); ++k) {
+      const H5::Group g = tests.openGroup("test_" + std::to_string(k));
+      CampaignFileTest t;
+      t.normal_stress_pa = sn[k];
+      t.specimen_void_ratio = h5::ReadDoubleAttribute(g, "specimen_void_ratio");
+      t.specimen_coordination_number = h5::ReadDoubleAttribute(g, "specimen_coordination_number");
+      t.shear = ReadShear(g);
+      c.tests.push_back(std::move(t));
+    }
+    return c;
+  });
 }
 
 }  // namespace graindem

@@ -34,8 +34,14 @@ ALLOWED.update({
     "server/http": ENGINE + PROTO + ["server", "server/jobs", "server/store"],
     # The client: the engine, the proto ↔ engine mappings and job runners of server/jobs (its
     # local mode), and the digest it checks fetched files with; no other server part.
-    "client": ENGINE + PROTO + ["server/jobs", "server/sha256.h"],
+    "client": ENGINE + PROTO + ["server/jobs", "server/sha256.h", "client/report"],
+    # The report (write_report.h is what the command calls) reads files through engine/io.
+    "client/report": ENGINE,
 })
+
+# The client reads result files only through the engine/io readers: no HDF5 in client/.
+NO_HDF5 = ["client", "client/report"]
+HDF5_INCLUDE = re.compile(r'^\s*#\s*include\s+[<"](H5Cpp\.h|hdf5\.h|engine/io/h5\.h)[>"]')
 
 INCLUDE = re.compile(r'^\s*#\s*include\s+"([^"]+)"')
 
@@ -73,6 +79,10 @@ def main() -> int:
                 continue
             files += 1
             for number, line in enumerate(path.read_text(errors="replace").splitlines(), 1):
+                if folder in NO_HDF5 and HDF5_INCLUDE.match(line):
+                    problems.append(f"{path.relative_to(root)}:{number}: {folder} reads files "
+                                    f"through the engine/io readers, not HDF5 "
+                                    f"({line.strip()})")
                 m = INCLUDE.match(line)
                 if m is None:
                     continue

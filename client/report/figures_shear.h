@@ -1,0 +1,21 @@
+// Figures and tables of direct shear results (docs/report.md): per test the shear stress,
+// dilation and mean friction mobilisation against the shear displacement ratio, a rose diagram
+// of the strong-contact normals and the mobilisation distribution at peak; for a campaign also
+// the Mohr–Coulomb lines and the void ratios against the normal stress.
+#pragma once
+
+#include <filesystem>
+
+#include "client/report/html_page.h"
+#include "engine/io/shear_result.h"
+
+namespace graindem::client::report {
+
+// One test (a graindem.direct_shear file); data files are written into `dir`.
+void AddShearTestFigures(const ShearResultFile& file, const std::filesystem::path& dir,
+                         Report& rep);
+
+// A campaign (a graindem.direct_shear_campaign file) and each of its tests.
+void AddCampaignFigures(const CampaignFile& file, const std::filesystem::path& dir, Report& rep);
+
+}  // namespace graindem::client::report
