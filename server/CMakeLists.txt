@@ -43,6 +43,7 @@ add_library(graindem_server
   job_manager.cc
   jobs_service.cc
   page_token.cc
+  server_template_catalog.cc
   templates_service.cc)
 target_link_libraries(graindem_server PUBLIC graindem_service_common graindem_digest graindem_store graindem_jobs graindem_shape
   gRPC::grpc++ spdlog::spdlog PRIVATE graindem_warnings)

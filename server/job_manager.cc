@@ -748,7 +748,7 @@ StatusOr<v1::ResultInfo> JobManager::RunTemplate(Entry& entry, const jobs::Engin
 
 Status JobManager::InstallTemplates(const std::string& job_name,
                                     const std::vector<ShapeTemplate>& built) {
-  jobs::TemplateCatalog& catalog = *options_.catalog;
+  ServerTemplateCatalog& catalog = *options_.catalog;
   const std::string mark = "created by " + job_name + ":";
   // A rerun after a crash finds what it installed before: those are kept; any other template
   // of the same name makes the job fail before anything is written.

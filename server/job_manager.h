@@ -23,7 +23,7 @@
 #include "graindem/v1/jobs.pb.h"
 #include "server/job_validation.h"
 #include "server/jobs/job_from_spec.h"
-#include "server/jobs/template_catalog.h"
+#include "server/server_template_catalog.h"
 #include "server/jobs/scene_job_runner.h"
 #include "server/store/job_store.h"
 #include "server/watch_sink.h"
@@ -45,7 +45,7 @@ struct JobManagerOptions {
   double store_probe_interval_s = 5.0;
   ProblemLimits limits;
   // Specimen templates and template jobs; null → plain spheres only, no template jobs.
-  jobs::TemplateCatalog* catalog = nullptr;
+  ServerTemplateCatalog* catalog = nullptr;
   std::string created_templates_dir;    // where template jobs install their templates
 };
 

@@ -24,6 +24,7 @@
 #include "server/jobs_service.h"
 #include "server/store/atomic_file.h"
 #include "server/jobs/template_catalog.h"
+#include "server/server_template_catalog.h"
 #include "server/templates_service.h"
 
 namespace {
@@ -178,7 +179,7 @@ int main(int argc, char** argv) {
   for (const std::string& f : graindem::jobs::LibraryFilesIn(jobs.created_templates_dir)) {
     library_files.push_back({f, Origin::kCreated});
   }
-  graindem::jobs::TemplateCatalog catalog(library_files, &log);
+  graindem::server::ServerTemplateCatalog catalog(library_files, &log);
   jobs.catalog = &catalog;
   graindem::server::JobManager manager(std::move(store.value()), jobs, &log);
   for (const std::string& line : log) spdlog::info("{}", line);

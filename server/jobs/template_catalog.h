@@ -1,11 +1,12 @@
-// The server's template library: the built-in plain sphere, the library the server ships (made
-// from the bundled NIST sand at build time, share/graindem/templates/*.h5), the library files
-// given with --templates, and `<data-dir>/templates/*.h5` — among them one file per template
-// made by CreateTemplate ("created", the only deletable ones). Thread-safe: the Templates
-// service reads it while template jobs add to it and DeleteTemplate removes from it; readers get
-// copies, so a template deleted meanwhile never dangles. It lives beside the job mappings
-// because a job spec names its templates here: graindemd and `graindem run --local` look them up
-// through the same catalog (the client without the created templates).
+// The template catalog a job spec names its templates in: the built-in plain sphere, the library
+// the server ships (made from the bundled NIST sand at build time,
+// share/graindem/templates/*.h5), the library files given with --templates, and on the server
+// `<data-dir>/templates/*.h5` — among them one file per template made by CreateTemplate
+// ("created", the only deletable ones). It lives beside the job mappings because graindemd and
+// `graindem run --local` look templates up through it alike. This class only reads; the
+// server's catalog (server/server_template_catalog.h) adds and removes the created templates
+// while the Templates service reads, so the items are guarded here and readers get copies (a
+// template deleted meanwhile never dangles).
 #pragma once
 
 #include <map>
@@ -54,21 +55,18 @@ class TemplateCatalog {
   // Names of the clump templates of the built-in library.
   std::vector<std::string> BuiltinClumps() const;
 
-  // Adds every template of the library file `path` as "created". ALREADY_EXISTS (nothing added)
-  // when a name is taken.
-  Status AddCreated(const std::string& path);
-  // Removes a created template and returns the library file it came from, for the caller to
-  // delete. NOT_FOUND / FAILED_PRECONDITION (built-in or server library).
-  StatusOr<std::string> RemoveCreated(const std::string& name);
-
- private:
+ protected:
+  // For the server's catalog, which adds created templates (server/server_template_catalog.h).
   struct Item {
     v1::ShapeTemplate proto;
     std::optional<ShSurface> surface;
     Origin origin = Origin::kServerLibrary;
     std::string file;
   };
-  Status Load(const LibraryFile& file, bool all_or_nothing, int* added, std::vector<std::string>* log);
+  // Adds the templates of `file`; with `all_or_nothing`, ALREADY_EXISTS and nothing added when
+  // a name is taken (else such a name is skipped, with a line in `log`).
+  Status Load(const LibraryFile& file, bool all_or_nothing, int* added,
+              std::vector<std::string>* log);
 
   mutable std::shared_mutex mu_;
   std::map<std::string, Item> items_;  // by name

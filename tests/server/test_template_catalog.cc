@@ -1,5 +1,6 @@
 // The template catalog (server/jobs/template_catalog.h): what library files it serves under
-// which names, paging, and which templates may be added and removed.
+// which names and paging; the server's catalog (server/server_template_catalog.h): which
+// templates may be added and removed.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include "engine/io/template_library.h"
 #include "server/jobs/template_catalog.h"
 #include "server/jobs/template_to_proto.h"
+#include "server/server_template_catalog.h"
 #include "tests/support/test_dir.h"
 
 namespace graindem::jobs {
@@ -89,7 +91,8 @@ TEST(TemplateCatalog, OnlyCreatedTemplatesAreAddedAndRemovedAndNamesAreNeverTake
   const std::string created = (dir / "made-here.h5").string();
   ASSERT_TRUE(WriteTemplateLibrary(created, {made}).ok());
 
-  TemplateCatalog catalog({{kLibrary, TemplateCatalog::Origin::kServerLibrary}}, nullptr);
+  server::ServerTemplateCatalog catalog({{kLibrary, TemplateCatalog::Origin::kServerLibrary}},
+                                        nullptr);
   const int before = catalog.size();
   ASSERT_TRUE(catalog.AddCreated(created).ok());
   EXPECT_EQ(catalog.size(), before + 1);
