@@ -181,12 +181,12 @@ int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out) {
     inputs.resize(static_cast<size_t>(options.limit));
   }
   const bool bar = options.progress && isatty(fileno(stderr));
-  std::vector<ShapeTemplate> templates;
+  // The particles, each named after its file; an input that cannot be read is reported and
+  // left out.
+  std::vector<TemplateRecipe> recipes;
+  std::vector<std::string> paths;
   int failed = 0;
-  for (size_t i = 0; i < inputs.size(); ++i) {
-    const fs::path& path = inputs[i];
-    const std::string name = path.stem().string();
-    if (bar) ShowProgress(i, inputs.size(), name);
+  for (const fs::path& path : inputs) {
     StatusOr<ShSurface> surface = Status(StatusCode::kInternal, "unset");
     if (IsPointCloud(path)) {
       surface = LoadPointCloud(path, options);
@@ -201,23 +201,40 @@ int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out) {
       ++failed;
       continue;
     }
-    auto t = BuildShapeTemplate(surface.value(), name, path.string(), options.shape);
-    if (!t.ok()) {
-      spdlog::error("{}: {}", path.string(), t.status().message());
-      ++failed;
-      continue;
-    }
-    templates.push_back(std::move(t.value()));
+    recipes.push_back({std::move(surface.value()), path.stem().string(), path.string()});
+    paths.push_back(path.string());
   }
-  if (bar) ShowProgress(inputs.size(), inputs.size(), "");
-  if (templates.empty()) {
+  if (recipes.empty()) {
     spdlog::error("templates build: no template could be built");
     return 2;
   }
-  if (Status s = WriteTemplateLibrary(options.output, templates); !s.ok()) {
-    spdlog::error("{}", s.message());
+  // The same build as graindemd's template jobs (BuildTemplateLibrary); a particle that cannot
+  // be filled is reported and left out.
+  TemplateLibraryBuildOptions build;
+  build.shape = options.shape;
+  size_t skipped = 0;
+  build.skip = [&](size_t k, const Status& error) {
+    spdlog::error("{}: {}", paths[k], error.message());
+    ++skipped;
+  };
+  if (bar) {
+    ShowProgress(0, recipes.size(), recipes.front().name);
+    build.progress = [&](size_t done, size_t total, const std::string&) {
+      if (done < total) ShowProgress(done, total, recipes[done].name);
+    };
+  }
+  StatusOr<TemplateLibraryBuild> written = BuildTemplateLibrary(recipes, options.output, build);
+  failed += static_cast<int>(skipped);
+  if (bar) ShowProgress(recipes.size(), recipes.size(), "");
+  if (skipped == recipes.size()) {
+    spdlog::error("templates build: no template could be built");
+    return 2;
+  }
+  if (!written.ok()) {
+    spdlog::error("{}", written.status().message());
     return 1;
   }
+  const std::vector<ShapeTemplate>& templates = written->templates;
   PrintTable(templates, out);
   std::fprintf(out, "wrote %zu templates to %s%s\n", templates.size(), options.output.c_str(),
                failed ? (" (" + std::to_string(failed) + " inputs failed)").c_str() : "");

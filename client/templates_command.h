@@ -31,7 +31,8 @@ struct TemplatesBuildOptions {
   bool progress = true;
 };
 
-// Builds every template, writes the library and prints a Table-1-like table to `out`.
+// Builds every template (BuildTemplateLibrary, as graindemd's template jobs do), writes the
+// library atomically and prints a Table-1-like table to `out`.
 // Returns the process exit code: 0 all built, 1 some inputs failed (the rest are written),
 // 2 bad arguments or nothing built, 3 an input path does not exist.
 int BuildTemplates(const TemplatesBuildOptions& options, std::FILE* out);

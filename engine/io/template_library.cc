@@ -7,7 +7,9 @@
 #include <filesystem>
 #include <numbers>
 #include <set>
+#include <system_error>
 
+#include "engine/io/durable_file.h"
 #include "engine/io/h5.h"
 #include "engine/shape/real_spherical_harmonics.h"
 
@@ -329,6 +331,56 @@ StatusOr<std::vector<ShapeTemplate>> ReadTemplateLibrary(const std::string& path
     }
   } catch (const H5::Exception& e) {
     return Status(StatusCode::kDataLoss, path + ": unreadable template library: " + e.getDetailMsg());
+  }
+  return out;
+}
+
+StatusOr<TemplateLibraryBuild> BuildTemplateLibrary(const std::vector<TemplateRecipe>& recipes,
+                                                    const std::string& path,
+                                                    const TemplateLibraryBuildOptions& options) {
+  TemplateLibraryBuild out;
+  for (size_t k = 0; k < recipes.size(); ++k) {
+    if (options.stop) {
+      if (Status s = options.stop(); !s.ok()) return s;
+    }
+    const TemplateRecipe& r = recipes[k];
+    std::optional<ShapeTemplate> saved;
+    if (options.resume) saved = options.resume(k);
+    if (saved.has_value()) {
+      out.templates.push_back(std::move(*saved));
+      ++out.resumed;
+    } else {
+      StatusOr<ShapeTemplate> t = BuildShapeTemplate(r.surface, r.name, r.source, options.shape);
+      if (!t.ok()) {
+        if (!options.skip) {
+          return Status(t.status().code() == StatusCode::kInternal
+                            ? StatusCode::kInternal
+                            : StatusCode::kFailedPrecondition,
+                        "template " + r.name + ": " + t.status().message());
+        }
+        options.skip(k, t.status());
+        continue;
+      }
+      if (options.built) {
+        if (Status s = options.built(k, t.value()); !s.ok()) return s;
+      }
+      out.templates.push_back(std::move(t.value()));
+    }
+    if (options.progress) options.progress(k + 1, recipes.size(), r.name);
+  }
+  if (options.stop) {
+    if (Status s = options.stop(); !s.ok()) return s;
+  }
+  if (out.templates.empty()) return FailedPrecondition("no template could be built");
+  const std::string tmp = path + ".tmp";
+  std::error_code ec;
+  if (Status s = WriteTemplateLibrary(tmp, out.templates); !s.ok()) {
+    std::filesystem::remove(tmp, ec);  // nothing half-written stays behind
+    return s;
+  }
+  if (Status moved = RenameDurably(tmp, path); !moved.ok()) {
+    std::filesystem::remove(tmp, ec);
+    return Status(moved.code(), "cannot move the library into place: " + moved.message());
   }
   return out;
 }

@@ -277,63 +277,58 @@ StatusOr<TemplateJobSummary> RunTemplateJob(const TemplateBuild& build,
     return Internal("template job: " + std::to_string(surfaces.size()) + " surfaces for " +
                     std::to_string(build.names.size()) + " names");
   }
-  const int total = static_cast<int>(surfaces.size());
   bool resumable = false;
   if (Status s = ClaimWorkDir(options.work_dir, options.job_name, options.spec_digest, &resumable);
       !s.ok()) {
     return s;
   }
-  for (int k = 0; k < total; ++k) {
-    if (Status s = stopped(); !s.ok()) return s;
-    const std::string id = build.names[static_cast<size_t>(k)].substr(10);
+  std::vector<TemplateRecipe> recipes;
+  for (size_t k = 0; k < surfaces.size(); ++k) {
+    recipes.push_back({std::move(surfaces[k]), build.names[k].substr(10),
+                       "created by " + options.job_name + ": " + sources[k]});
+  }
+  // Stage checkpoints: template k is kept as work_dir/template-(k+1).h5.
+  auto stage_file = [&](size_t k) {
     char stage_name[32];
-    std::snprintf(stage_name, sizeof(stage_name), "/template-%03d.h5", k + 1);
-    const std::string stage_file = options.work_dir + stage_name;
+    std::snprintf(stage_name, sizeof(stage_name), "/template-%03zu.h5", k + 1);
+    return options.work_dir + stage_name;
+  };
+  TemplateLibraryBuildOptions lib;
+  lib.shape = build.shape;
+  lib.stop = stopped;
+  lib.resume = [&](size_t k) -> std::optional<ShapeTemplate> {
     std::error_code ec;
-    if (resumable && std::filesystem::exists(stage_file, ec)) {
-      // Built before the restart: the library file holds it bit for bit.
-      StatusOr<std::vector<ShapeTemplate>> saved = ReadTemplateLibrary(stage_file);
-      if (saved.ok() && saved->size() == 1 && saved->front().name == id) {
-        summary.templates.push_back(std::move(saved->front()));
-        ++summary.resumed_templates;
-        if (options.progress) options.progress(k + 1, total, id);
-        continue;
-      }
+    if (!resumable || !std::filesystem::exists(stage_file(k), ec)) return std::nullopt;
+    // Built before the restart: the library file holds it bit for bit.
+    StatusOr<std::vector<ShapeTemplate>> saved = ReadTemplateLibrary(stage_file(k));
+    if (!saved.ok() || saved->size() != 1 || saved->front().name != recipes[k].name) {
+      return std::nullopt;
     }
-    StatusOr<ShapeTemplate> t = BuildShapeTemplate(
-        surfaces[static_cast<size_t>(k)], id,
-        "created by " + options.job_name + ": " + sources[static_cast<size_t>(k)], build.shape);
-    if (!t.ok()) {
-      return Status(t.status().code() == StatusCode::kInternal ? StatusCode::kInternal
-                                                                : StatusCode::kFailedPrecondition,
-                    "template " + id + ": " + t.status().message());
-    }
-    if (!options.work_dir.empty()) {
-      const std::string tmp = stage_file + ".tmp";
-      if (Status s = WriteTemplateLibrary(tmp, {t.value()}); !s.ok()) {
-        std::filesystem::remove(tmp, ec);
-        return s;
-      }
-      if (Status s = RenameDurably(tmp, stage_file); !s.ok()) {
-        std::filesystem::remove(tmp, ec);
-        return s;
-      }
-    }
-    summary.templates.push_back(std::move(t.value()));
-    if (options.progress) options.progress(k + 1, total, id);
-  }
-  if (Status s = stopped(); !s.ok()) return s;
-  const std::string tmp = options.output_path + ".tmp";
-  if (Status s = WriteTemplateLibrary(tmp, summary.templates); !s.ok()) {
+    return std::move(saved->front());
+  };
+  lib.built = [&](size_t k, const ShapeTemplate& t) -> Status {
+    if (options.work_dir.empty()) return Status::Ok();
+    const std::string tmp = stage_file(k) + ".tmp";
     std::error_code ec;
-    std::filesystem::remove(tmp, ec);  // nothing half-written stays behind
-    return s;
+    if (Status s = WriteTemplateLibrary(tmp, {t}); !s.ok()) {
+      std::filesystem::remove(tmp, ec);
+      return s;
+    }
+    if (Status s = RenameDurably(tmp, stage_file(k)); !s.ok()) {
+      std::filesystem::remove(tmp, ec);
+      return s;
+    }
+    return Status::Ok();
+  };
+  if (options.progress) {
+    lib.progress = [&](size_t done, size_t total, const std::string& name) {
+      options.progress(static_cast<int>(done), static_cast<int>(total), name);
+    };
   }
-  if (Status moved = RenameDurably(tmp, options.output_path); !moved.ok()) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
-    return Status(moved.code(), "cannot move the library into place: " + moved.message());
-  }
+  StatusOr<TemplateLibraryBuild> written = BuildTemplateLibrary(recipes, options.output_path, lib);
+  if (!written.ok()) return written.status();
+  summary.templates = std::move(written->templates);
+  summary.resumed_templates = static_cast<int>(written->resumed);
   summary.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
