@@ -3,9 +3,13 @@
 // filled on the spot), 1–2 mm, 10 × 10 mm box, consolidated to 50 kPa, then sheared to 20 % at
 // `--velocity` (default 0.02 m/s) under the contact rule at 0.1 t_crit and at a 4× smaller step
 // (0.025 t_crit); also at the Rayleigh rule's 0.1 t_R with `--rayleigh`. The sphere criterion:
-// peak and residual τ/σn within 1 % of the 4× smaller step.
+// peak and residual τ/σn within 1 % of the 4× smaller step. `--control` adds a run at 0.095
+// t_crit: two runs at nearly the same step diverge like any two runs of a granular specimen, so
+// their difference is the scatter against which the step's error is read. `--seed` picks the
+// specimen.
 //
 //   bench_clump_shear_convergence [--library DIR] [--clumps 200] [--velocity 0.02] [--rayleigh]
+//                                 [--control] [--seed 1]
 //
 // One thread; CPU time per shear test.
 #include <omp.h>
@@ -74,16 +78,19 @@ int main(int argc, char** argv) {
   std::string library = "data/nist-sand-sh/MA106A-1-fine";
   int clumps = 200;
   double velocity = 0.02;
-  bool rayleigh = false;
+  bool rayleigh = false, control = false;
+  unsigned seed = 1;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--rayleigh") rayleigh = true;
+    else if (a == "--control") control = true;
+    else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--library" && i + 1 < argc) library = argv[++i];
     else if (a == "--clumps" && i + 1 < argc) clumps = std::atoi(argv[++i]);
     else if (a == "--velocity" && i + 1 < argc) velocity = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_clump_shear_convergence [--library DIR] [--clumps N] "
-                           "[--velocity M_S] [--rayleigh]\n");
+                           "[--velocity M_S] [--rayleigh] [--control] [--seed N]\n");
       return 2;
     }
   }
@@ -121,7 +128,7 @@ int main(int argc, char** argv) {
   so.consolidation.wall_speed_m_s = 0.3;
   so.consolidation.target_stress_pa = 50e3;
   so.consolidation.max_time_s = 0.5;
-  so.seed = 1;
+  so.seed = seed;
   const double t0 = CpuNow();
   auto sp = MakeSpecimen(so);
   if (!sp.ok()) {
@@ -129,8 +136,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   std::printf("# %d clumps of %zu templates (%.1f members each), 10 x 10 mm box, 50 kPa, shear to "
-              "20 %% at %.3g m/s; specimen made in %.0f s of CPU\n\n",
-              clumps, shapes.size(), members / static_cast<double>(shapes.size()), velocity,
+              "20 %% at %.3g m/s; specimen (seed %u) made in %.0f s of CPU\n\n",
+              clumps, shapes.size(), members / static_cast<double>(shapes.size()), velocity, seed,
               CpuNow() - t0);
   std::printf("| rule | step [s] | steps | CPU time [s] | peak tau/sigma | residual tau/sigma | "
               "peak vs 4x smaller | residual vs 4x smaller |\n|---|---|---|---|---|---|---|---|\n");
@@ -138,6 +145,7 @@ int main(int argc, char** argv) {
   std::vector<std::pair<std::string, Outcome>> rows = {
       {"contact 0.025 t_crit (reference)", fine},
       {"contact 0.1 t_crit", Shear(*sp, TimeStepRule::kContact, 0.1, velocity)}};
+  if (control) rows.push_back({"contact 0.095 t_crit (control)", Shear(*sp, TimeStepRule::kContact, 0.095, velocity)});
   if (rayleigh) rows.push_back({"Rayleigh 0.1 t_R", Shear(*sp, TimeStepRule::kRayleigh, 0.1, velocity)});
   for (const auto& [name, o] : rows) {
     std::printf("| %s | %.3e | %lld | %.0f | %.4f | %.4f | %+.2f %% | %+.2f %% |\n", name.c_str(),

@@ -30,47 +30,100 @@ ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
   }
 }
 
+void ClumpMembers::Place(const Bodies& bodies, const MemberSpheres& members, Index b,
+                         Index m_begin, Index m_end, const Index* subset, Vec3* position,
+                         Vec3* velocity, Vec3* omega) {
+  const Mat3 rot = bodies.orientation[b].toRotationMatrix();  // once per body, not member
+  const Vec3 xb = bodies.position[b];
+  const Vec3 vb = bodies.velocity[b];
+  const Vec3 wb = bodies.angular_velocity[b];
+  // Scalar components in registers (the same operations in the same order as rot * offset and
+  // wb × arm): the loop is the member pass of every step.
+  const double r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2), r10 = rot(1, 0),
+               r11 = rot(1, 1), r12 = rot(1, 2), r20 = rot(2, 0), r21 = rot(2, 1),
+               r22 = rot(2, 2);
+  const double wx = wb.x(), wy = wb.y(), wz = wb.z();
+  const Vec3* offset = members.offset.data();
+  for (Index q = m_begin; q < m_end; ++q) {
+    const Index m = subset != nullptr ? subset[q] : q;
+    const double ox = offset[m].x(), oy = offset[m].y(), oz = offset[m].z();
+    const double ax = r00 * ox + r01 * oy + r02 * oz;
+    const double ay = r10 * ox + r11 * oy + r12 * oz;
+    const double az = r20 * ox + r21 * oy + r22 * oz;
+    position[m] = Vec3(xb.x() + ax, xb.y() + ay, xb.z() + az);
+    velocity[m] = Vec3(vb.x() + (wy * az - wz * ay), vb.y() + (wz * ax - wx * az),
+                       vb.z() + (wx * ay - wy * ax));
+    omega[m] = wb;
+  }
+}
+
 double ClumpMembers::Update(const Bodies& bodies, const MemberSpheres& members,
                             bool has_reference) {
   const Index n = bodies.size();
+  const bool subset = has_active_;
+  partial_ = subset;
   double worst = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
-    const Mat3 rot = bodies.orientation[b].toRotationMatrix();  // once per body, not member
-    const Vec3 xb = bodies.position[b];
-    const Vec3 vb = bodies.velocity[b];
-    const Vec3 wb = bodies.angular_velocity[b];
-    // Scalar components in registers (the same operations in the same order as rot * offset
-    // and wb × arm): the loop is the member pass of every step.
-    const double r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2), r10 = rot(1, 0),
-                 r11 = rot(1, 1), r12 = rot(1, 2), r20 = rot(2, 0), r21 = rot(2, 1),
-                 r22 = rot(2, 2);
-    const double wx = wb.x(), wy = wb.y(), wz = wb.z();
-    const Vec3* offset = members.offset.data();
-    Vec3* position = position_.data();
-    Vec3* velocity = velocity_.data();
-    Vec3* omega = omega_.data();
-    const Index m_end = bodies.first_member[b + 1];
-    for (Index m = bodies.first_member[b]; m < m_end; ++m) {
-      const double ox = offset[m].x(), oy = offset[m].y(), oz = offset[m].z();
-      const double ax = r00 * ox + r01 * oy + r02 * oz;
-      const double ay = r10 * ox + r11 * oy + r12 * oz;
-      const double az = r20 * ox + r21 * oy + r22 * oz;
-      position[m] = Vec3(xb.x() + ax, xb.y() + ay, xb.z() + az);
-      velocity[m] = Vec3(vb.x() + (wy * az - wz * ay), vb.y() + (wz * ax - wx * az),
-                         vb.z() + (wx * ay - wy * ax));
-      omega[m] = wb;
+    if (subset) {
+      Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1], active_.data(),
+            position_.data(), velocity_.data(), omega_.data());
+    } else {
+      Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr,
+            position_.data(), velocity_.data(), omega_.data());
     }
     if (has_reference) {
       // Largest move of a point at unit distance from the centre: |R − R0| = 2 sin(θ/2), θ the
       // angle of q0⁻¹ q.
       const Quat dq = reference_orientation_[b].conjugate() * bodies.orientation[b];
       const double chord = 2.0 * dq.vec().norm() / dq.norm();
-      const double d = (xb - reference_position_[b]).norm() + chord * reach_[b];
+      const double d = (bodies.position[b] - reference_position_[b]).norm() + chord * reach_[b];
       worst = std::max(worst, d * d);
     }
   }
   return has_reference ? worst : std::numeric_limits<double>::infinity();
+}
+
+void ClumpMembers::Complete(const Bodies& bodies, const MemberSpheres& members) const {
+  if (!partial_) return;
+  const Index n = bodies.size();
+#pragma omp parallel for schedule(static) if (n > kParallelThreshold)
+  for (Index b = 0; b < n; ++b) {
+    Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr,
+          position_.data(), velocity_.data(), omega_.data());
+  }
+  partial_ = false;
+}
+
+void ClumpMembers::SetActive(const Bodies& bodies, const NeighborList& neighbors,
+                             const WallContacts& walls, Index block) {
+  const Index nm = static_cast<Index>(position_.size());
+  const Index* row = neighbors.row_start().data();
+  const Index* col = neighbors.col_start().data();
+  const Index* wall = walls.candidate_start();
+  active_.clear();
+  for (Index m = 0; m < nm; ++m) {
+    if (row[m + 1] > row[m] || col[m + 1] > col[m] || wall[m + 1] > wall[m]) {
+      active_.push_back(m);
+    }
+  }
+  const Index nb = bodies.size();
+  body_active_start_.assign(static_cast<size_t>(nb) + 1, 0);
+  block_active_start_.assign(static_cast<size_t>((nm + block - 1) / block) + 1, 0);
+  // Both are ascending cuts of the ascending active list.
+  Index q = 0;
+  for (Index b = 0; b <= nb; ++b) {
+    const Index first = b < nb ? bodies.first_member[b] : nm;
+    while (q < active_count() && active_[q] < first) ++q;
+    body_active_start_[b] = q;
+  }
+  q = 0;
+  for (size_t blk = 0; blk < block_active_start_.size(); ++blk) {
+    const Index first = std::min(nm, static_cast<Index>(blk) * block);
+    while (q < active_count() && active_[q] < first) ++q;
+    block_active_start_[blk] = q;
+  }
+  has_active_ = true;
 }
 
 void ClumpMembers::SetReference(const Bodies& bodies) {
@@ -84,7 +137,10 @@ void ClumpMembers::ReduceForces(Bodies& bodies, const Vec3& gravity) const {
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (Index m = bodies.first_member[b]; m < bodies.first_member[b + 1]; ++m) {
+    const Index q_begin = has_active_ ? body_active_start_[b] : bodies.first_member[b];
+    const Index q_end = has_active_ ? body_active_start_[b + 1] : bodies.first_member[b + 1];
+    for (Index q = q_begin; q < q_end; ++q) {
+      const Index m = has_active_ ? active_[q] : q;
       f += force_[m];
       t += (position_[m] - bodies.position[b]).cross(force_[m]) + torque_[m];
     }

@@ -7,6 +7,8 @@
 
 #include "engine/geometry/vec.h"
 #include "engine/physics/bodies.h"
+#include "engine/physics/neighbor_list.h"
+#include "engine/physics/wall_contacts.h"
 
 namespace graindem {
 
@@ -15,7 +17,8 @@ class ClumpMembers {
   ClumpMembers() = default;
   ClumpMembers(const Bodies& bodies, const MemberSpheres& members);
 
-  // Member positions, velocities and angular velocities from the bodies. Returns a bound on the
+  // Member positions, velocities and angular velocities from the bodies — of the active members
+  // only once SetActive has chosen them (see there), of all members before. Returns a bound on the
   // largest squared displacement of a member since SetReference (the last neighbour build), or
   // +∞ when there is no reference yet. The bound is per body, |Δx_b| + 2 sin(θ/2) a_b (θ the
   // body's rotation since the reference, a_b its farthest member centre): it never
@@ -25,9 +28,27 @@ class ClumpMembers {
   double Update(const Bodies& bodies, const MemberSpheres& members, bool has_reference);
   // Records the body poses that the next Update measures displacements from.
   void SetReference(const Bodies& bodies);
+  // After a neighbour build: the active members are those with a listed pair or a candidate wall
+  // (ascending). No other member can touch anything before the next build, so the steps in
+  // between derive only the active members' kinematics, the force pass visits only them
+  // (contact_kernels.h, ContactKernelArgs::active) and ReduceForces sums only their forces: the
+  // others' are zero, and leaving out a +0 term changes no sum of the others (a sum that starts
+  // at +0 is never −0), so the results are bitwise those of visiting every member. A member of a
+  // dense bed's clump is active where the clump meets a neighbour: ~1 in 3 for 30-member clumps.
+  // `block` is the force pass's block of spheres (kContactBlock).
+  void SetActive(const Bodies& bodies, const NeighborList& neighbors, const WallContacts& walls,
+                 Index block);
+  const Index* active() const { return active_.data(); }
+  Index active_count() const { return static_cast<Index>(active_.size()); }
+  // Per block of `block` members: its active members are active()[start[blk] .. start[blk+1]).
+  const Index* block_active_start() const { return block_active_start_.data(); }
+  // The kinematics of every member, including those the steps since SetActive skipped (for
+  // the neighbour build and for readers of member positions).
+  void Complete(const Bodies& bodies, const MemberSpheres& members) const;
   // Body force and torque = Σ member forces, Σ (arm × force + member torque), plus the weight.
   void ReduceForces(Bodies& bodies, const Vec3& gravity) const;
 
+  // Current positions of the members the last Update derived (all of them after Complete).
   const Vec3* position() const { return position_.data(); }
   const Vec3* velocity() const { return velocity_.data(); }
   const Vec3* angular_velocity() const { return omega_.data(); }
@@ -40,7 +61,17 @@ class ClumpMembers {
   Vec3* torque() { return torque_.data(); }
 
  private:
-  std::vector<Vec3> position_, velocity_, omega_, force_, torque_;
+  // Position, velocity and angular velocity of member m from its body (bitwise the same values
+  // whichever pass derives them).
+  static void Place(const Bodies& bodies, const MemberSpheres& members, Index b, Index m_begin,
+                    Index m_end, const Index* subset, Vec3* position, Vec3* velocity, Vec3* omega);
+
+  // Derived from the bodies, so refreshed by const Complete.
+  mutable std::vector<Vec3> position_, velocity_, omega_;
+  mutable bool partial_ = false;  // some members' kinematics are older than the last Update
+  std::vector<Vec3> force_, torque_;
+  bool has_active_ = false;
+  std::vector<Index> active_, body_active_start_, block_active_start_;
   std::vector<double> body_mass_, overlap_limit_;
   std::vector<double> reach_;  // per body: largest |member offset| [m]
   std::vector<Vec3> reference_position_;

@@ -43,7 +43,8 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
 
 namespace {
 
-template <ContactTerms kTerms, bool kGravity>
+// kIndexed: visit only a.active's spheres (clump worlds), in the same blocks and order.
+template <ContactTerms kTerms, bool kGravity, bool kIndexed>
 bool ComputeContactForces(const ContactKernelArgs& a) {
   constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
                  kLimitForce = kTerms.limit_force;
@@ -82,6 +83,9 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   const Index nw = wc.walls();
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
+  const Index* active = a.active;
+  const Index* active_start = a.block_active_start;
+  const Index n_visit = kIndexed ? a.active_count : n;
   int deep = 0;
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
@@ -90,8 +94,10 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
 #pragma omp for schedule(static) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
-      const Index s_end = std::min(n, (blk + 1) * kContactBlock);
-      for (Index i = blk * kContactBlock; i < s_end; ++i) {
+      const Index q_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
+      const Index q_end = kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
+      for (Index q = q_begin; q < q_end; ++q) {
+        const Index i = kIndexed ? active[q] : q;
         Vec3 f = zero, t = zero;
         const Vec3 xi = x[i];
         const double ri = rad[i];
@@ -168,7 +174,8 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
 
     // 2. The j side of every pair, gathered per sphere in pair order; gravity.
 #pragma omp for schedule(static)
-    for (Index s = 0; s < n; ++s) {
+    for (Index q = 0; q < n_visit; ++q) {
+      const Index s = kIndexed ? active[q] : q;
       Vec3 f = force[s], t = torque[s];
       for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
         const Index k = col_pair[c];
@@ -192,11 +199,11 @@ constexpr Index kBatchSpheres = 32;
 // The same pass with the pair law batched in SIMD lanes (contact_batch.h): bitwise the same
 // numbers as ComputeContactForces, which stays the scalar reference (and is kept apart, not
 // merged with this one, so its code is exactly what it was).
-template <ContactTerms kTerms, bool kGravity>
+template <ContactTerms kTerms, bool kGravity, bool kIndexed>
 bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const ContactBatchLaw batch_law = SelectContactBatchLaw(kTerms.friction, kTerms.rolling,
                                                           kTerms.limit_force);
-  if (batch_law == nullptr) return ComputeContactForces<kTerms, kGravity>(a);  // forced scalar
+  if (batch_law == nullptr) return ComputeContactForces<kTerms, kGravity, kIndexed>(a);  // forced scalar
   constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
                  kLimitForce = kTerms.limit_force;
   const double dt = a.dt;
@@ -234,6 +241,9 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const Index nw = wc.walls();
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
+  const Index* active = a.active;
+  const Index* active_start = a.block_active_start;
+  const Index n_visit = kIndexed ? a.active_count : n;
   int deep = 0;
   // One material for every sphere: the six coefficients are not gathered per contact.
   const double* uniform =
@@ -255,6 +265,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   // parallel loop it is each thread's reduction copy.)
   auto wall_law = [&](Index i, Index blk, Vec3& f, Vec3& t, int& deep_out)
                       __attribute__((always_inline)) {
+    if (kIndexed && cand_start[i] == cand_start[i + 1]) return;  // most clump members
     const Vec3& xi = x[i];
     const double ri = rad[i];
     for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
@@ -295,25 +306,35 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
 #pragma omp for schedule(static) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
-      const Index blk_begin = blk * kContactBlock;
-      const Index blk_end = std::min(n, (blk + 1) * kContactBlock);
+      const Index blk_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
+      const Index blk_end =
+          kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
       // In chunks of kBatchSpheres spheres, so the batch stays in the first-level cache.
       for (Index s_begin = blk_begin; s_begin < blk_end; s_begin += kBatchSpheres) {
         const Index s_end = std::min(blk_end, s_begin + kBatchSpheres);
-        // Spheres [s_begin, s_end): gather their touching pairs field by field, evaluate the law
-        // for all of them, then sum per sphere in pair order as the scalar kernel does.
+        // Spheres [s_begin, s_end) (entries of `active` when indexed): gather their touching
+        // pairs field by field, evaluate the law for all of them, then sum per sphere in pair
+        // order as the scalar kernel does.
+        const Index i_first = kIndexed ? active[s_begin] : s_begin;
+        const Index i_last = kIndexed ? active[s_end - 1] : s_end - 1;
         ContactBatchScratch& b = a.pairs->batch[static_cast<size_t>(omp_get_thread_num())];
-        double* const fields = b.Reserve(row_start[s_end] - row_start[s_begin], s_end - s_begin);
+        double* const fields =
+            b.Reserve(row_start[i_last + 1] - row_start[i_first], s_end - s_begin);
         const Index stride = b.stride;
         double* F[kBatchFields];
         for (int f = 0; f < kBatchFields; ++f) F[f] = fields + static_cast<std::ptrdiff_t>(f) * stride;
         Index* const batch_pair = b.pair.data();
         Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
         Index count = 0;
-        for (Index i = s_begin; i < s_end; ++i) {
-          batch_start[i - s_begin] = count;
-          const Vec3 xi = x[i], vi = v[i], wi = w[i];
-          const double ri = rad[i], mi = m[i], limit_i = limit[i];
+        for (Index q = s_begin; q < s_end; ++q) {
+          const Index i = kIndexed ? active[q] : q;
+          batch_start[q - s_begin] = count;
+          // Indexed (clump members): most listed pairs do not touch, so the i side's kinematics
+          // are read only for those that do.
+          const Vec3 xi = x[i];
+          const double ri = rad[i];
+          const Vec3 vi = kIndexed ? zero : v[i], wi = kIndexed ? zero : w[i];
+          const double mi = kIndexed ? 0.0 : m[i], limit_i = kIndexed ? 0.0 : limit[i];
           for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
             const Index j = partner[k];
             const Vec3 delta = xi - x[j];
@@ -323,7 +344,8 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
               separate(k);
               continue;
             }
-            const Vec3 vr = vi - v[j];
+            const Vec3 vr = (kIndexed ? v[i] : vi) - v[j];
+            const Vec3& wi_k = kIndexed ? w[i] : wi;
             const Vec3& wj = w[j];
             const Vec3& sk = shear[k];
             F[kBatchDx][count] = delta.x();
@@ -332,14 +354,14 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
             F[kBatchRsq][count] = rsq;
             F[kBatchRadI][count] = ri;
             F[kBatchRadJ][count] = rad[j];
-            F[kBatchMassI][count] = mi;
+            F[kBatchMassI][count] = kIndexed ? m[i] : mi;
             F[kBatchMassJ][count] = m[j];
             F[kBatchVx][count] = vr.x();
             F[kBatchVy][count] = vr.y();
             F[kBatchVz][count] = vr.z();
-            F[kBatchWix][count] = wi.x();
-            F[kBatchWiy][count] = wi.y();
-            F[kBatchWiz][count] = wi.z();
+            F[kBatchWix][count] = wi_k.x();
+            F[kBatchWiy][count] = wi_k.y();
+            F[kBatchWiz][count] = wi_k.z();
             F[kBatchWjx][count] = wj.x();
             F[kBatchWjy][count] = wj.y();
             F[kBatchWjz][count] = wj.z();
@@ -352,7 +374,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
               F[kBatchMu][count] = pc.friction;
               F[kBatchMuR][count] = pc.rolling_friction;
             }
-            F[kBatchLimit][count] = std::min(limit_i, limit[j]);
+            F[kBatchLimit][count] = std::min(kIndexed ? limit[i] : limit_i, limit[j]);
             F[kBatchSx][count] = sk.x();
             F[kBatchSy][count] = sk.y();
             F[kBatchSz][count] = sk.z();
@@ -370,9 +392,10 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
           }
           if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
         }
-        for (Index i = s_begin; i < s_end; ++i) {
+        for (Index q = s_begin; q < s_end; ++q) {
+          const Index i = kIndexed ? active[q] : q;
           Vec3 f = zero, t = zero;
-          for (Index c = batch_start[i - s_begin]; c < batch_start[i - s_begin + 1]; ++c) {
+          for (Index c = batch_start[q - s_begin]; c < batch_start[q - s_begin + 1]; ++c) {
             const Index k = batch_pair[c];
             const Vec3 fi(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
             f += fi;
@@ -391,7 +414,8 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
 
     // 2. The j side of every pair, gathered per sphere in pair order; gravity.
 #pragma omp for schedule(static)
-    for (Index s = 0; s < n; ++s) {
+    for (Index q = 0; q < n_visit; ++q) {
+      const Index s = kIndexed ? active[q] : q;
       Vec3 f = force[s], t = torque[s];
       for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
         const Index k = col_pair[c];
@@ -418,21 +442,30 @@ constexpr unsigned TableIndex(ContactTerms t, bool gravity, bool batched) {
          (gravity ? 8u : 0u) | (batched ? 16u : 0u);
 }
 
-template <unsigned... kBits>
+template <bool kIndexed, unsigned... kBits>
 constexpr std::array<ContactKernel, sizeof...(kBits)> MakeKernelTable(
     std::integer_sequence<unsigned, kBits...>) {
-  return {((kBits & 16u) != 0 ? &ComputeContactForcesBatched<TermsOf(kBits), (kBits & 8u) != 0>
-                              : &ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0>)...};
+  return {((kBits & 16u) != 0
+               ? &ComputeContactForcesBatched<TermsOf(kBits), (kBits & 8u) != 0, kIndexed>
+               : &ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0, kIndexed>)...};
 }
 
-// Every combination of ContactTerms × gravity × law path, instantiated once.
-constexpr auto kKernelTable = MakeKernelTable(std::make_integer_sequence<unsigned, 32>{});
+// Every combination of ContactTerms × gravity × law path, instantiated once; the indexed
+// kernels (clump worlds, which add the weight per body: no gravity) likewise.
+constexpr auto kKernelTable = MakeKernelTable<false>(std::make_integer_sequence<unsigned, 32>{});
+constexpr auto kIndexedKernelTable =
+    MakeKernelTable<true>(std::integer_sequence<unsigned, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19,
+                                                20, 21, 22, 23>{});
 
 }  // namespace
 
-ContactKernel SelectContactKernel(ContactTerms terms, bool gravity) {
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed) {
   const bool batched =
       SelectContactBatchLaw(terms.friction, terms.rolling, terms.limit_force) != nullptr;
+  if (indexed && !gravity) {
+    // Entries 0–7 unbatched, 8–15 batched.
+    return kIndexedKernelTable[TableIndex(terms, false, false) + (batched ? 8u : 0u)];
+  }
   return kKernelTable[TableIndex(terms, gravity, batched)];
 }
 

@@ -69,6 +69,13 @@ struct ContactKernelArgs {
   NeighborList* neighbors = nullptr;  // pairs and their tangential history
   PairContacts* pairs = nullptr;
   WallContacts* wall_contacts = nullptr;
+  // The spheres the pass visits, ascending, and where each block of kContactBlock spheres starts
+  // among them: active[block_active_start[blk] .. block_active_start[blk + 1]). Every sphere
+  // with a listed pair or a candidate wall must be among them; the others' force and torque are
+  // not written. Null: every sphere (kernels selected with `indexed` false ignore them).
+  const Index* active = nullptr;
+  Index active_count = 0;
+  const Index* block_active_start = nullptr;
   Vec3* force = nullptr;        // out, per sphere [N]
   Vec3* torque = nullptr;       // out, per sphere [N m]
   Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
@@ -82,8 +89,10 @@ struct ContactKernelArgs {
 using ContactKernel = bool (*)(const ContactKernelArgs&);
 
 // The specialisation for these terms; `gravity` adds the weight in the kernel (plain-sphere
-// worlds; clump worlds add it per body when member forces are summed).
-ContactKernel SelectContactKernel(ContactTerms terms, bool gravity);
+// worlds; clump worlds add it per body when member forces are summed); `indexed` visits only
+// ContactKernelArgs::active (clump worlds; without gravity only — with it every sphere is
+// visited, which gives the same numbers).
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed = false);
 // How run files and summaries name it: "spheres" or "clumps", then each term it computes, e.g.
 // "spheres+friction+gravity".
 std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity);

@@ -60,7 +60,7 @@ void World::SelectKernels(bool force_general) {
   // Clump worlds add the weight per body when member forces are summed, not per member.
   const bool any_gravity = settings_.gravity.squaredNorm() > 0.0;
   const bool kernel_gravity = !clumps_ && (force_general || any_gravity);
-  kernel_ = SelectContactKernel(terms, kernel_gravity);
+  kernel_ = SelectContactKernel(terms, kernel_gravity, clumps_ && settings_.skip_idle_members);
   kernel_name_ = ContactKernelName(clumps_, terms, kernel_gravity || (clumps_ && any_gravity));
   forces_valid_ = false;
 }
@@ -92,19 +92,28 @@ void World::UpdateNeighbors() {
     const double d_w = wall_contacts_.MaxWallTravel(walls_);
     if (d_s <= 0.5 * skin && d_s + d_w <= skin) return;
   }
-  const Vec3* xs = sphere_positions();
+  const Vec3* xs = sphere_positions();  // every member's, for the build
   neighbors_.Build(xs, members_.radius.data(), clumps_ ? members_.body.data() : nullptr,
                    members_.size(), skin);
   if (clumps_) clump_members_.SetReference(bodies_);
   max_displacement2_ = 0.0;
   pairs_.Resize(neighbors_.pair_count());
   wall_contacts_.Rebuild(walls_, xs, members_.radius.data(), skin);
+  if (clumps_ && settings_.skip_idle_members) {
+    clump_members_.SetActive(bodies_, neighbors_, wall_contacts_, kContactBlock);
+  }
 }
 
 ContactKernelArgs World::KernelArgs() {
   ContactKernelArgs a;
   a.spheres = members_.size();
-  a.position = sphere_positions();
+  // Clump worlds: the active members' kinematics, derived this step (clump_members.h).
+  a.position = clumps_ ? clump_members_.position() : bodies_.position.data();
+  if (clumps_ && settings_.skip_idle_members) {
+    a.active = clump_members_.active();
+    a.active_count = clump_members_.active_count();
+    a.block_active_start = clump_members_.block_active_start();
+  }
   a.velocity = clumps_ ? clump_members_.velocity() : bodies_.velocity.data();
   a.angular_velocity =
       clumps_ ? clump_members_.angular_velocity() : bodies_.angular_velocity.data();

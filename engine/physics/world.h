@@ -35,6 +35,10 @@ struct WorldSettings {
   bool limit_force = false;     // clamp Fn ≥ 0 (LIGGGHTS limitForce on)
   bool rolling_resistance = false;
   double max_speed = 0.0;  // blow-up guard [m/s]; 0 → no speed guard (NaN still caught)
+  // Clump worlds: between neighbour builds derive and visit only the members with a listed pair
+  // or a candidate wall (ClumpMembers::SetActive); bitwise the same results as visiting every
+  // member, which `false` does (the reference the skipping is tested and measured against).
+  bool skip_idle_members = true;
 };
 
 class World {
@@ -78,9 +82,13 @@ class World {
   // inertia): such worlds integrate orientation and gather member forces on bodies. A world of
   // plain spheres takes the sphere path and pays nothing for clump support.
   bool has_clumps() const { return clumps_; }
+  // Clump worlds: the member kinematics and which members the force pass visits.
+  const ClumpMembers& clump_members() const { return clump_members_; }
   // Current world positions of the member spheres.
   const Vec3* sphere_positions() const {
-    return clumps_ ? clump_members_.position() : bodies_.position.data();
+    if (!clumps_) return bodies_.position.data();
+    clump_members_.Complete(bodies_, members_);
+    return clump_members_.position();
   }
 
   WorldState ExportState() const;

@@ -1,8 +1,10 @@
 // Rigid multisphere clumps against theory: torque-free tops (energy, angular momentum, the
 // Dzhanibekov flip, symmetric-top precession), momentum in clump collisions, free fall, a
-// dumbbell coming to rest lying flat, and a one-member clump behaving as a plain sphere.
+// dumbbell coming to rest lying flat, a one-member clump behaving as a plain sphere, and a pile
+// whose idle members are skipped moving bit for bit as one where every member is visited.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
@@ -225,6 +227,70 @@ TEST(OneMemberClump, MovesExactlyAsAPlainSphere) {
   EXPECT_EQ(clump.bodies().velocity[0], sphere.bodies().velocity[0]);
   EXPECT_EQ(clump.bodies().angular_velocity[0], sphere.bodies().angular_velocity[0]);
   EXPECT_NE(sphere.bodies().angular_velocity[0], w0);  // the wall contact did act
+}
+
+// The force pass visits only members with a listed pair or wall (ClumpMembers::SetActive): the
+// trajectory must be bitwise that of visiting every member.
+TEST(IdleMembers, SkippingThemChangesNoBit) {
+  std::vector<ClumpInit> clumps;
+  for (int k = 0; k < 27; ++k) {
+    ClumpInit c;
+    c.offsets = {Vec3::Zero(), Vec3(0.5e-3, 0, 0), Vec3(-0.25e-3, 0.43e-3, 0),
+                 Vec3(-0.25e-3, -0.43e-3, 0), Vec3(0, 0, 0.5e-3)};
+    c.radii = {0.45e-3, 0.3e-3, 0.35e-3, 0.3e-3, 0.25e-3};
+    c.mass = 3e-6;
+    c.inertia = Vec3(2.0e-13, 2.5e-13, 3.0e-13);
+    c.position = Vec3(1.75e-3 * (k % 3) + 1.3e-3, 1.75e-3 * (k / 3 % 3) + 1.3e-3,
+                      1.75e-3 * (k / 9) + 0.9e-3);
+    c.orientation = Quat(Eigen::AngleAxisd(0.7 * k, Vec3(1.0, 0.3 * k, -0.5).normalized()));
+    c.velocity = Vec3(0.4 * std::sin(k), 0.4 * std::cos(1.3 * k), -0.8);
+    c.omega = Vec3(50.0 * std::sin(2.0 * k), -30.0, 20.0 * std::cos(k));
+    clumps.push_back(c);
+  }
+  auto plane = [](Vec3 p, Vec3 n) {
+    Wall w = FloorPlane();
+    w.point = p;
+    w.normal = n;
+    return w;
+  };
+  const double box = 6.1e-3;
+  const std::vector<Wall> walls = {FloorPlane(), plane(Vec3::Zero(), Vec3::UnitX()),
+                                   plane(Vec3(box, 0, 0), -Vec3::UnitX()),
+                                   plane(Vec3::Zero(), Vec3::UnitY()),
+                                   plane(Vec3(0, box, 0), -Vec3::UnitY())};
+  WorldSettings ws;
+  ws.time_step = 2e-7;
+  ws.gravity = Vec3(0, 0, -9.81);
+  WorldSettings every = ws;
+  every.skip_idle_members = false;
+  World skipping = MakeClumpWorld(clumps, walls, ws);
+  World reference = MakeClumpWorld(clumps, walls, every);
+  const Index members = skipping.members().size();
+  Index fewest_active = members, most_contacts = 0;
+  for (int i = 0; i < 10000; ++i) {
+    ASSERT_TRUE(skipping.Step().ok());
+    ASSERT_TRUE(reference.Step().ok());
+    fewest_active = std::min(fewest_active, skipping.clump_members().active_count());
+    if (i % 200 != 0) continue;
+    most_contacts = std::max(most_contacts, static_cast<Index>(skipping.Contacts().size()));
+    for (Index b = 0; b < skipping.bodies().size(); ++b) {
+      ASSERT_EQ(skipping.bodies().position[b], reference.bodies().position[b]) << b << " " << i;
+      ASSERT_EQ(skipping.bodies().velocity[b], reference.bodies().velocity[b]) << b << " " << i;
+      ASSERT_EQ(skipping.bodies().angular_velocity[b], reference.bodies().angular_velocity[b]);
+      ASSERT_EQ(skipping.bodies().orientation[b].coeffs(),
+                reference.bodies().orientation[b].coeffs());
+    }
+    for (size_t w = 0; w < walls.size(); ++w) {
+      ASSERT_EQ(skipping.wall_forces()[w], reference.wall_forces()[w]) << w << " " << i;
+    }
+    // Readers of member positions get every member's, the skipped ones included.
+    const Vec3* xs = skipping.sphere_positions();
+    const Vec3* xr = reference.sphere_positions();
+    for (Index m = 0; m < members; ++m) ASSERT_EQ(xs[m], xr[m]) << m << " " << i;
+  }
+  EXPECT_GE(most_contacts, 10);  // a pile with clump–clump and wall contacts
+  EXPECT_LT(fewest_active, members);  // and some members were skipped
+  EXPECT_EQ(reference.clump_members().active_count(), 0);  // the reference skipped none
 }
 
 }  // namespace
