@@ -562,14 +562,9 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   Stage stage("shear", steps);
   double wall_before = 0.0;  // of the attempts before a checkpoint this stage goes on from
   if (const std::shared_ptr<const ShearStageState>& from = o.checkpoints.resume) {
-    if (from->world.step < 0 || from->world.step >= steps) {
-      return Status(StatusCode::kDataLoss,
-                    "direct_shear: the checkpoint's step " + std::to_string(from->world.step) +
-                        " is outside this stage's [0, " + std::to_string(steps) + ")");
-    }
-    if (Status st = world.ImportState(from->world); !st.ok()) {
-      return Status(StatusCode::kDataLoss,
-                    "direct_shear: the checkpoint does not fit this specimen: " + st.message());
+    if (Status st = ContinueWorldFrom(world, from->world, steps, "direct_shear", "specimen");
+        !st.ok()) {
+      return st;
     }
     servo.Restore(from->servo);
     rec->Restore(*from);

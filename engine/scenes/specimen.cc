@@ -486,14 +486,9 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   Stage stage("consolidation", max_steps);
   double wall_before = 0.0;  // of the attempts before a checkpoint this stage goes on from
   if (const std::shared_ptr<const ConsolidationStageState>& from = o.checkpoints.resume) {
-    if (from->world.step < 0 || from->world.step >= max_steps) {
-      return Status(StatusCode::kDataLoss,
-                    "consolidation: the checkpoint's step " + std::to_string(from->world.step) +
-                        " is outside this stage's [0, " + std::to_string(max_steps) + ")");
-    }
-    if (Status st = world.ImportState(from->world); !st.ok()) {
-      return Status(StatusCode::kDataLoss,
-                    "consolidation: the checkpoint does not fit this sample: " + st.message());
+    if (Status st = ContinueWorldFrom(world, from->world, max_steps, "consolidation", "sample");
+        !st.ok()) {
+      return st;
     }
     ctrl->Restore(*from);
     stage.set_first_step(world.step_count());

@@ -8,8 +8,10 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <string>
 
 #include "engine/core/status.h"
+#include "engine/physics/world.h"
 
 namespace graindem {
 
@@ -27,5 +29,23 @@ struct StageCheckpoints {
 
   bool enabled() const { return due && save; }
 };
+
+// Puts a checkpoint's World state into `world` for the stage `stage` of `steps` steps: DATA_LOSS
+// naming the stage when the state's step is outside [0, steps) or the state does not fit the
+// world (`what`: "specimen", "sample").
+inline Status ContinueWorldFrom(World& world, const WorldState& state, std::int64_t steps,
+                                const std::string& stage, const std::string& what) {
+  if (state.step < 0 || state.step >= steps) {
+    return Status(StatusCode::kDataLoss, stage + ": the checkpoint's step " +
+                                             std::to_string(state.step) +
+                                             " is outside this stage's [0, " +
+                                             std::to_string(steps) + ")");
+  }
+  if (Status st = world.ImportState(state); !st.ok()) {
+    return Status(StatusCode::kDataLoss,
+                  stage + ": the checkpoint does not fit this " + what + ": " + st.message());
+  }
+  return Status::Ok();
+}
 
 }  // namespace graindem
