@@ -6,10 +6,11 @@
 // peak and residual τ/σn within 1 % of the 4× smaller step. `--control` adds a run at 0.095
 // t_crit: two runs at nearly the same step diverge like any two runs of a granular specimen, so
 // their difference is the scatter against which the step's error is read. `--seed` picks the
-// specimen.
+// specimen. `--fractions a,b,...` runs the contact rule at those fractions of t_crit instead
+// (the first is the reference of the % columns).
 //
 //   bench_clump_shear_convergence [--library DIR] [--clumps 200] [--velocity 0.02] [--rayleigh]
-//                                 [--control] [--seed 1]
+//                                 [--control] [--seed 1] [--fractions a,b,...]
 //
 // One thread; CPU time per shear test.
 #include <omp.h>
@@ -80,17 +81,27 @@ int main(int argc, char** argv) {
   double velocity = 0.02;
   bool rayleigh = false, control = false;
   unsigned seed = 1;
+  std::vector<double> fractions;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--rayleigh") rayleigh = true;
     else if (a == "--control") control = true;
+    else if (a == "--fractions" && i + 1 < argc) {
+      std::string list = argv[++i];
+      for (size_t at = 0; at < list.size();) {
+        const size_t comma = std::min(list.find(',', at), list.size());
+        fractions.push_back(std::atof(list.substr(at, comma - at).c_str()));
+        at = comma + 1;
+      }
+    }
     else if (a == "--seed" && i + 1 < argc) seed = static_cast<unsigned>(std::atoi(argv[++i]));
     else if (a == "--library" && i + 1 < argc) library = argv[++i];
     else if (a == "--clumps" && i + 1 < argc) clumps = std::atoi(argv[++i]);
     else if (a == "--velocity" && i + 1 < argc) velocity = std::atof(argv[++i]);
     else {
       std::fprintf(stderr, "usage: bench_clump_shear_convergence [--library DIR] [--clumps N] "
-                           "[--velocity M_S] [--rayleigh] [--control] [--seed N]\n");
+                           "[--velocity M_S] [--rayleigh] [--control] [--seed N] "
+                           "[--fractions a,b,...]\n");
       return 2;
     }
   }
@@ -141,10 +152,18 @@ int main(int argc, char** argv) {
               CpuNow() - t0);
   std::printf("| rule | step [s] | steps | CPU time [s] | peak tau/sigma | residual tau/sigma | "
               "peak vs 4x smaller | residual vs 4x smaller |\n|---|---|---|---|---|---|---|---|\n");
-  const Outcome fine = Shear(*sp, TimeStepRule::kContact, 0.025, velocity);
-  std::vector<std::pair<std::string, Outcome>> rows = {
-      {"contact 0.025 t_crit (reference)", fine},
-      {"contact 0.1 t_crit", Shear(*sp, TimeStepRule::kContact, 0.1, velocity)}};
+  std::vector<std::pair<std::string, Outcome>> rows;
+  if (!fractions.empty()) {
+    for (double f : fractions) {
+      char name[64];
+      std::snprintf(name, sizeof name, "contact %g t_crit", f);
+      rows.push_back({name, Shear(*sp, TimeStepRule::kContact, f, velocity)});
+    }
+  } else {
+    rows = {{"contact 0.025 t_crit (reference)", Shear(*sp, TimeStepRule::kContact, 0.025, velocity)},
+            {"contact 0.1 t_crit", Shear(*sp, TimeStepRule::kContact, 0.1, velocity)}};
+  }
+  const Outcome fine = rows.front().second;
   if (control) rows.push_back({"contact 0.095 t_crit (control)", Shear(*sp, TimeStepRule::kContact, 0.095, velocity)});
   if (rayleigh) rows.push_back({"Rayleigh 0.1 t_R", Shear(*sp, TimeStepRule::kRayleigh, 0.1, velocity)});
   for (const auto& [name, o] : rows) {
@@ -152,6 +171,6 @@ int main(int argc, char** argv) {
                 o.dt, o.steps, o.seconds, o.peak, o.residual, 100.0 * (o.peak / fine.peak - 1.0),
                 100.0 * (o.residual / fine.residual - 1.0));
   }
-  std::printf("\n%s\n", rows[1].second.rule.c_str());
+  std::printf("\n%s\n", rows.back().second.rule.c_str());
   return 0;
 }
