@@ -72,7 +72,7 @@ struct DirectShearOptions {
   // docs/direct-shear.md).
   ServoOptions servo{50e3, 0.3, 0.05, 10};
   double rayleigh_fraction = 0.1;
-  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;  // as SpecimenOptions
+  TimeStepRule time_step_rule = TimeStepRule::kAuto;  // as SpecimenOptions
   double contact_fraction = 0.0;                          // 0 → kDefaultContactFraction
   double sample_interval_ratio = 0.002;  // series sample every 0.2% of shear ratio
   std::vector<double> snapshot_ratios = {0.0, 0.05, 0.10, 0.15, 0.20};

@@ -60,7 +60,9 @@ struct SceneDescription {
   double time_step = 0.0;       // [s]; 0 → rayleigh_fraction × smallest Rayleigh time
   double rayleigh_fraction = 0.0;  // 0 → kDefaultRayleighFraction
   bool force_time_step = false;    // accept a step above the rule's limit (0.3 t_R, 0.3 t_crit)
-  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;
+  // kAuto (default): the contact rule when some body has more than one member (docs/engine.md),
+  // the Rayleigh rule otherwise (plain spheres bit for bit as under kRayleigh).
+  TimeStepRule time_step_rule = TimeStepRule::kAuto;
   double contact_fraction = 0.0;   // contact rule: 0 → kDefaultContactFraction
   double duration = 0.0;           // [s]
   OutputSpec output;

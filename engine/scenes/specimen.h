@@ -105,9 +105,10 @@ struct SpecimenOptions {
   int insertion_attempts = 2000;  // random tries per particle before giving up
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // [m/s²]
   double rayleigh_fraction = 0.1;  // Δt = fraction × smallest Rayleigh time (paper: 1/10)
-  // kContact / kAuto (clumps): Δt = contact_fraction × t_crit of the stiffest contact
-  // (docs/engine.md); 0 → kDefaultContactFraction.
-  TimeStepRule time_step_rule = TimeStepRule::kRayleigh;
+  // kContact, and kAuto (the default) for clumps: Δt = contact_fraction × t_crit of the stiffest
+  // contact (docs/engine.md); 0 → kDefaultContactFraction. kAuto keeps plain spheres on the
+  // Rayleigh rule, bit for bit.
+  TimeStepRule time_step_rule = TimeStepRule::kAuto;
   double contact_fraction = 0.0;
   ConsolidationOptions consolidation;
   const std::atomic<bool>* cancel = nullptr;

@@ -70,7 +70,18 @@ Status PresetConflict(v1::Accuracy a, const std::string& prefix, const char* kno
                          " sets " + what_it_sets + ") or " + knob + ", not both");
 }
 
-// time_step_rule ("" → the engine's default) and contact_fraction (0 → default; (0, 0.3]).
+// A preset sets the step as a fraction of the critical time of either rule (0.1 t_R or 0.1
+// t_crit for the default preset); giving a fraction too is refused.
+Status StepConflict(v1::Accuracy a, const std::string& prefix, const AccuracyPreset& p,
+                    double rayleigh_fraction, double contact_fraction) {
+  const std::string sets = "it to " + NumberText(p.rayleigh_fraction);
+  if (rayleigh_fraction != 0.0) return PresetConflict(a, prefix, "rayleigh_fraction", sets);
+  if (contact_fraction != 0.0) return PresetConflict(a, prefix, "contact_fraction", sets);
+  return Status::Ok();
+}
+
+// time_step_rule ("" → the engine's default) and contact_fraction (0 → as set by a preset, or
+// the default; (0, 0.3]).
 Status TimeStepRuleFromProto(const std::string& rule, double contact_fraction,
                              const std::string& prefix, TimeStepRule& rule_out,
                              double& fraction_out) {
@@ -84,7 +95,7 @@ Status TimeStepRuleFromProto(const std::string& rule, double contact_fraction,
                            " is outside the allowed range (0, " + NumberText(kMaxContactFraction) +
                            "] (0 → " + NumberText(kDefaultContactFraction) + ")");
   }
-  fraction_out = contact_fraction;
+  if (contact_fraction != 0.0) fraction_out = contact_fraction;
   return Status::Ok();
 }
 
@@ -132,11 +143,13 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
   StatusOr<const AccuracyPreset*> preset = PresetFromProto(spec.accuracy(), f);
   if (!preset.ok()) return preset.status();
   if (const AccuracyPreset* p = preset.value()) {
-    if (spec.rayleigh_fraction() != 0.0) {
-      return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
-                            "it to " + NumberText(p->rayleigh_fraction));
+    if (Status s = StepConflict(spec.accuracy(), f, *p, spec.rayleigh_fraction(),
+                                spec.contact_fraction());
+        !s.ok()) {
+      return s;
     }
     o.rayleigh_fraction = p->rayleigh_fraction;
+    o.contact_fraction = p->rayleigh_fraction;  // the same fraction of either rule's time
   }
   Set(spec.rayleigh_fraction(), o.rayleigh_fraction);
   if (Status s = TimeStepRuleFromProto(spec.time_step_rule(), spec.contact_fraction(), f,
@@ -209,9 +222,10 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
   StatusOr<const AccuracyPreset*> preset = PresetFromProto(spec.accuracy(), f);
   if (!preset.ok()) return preset.status();
   if (const AccuracyPreset* p = preset.value()) {
-    if (spec.rayleigh_fraction() != 0.0) {
-      return PresetConflict(spec.accuracy(), f, "rayleigh_fraction",
-                            "it to " + NumberText(p->rayleigh_fraction));
+    if (Status s = StepConflict(spec.accuracy(), f, *p, spec.rayleigh_fraction(),
+                                spec.contact_fraction());
+        !s.ok()) {
+      return s;
     }
     if (spec.shear_velocity_m_s() != 0.0) {
       return PresetConflict(spec.accuracy(), f, "shear_velocity_m_s",
@@ -219,6 +233,7 @@ StatusOr<DirectShearOptions> ShearOptionsFromProto(const v1::ShearOptions& spec,
                                 NumberText(p->max_inertial_number) + " when the test starts");
     }
     o.rayleigh_fraction = p->rayleigh_fraction;
+    o.contact_fraction = p->rayleigh_fraction;
     o.max_inertial_number = p->max_inertial_number;
     o.accuracy = std::string(p->name);
   }

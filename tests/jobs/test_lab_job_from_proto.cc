@@ -32,6 +32,8 @@ TEST_P(Preset, SetsTheSpecimenTimeStep) {
   auto o = SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates);
   ASSERT_TRUE(o.ok()) << o.status().message();
   EXPECT_DOUBLE_EQ(o->rayleigh_fraction, GetParam().preset->rayleigh_fraction);
+  // The same fraction of the contact rule's critical time for clumps.
+  EXPECT_DOUBLE_EQ(o->contact_fraction, GetParam().preset->rayleigh_fraction);
 }
 
 TEST_P(Preset, SetsTheShearTimeStepAndInertialNumberCeiling) {
@@ -41,6 +43,7 @@ TEST_P(Preset, SetsTheShearTimeStepAndInertialNumberCeiling) {
   ASSERT_TRUE(o.ok()) << o.status().message();
   const AccuracyPreset& p = *GetParam().preset;
   EXPECT_DOUBLE_EQ(o->rayleigh_fraction, p.rayleigh_fraction);
+  EXPECT_DOUBLE_EQ(o->contact_fraction, p.rayleigh_fraction);
   EXPECT_DOUBLE_EQ(o->max_inertial_number, p.max_inertial_number);
   EXPECT_EQ(o->accuracy, p.name);
 }
@@ -114,13 +117,18 @@ TEST(PresetConflict, SpecimenTimeStepIsRefusedNamingBothFields) {
   ExpectInvalid(SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates).status(),
                 "spec.specimen.rayleigh_fraction: set either accuracy (ACCURACY_DEFAULT sets it "
                 "to 0.1) or rayleigh_fraction, not both");
+  spec.set_rayleigh_fraction(0.0);
+  spec.set_contact_fraction(0.2);
+  ExpectInvalid(SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates).status(),
+                "spec.specimen.contact_fraction: set either accuracy (ACCURACY_DEFAULT sets it "
+                "to 0.1) or contact_fraction, not both");
 }
 
 TEST(TimeStepRuleField, SpecimenAndShearTakeTheRuleAndFraction) {
   v1::SpecimenSpec spec;
   auto d = SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates);
   ASSERT_TRUE(d.ok()) << d.status().message();
-  EXPECT_EQ(d->time_step_rule, TimeStepRule::kRayleigh);  // "" → the engine's default
+  EXPECT_EQ(d->time_step_rule, TimeStepRule::kAuto);  // "" → the engine's default
   spec.set_time_step_rule("auto");
   spec.set_contact_fraction(0.2);
   auto o = SpecimenOptionsFromProto(spec, "spec.specimen", kNoTemplates);

@@ -166,7 +166,7 @@ TEST(SceneJson, TheTimeStepRuleIsReadAndAnUnknownOneRefused) {
   EXPECT_NE(dt->Describe().find("contact rule"), std::string::npos) << dt->Describe();
   auto plain = convert("{}");
   ASSERT_TRUE(plain.ok());
-  EXPECT_EQ(plain->time_step_rule, TimeStepRule::kRayleigh);
+  EXPECT_EQ(plain->time_step_rule, TimeStepRule::kAuto);  // the default: contact for clumps
   auto bad = convert(R"({"rule": "fast"})");
   ASSERT_FALSE(bad.ok());
   EXPECT_NE(bad.status().message().find("time_step.rule = 'fast'"), std::string::npos)

@@ -1,5 +1,6 @@
 // Small, fast specimens shared by the scene tests (speed knobs: few spheres, a small box, fast
-// consolidation walls, 0.2 of the Rayleigh time).
+// consolidation walls, 0.2 of the Rayleigh time for spheres or of the contact rule's critical
+// time for clumps).
 #pragma once
 
 #include "engine/scenes/specimen.h"
@@ -12,6 +13,7 @@ inline SpecimenOptions SmallSpecimen(int count, double box, double height, doubl
   o.box_x_m = o.box_y_m = box;
   o.height_m = height;
   o.rayleigh_fraction = 0.2;
+  o.contact_fraction = 0.2;
   o.consolidation.wall_speed_m_s = 0.2;
   o.consolidation.target_stress_pa = stress;
   o.consolidation.max_time_s = 0.5;

@@ -80,7 +80,7 @@ TEST(TemplateShapeSource, ClumpSpecimenConsolidatesWithTemplateVolumes) {
   o.count = 14;
   o.box_x_m = o.box_y_m = 5e-3;
   o.height_m = 14e-3;
-  o.rayleigh_fraction = 0.2;
+  o.contact_fraction = 0.2;  // clumps: the contact rule
   o.consolidation.wall_speed_m_s = 0.2;
   o.consolidation.target_stress_pa = 10e3;
   o.consolidation.max_time_s = 0.5;
