@@ -4,16 +4,17 @@
 //
 //   bench_multisphere [--library DIR|FILE.h5] [--method paper|optimized] [--max-spheres 30]
 //                     [--clumps 500] [--steps 2000] [--fall-steps N] [--settle-steps N]
-//                     [--work DIR] [--ranks 1]
+//                     [--work DIR] [--ranks 1] [--rule auto|rayleigh|contact]
 //
 // LIGGGHTS inserts the clumps at random into the box, rains them under 10 g and settles them
 // under 1 g (tests/support/liggghts_driver.h, RunMultisphereBed), writes the member positions of
 // the settled bed and runs `--steps` more steps, timed by its own "Loop time". graindem then
 // fits each clump's pose to those member positions (Kabsch: position and orientation of the
 // template frame) and runs the same `--steps` from that bed at the same step and skin, one
-// thread, timed by the stepping loop's wall clock (as LIGGGHTS' Loop time). Both steps are the
-// graindem default for this template (0.1 t_R of the smallest member). Printed: member-sphere
-// steps per second of each and the ratio.
+// thread, timed by the stepping loop's wall clock (as LIGGGHTS' Loop time). Both take the step
+// graindem chooses for this template (`--rule auto`, the default: 0.1 t_crit of the contact
+// rule; `rayleigh`: 0.1 t_R of the smallest member). Printed: member-sphere steps per second
+// of each and the ratio.
 #include <omp.h>
 
 #include <Eigen/SVD>
@@ -90,6 +91,7 @@ int main(int argc, char** argv) {
   std::string library = "data/nist-sand-sh/MA106A-1-fine", method = "paper",
               work = "bench_multisphere_work";
   int max_spheres = 30, clumps = 500, ranks = 1;
+  std::string rule_name = "auto";
   long long steps = 2000, fall_steps = -1, settle_steps = -1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string a = argv[i];
@@ -102,6 +104,7 @@ int main(int argc, char** argv) {
     else if (a == "--settle-steps") settle_steps = std::atoll(argv[i + 1]);
     else if (a == "--work") work = argv[i + 1];
     else if (a == "--ranks") ranks = std::atoi(argv[i + 1]);
+    else if (a == "--rule") rule_name = argv[i + 1];
     else {
       std::fprintf(stderr, "unknown option %s\n", a.c_str());
       return 2;
@@ -157,6 +160,12 @@ int main(int argc, char** argv) {
   ClumpSpec probe;
   probe.position = Vec3(0.5 * box, 0.5 * box, reach);
   scene.clumps = {probe};
+  StatusOr<TimeStepRule> rule = ParseTimeStepRule(rule_name, "--rule");
+  if (!rule.ok()) {
+    std::fprintf(stderr, "%s\n", rule.status().message().c_str());
+    return 2;
+  }
+  scene.time_step_rule = *rule;
   StatusOr<TimeStepChoice> dt = ChooseTimeStep(scene);
   if (!dt.ok()) return 1;
   double r_min = 1e9;
