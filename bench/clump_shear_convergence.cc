@@ -160,12 +160,18 @@ int main(int argc, char** argv) {
       rows.push_back({name, Shear(*sp, TimeStepRule::kContact, f, velocity)});
     }
   } else {
-    rows = {{"contact 0.025 t_crit (reference)", Shear(*sp, TimeStepRule::kContact, 0.025, velocity)},
+    rows = {{"contact 0.025 t_crit (reference)",
+             Shear(*sp, TimeStepRule::kContact, 0.025, velocity)},
             {"contact 0.1 t_crit", Shear(*sp, TimeStepRule::kContact, 0.1, velocity)}};
   }
   const Outcome fine = rows.front().second;
-  if (control) rows.push_back({"contact 0.095 t_crit (control)", Shear(*sp, TimeStepRule::kContact, 0.095, velocity)});
-  if (rayleigh) rows.push_back({"Rayleigh 0.1 t_R", Shear(*sp, TimeStepRule::kRayleigh, 0.1, velocity)});
+  if (control) {
+    rows.push_back({"contact 0.095 t_crit (control)",
+                    Shear(*sp, TimeStepRule::kContact, 0.095, velocity)});
+  }
+  if (rayleigh) {
+    rows.push_back({"Rayleigh 0.1 t_R", Shear(*sp, TimeStepRule::kRayleigh, 0.1, velocity)});
+  }
   for (const auto& [name, o] : rows) {
     std::printf("| %s | %.3e | %lld | %.0f | %.4f | %.4f | %+.2f %% | %+.2f %% |\n", name.c_str(),
                 o.dt, o.steps, o.seconds, o.peak, o.residual, 100.0 * (o.peak / fine.peak - 1.0),

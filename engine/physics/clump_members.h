@@ -34,7 +34,8 @@ class ClumpMembers {
   // (contact_kernels.h, ContactKernelArgs::active) and ReduceForces sums only their forces: the
   // others' are zero, and leaving out a +0 term changes no sum of the others (a sum that starts
   // at +0 is never −0), so the results are bitwise those of visiting every member. A member of a
-  // dense bed's clump is active where the clump meets a neighbour: ~1 in 3 for 30-member clumps.
+  // settled bed's clump is active where it meets a neighbour: 55 % of the members of the paper's
+  // 30-member clumps.
   // `block` is the force pass's block of spheres (kContactBlock).
   void SetActive(const Bodies& bodies, const NeighborList& neighbors, const WallContacts& walls,
                  Index block);

@@ -203,7 +203,9 @@ template <ContactTerms kTerms, bool kGravity, bool kIndexed>
 bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const ContactBatchLaw batch_law = SelectContactBatchLaw(kTerms.friction, kTerms.rolling,
                                                           kTerms.limit_force);
-  if (batch_law == nullptr) return ComputeContactForces<kTerms, kGravity, kIndexed>(a);  // forced scalar
+  if (batch_law == nullptr) {
+    return ComputeContactForces<kTerms, kGravity, kIndexed>(a);  // forced scalar
+  }
   constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
                  kLimitForce = kTerms.limit_force;
   const double dt = a.dt;
