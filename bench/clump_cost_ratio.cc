@@ -38,6 +38,7 @@
 #define CALLGRIND_TOGGLE_COLLECT
 #endif
 
+#include "bench/bench_templates.h"
 #include "engine/io/template_library.h"
 #include "engine/scenes/scene.h"
 #include "engine/scenes/template_shape_source.h"
@@ -52,33 +53,6 @@ double CpuSeconds() {
   timespec t;
   clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
   return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
-}
-
-StatusOr<std::vector<ShapeTemplate>> LoadTemplates(const std::string& path, bool paper,
-                                                   int max_spheres) {
-  if (!std::filesystem::is_directory(path)) return ReadTemplateLibrary(path);
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(path)) {
-    if (e.path().extension() == ".dat") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  ShapeTemplateOptions options;
-  if (paper) {
-    options.method = FillingMethod::kPaper;
-    options.filling.max_spheres = max_spheres;
-  } else {
-    options.optimized.max_spheres = max_spheres > 0 ? max_spheres : 30;
-  }
-  std::vector<ShapeTemplate> out;
-  for (const std::string& f : files) {
-    StatusOr<ShSurface> surface = ReadNistShFile(f);
-    if (!surface.ok()) return surface.status();
-    StatusOr<ShapeTemplate> t =
-        BuildShapeTemplate(*surface, std::filesystem::path(f).stem().string(), f, options);
-    if (!t.ok()) return t.status();
-    out.push_back(std::move(*t));
-  }
-  return out;
 }
 
 // Raw dump of a WorldState (bench cache only).
@@ -255,7 +229,7 @@ int main(int argc, char** argv) {
                           std::to_string(max_spheres) + "_" + std::to_string(clumps);
   const std::string filled = work + "/templates_" + tag + ".h5";
   const bool folder = std::filesystem::is_directory(library);
-  auto lib = LoadTemplates(folder && std::filesystem::exists(filled) ? filled : library,
+  auto lib = bench::LoadBenchTemplates(folder && std::filesystem::exists(filled) ? filled : library,
                            method == "paper", max_spheres);
   if (folder && lib.ok() && !std::filesystem::exists(filled)) {
     std::filesystem::create_directories(work);

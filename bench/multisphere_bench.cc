@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_templates.h"
 #include "engine/io/template_library.h"
 #include "engine/scenes/scene.h"
 #include "engine/scenes/template_shape_source.h"
@@ -38,30 +39,6 @@
 namespace {
 
 using namespace graindem;
-
-StatusOr<std::vector<ShapeTemplate>> LoadTemplates(const std::string& path, bool paper,
-                                                   int max_spheres) {
-  if (!std::filesystem::is_directory(path)) return ReadTemplateLibrary(path);
-  std::vector<std::string> files;
-  for (const auto& e : std::filesystem::directory_iterator(path)) {
-    if (e.path().extension() == ".dat") files.push_back(e.path().string());
-  }
-  std::sort(files.begin(), files.end());
-  ShapeTemplateOptions options;
-  if (paper) {
-    options.method = FillingMethod::kPaper;
-    options.filling.max_spheres = max_spheres;
-  } else {
-    options.optimized.max_spheres = max_spheres;
-  }
-  if (files.empty()) return NotFound(path + ": no .dat files");
-  StatusOr<ShSurface> surface = ReadNistShFile(files.front());  // the first template only
-  if (!surface.ok()) return surface.status();
-  StatusOr<ShapeTemplate> t = BuildShapeTemplate(
-      *surface, std::filesystem::path(files.front()).stem().string(), files.front(), options);
-  if (!t.ok()) return t.status();
-  return std::vector<ShapeTemplate>{std::move(*t)};
-}
 
 // Rotation R and translation t with x ≈ R o + t in the least-squares sense (Kabsch).
 void FitPose(const std::vector<Vec3>& o, const Vec3* x, Vec3& t, Quat& q, double& residual) {
@@ -115,7 +92,7 @@ int main(int argc, char** argv) {
     return 1;
   }
   omp_set_num_threads(1);
-  auto lib = LoadTemplates(library, method == "paper", max_spheres);
+  auto lib = bench::LoadBenchTemplates(library, method == "paper", max_spheres, 1);
   if (!lib.ok() || lib->empty()) {
     std::fprintf(stderr, "%s: %s\n", library.c_str(),
                  lib.ok() ? "no templates" : lib.status().message().c_str());
