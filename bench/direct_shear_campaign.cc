@@ -7,7 +7,8 @@
 //   --count 770          spheres (paper: 18.29 g ≈ 6500 spheres); --count 0 uses --mass_g
 //   --velocity_mm_s 20   shear velocity (paper 1 mm/s); the printed inertial number shows the
 //                        test stays quasi-static (I < 1e-3 averaged over the height)
-//   --fraction 0.2       time step / Rayleigh time (paper 0.1)
+//   --fraction 0.2       time step / Rayleigh time (paper 0.1); clumps step on the contact rule
+//                        (the default `auto`), --contact_fraction (time step / t_crit, 0 → 0.1)
 // Variants (one at a time, docs/validation.md): --wall_friction (default 0, the walls keep the
 // consolidation's μ = 0),
 // --friction (particles in shear, 0.4), --consolidation_friction (0, paper), --peak_window
@@ -16,7 +17,10 @@
 // Clumps: --templates LIB.h5 (a template library, `graindem templates build … -o LIB.h5`): every
 // particle is a template drawn at random, scaled to the drawn equivalent diameter, randomly
 // oriented (engine/scenes/template_shape_source.h).
-// Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --seed,
+// Size distribution (1–2 mm): --basis number|mass (uniform by number, the default, or by mass as
+// LIGGGHTS' particledistribution/discrete).
+// Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --concurrent
+// (tests at once, each on threads / concurrent engine threads), --seed,
 // --output (campaign HDF5 file).
 #include <omp.h>
 
@@ -40,10 +44,10 @@ using namespace graindem;
 int main(int argc, char** argv) {
   double box_mm = 15.0, height_mm = 0.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
   double wall_friction = 0.0, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
-  double servo_gain = 0.3;
-  std::string moving_half = "lower", force = "moving", area = "nominal";
+  double servo_gain = 0.3, contact_fraction = 0.0;
+  std::string moving_half = "lower", force = "moving", area = "nominal", basis = "number";
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
-  int count = 770, threads = 0;
+  int count = 770, threads = 0, concurrent = 1;
   unsigned long seed = 1;
   std::string output, templates;
   double clump_volume_share = 1.0;  // mean clump volume / particle volume over the templates
@@ -56,6 +60,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--mass_g")) mass_g = std::atof(v);
     else if (!std::strcmp(f, "--velocity_mm_s")) velocity_mm_s = std::atof(v);
     else if (!std::strcmp(f, "--fraction")) fraction = std::atof(v);
+    else if (!std::strcmp(f, "--contact_fraction")) contact_fraction = std::atof(v);
     else if (!std::strcmp(f, "--wall_friction")) wall_friction = std::atof(v);
     else if (!std::strcmp(f, "--friction")) friction = std::atof(v);
     else if (!std::strcmp(f, "--consolidation_friction")) consolidation_friction = std::atof(v);
@@ -64,6 +69,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--moving_half")) moving_half = v;
     else if (!std::strcmp(f, "--force")) force = v;
     else if (!std::strcmp(f, "--area")) area = v;
+    else if (!std::strcmp(f, "--basis")) basis = v;
     else if (!std::strcmp(f, "--stresses_kpa")) {
       stresses_kpa.clear();
       for (const char* p = v; *p != '\0';) {
@@ -74,6 +80,7 @@ int main(int argc, char** argv) {
       }
     }
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
+    else if (!std::strcmp(f, "--concurrent")) concurrent = std::atoi(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--output")) output = v;
     else if (!std::strcmp(f, "--templates")) templates = v;
@@ -90,11 +97,17 @@ int main(int argc, char** argv) {
   s.count = count;
   s.total_mass_kg = mass_g * 1e-3;
   s.seed = seed;
+  if (basis == "mass") s.sizes.basis = SizeBasis::kByMass;
+  else if (basis != "number") {
+    std::fprintf(stderr, "--basis %s: allowed number, mass\n", basis.c_str());
+    return 2;
+  }
   s.rayleigh_fraction = fraction;
   s.consolidation.wall_speed_m_s = 0.1;
   s.consolidation.max_time_s = 2.0;
   c.shear.shear_velocity_m_s = velocity_mm_s * 1e-3;
   c.shear.rayleigh_fraction = fraction;
+  s.contact_fraction = c.shear.contact_fraction = contact_fraction;
   if (!templates.empty()) {
     auto lib = ReadTemplateLibrary(templates);
     if (!lib.ok()) {
@@ -146,6 +159,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   c.shear.keep_force_chains = !output.empty();
+  c.concurrent_tests = concurrent;
   c.progress = [](const std::string& line) {
     std::printf("  %s\n", line.c_str());
     std::fflush(stdout);
@@ -153,13 +167,13 @@ int main(int argc, char** argv) {
   std::printf("direct shear campaign (%s): box %.1f mm x %.1f mm, %s, v = %.1f mm/s, "
               "dt = %.2f t_R, friction %.2f, wall friction %.2f, consolidation friction %.2f, "
               "peak window %.2f%%, moving half %s, force on %s half, %s area, servo gain %.2f, "
-              "%d threads\n",
+              "%d threads, %d tests at once\n",
               templates.empty() ? "spheres" : "clumps", box_mm, box_mm,
               count > 0 ? (std::to_string(count) + " particles").c_str()
                         : (std::to_string(mass_g) + " g").c_str(),
               velocity_mm_s, fraction, friction, wall_friction, consolidation_friction,
               100.0 * peak_window, moving_half.c_str(), force.c_str(), area.c_str(), servo_gain,
-              omp_get_max_threads());
+              omp_get_max_threads(), concurrent);
   const auto t0 = std::chrono::steady_clock::now();
   auto r = RunCampaign(c);
   if (!r.ok()) {
@@ -167,7 +181,8 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  std::printf("\n%d %s\n", r->bodies, templates.empty() ? "spheres" : "clumps");
+  std::printf("\n%d %s; time step: %s\n", r->bodies, templates.empty() ? "spheres" : "clumps",
+              r->tests.front().shear.time_step_rule.c_str());
   std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "sigma_n", "e0", "peak tau",
               "peak at ratio", "resid tau", "max dilat.", "sn rms", "I (mean)", "wall");
   std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "[kPa]", "[-]", "[kPa]", "[%]",

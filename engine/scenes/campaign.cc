@@ -1,7 +1,14 @@
 #include "engine/scenes/campaign.h"
 
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cstdio>
+#include <mutex>
+#include <optional>
+#include <thread>
 
 namespace graindem {
 
@@ -15,6 +22,10 @@ Status ValidateCampaignOptions(const CampaignOptions& o) {
       return InvalidArgument("campaign.normal_stresses_pa[" + std::to_string(k) +
                              "] is outside the allowed range (0, inf) Pa");
     }
+  }
+  if (o.concurrent_tests < 1 || o.concurrent_tests > 64) {
+    return InvalidArgument("campaign.concurrent_tests is " + std::to_string(o.concurrent_tests) +
+                           ", outside the allowed range [1, 64]");
   }
   return Status::Ok();
 }
@@ -57,40 +68,77 @@ Status FitCampaign(const CampaignOptions& o, CampaignResult* result) {
   return Status::Ok();
 }
 
+namespace {
+
+// Test k of the campaign: its specimen from the shared loose sample, then its shear test.
+StatusOr<CampaignTest> RunCampaignTest(const CampaignOptions& o, const LooseSample& sample,
+                                       size_t k, std::mutex& progress_mutex) {
+  const double sn = o.normal_stresses_pa[k];
+  StatusOr<Specimen> specimen = ConsolidateSpecimen(sample, CampaignSpecimenOptions(o, k));
+  if (!specimen.ok()) return specimen.status();
+  char line[256];
+  if (o.progress) {
+    std::snprintf(line, sizeof line,
+                  "specimen %.0f kPa: e = %.4f, Z = %.2f, equilibrium %s, %.1f s wall", sn / 1e3,
+                  specimen->state.void_ratio, specimen->state.coordination.z,
+                  specimen->state.equilibrium ? "yes" : "no", specimen->run.wall_seconds);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    o.progress(line);
+  }
+  StatusOr<ShearResult> shear = RunDirectShear(specimen.value(), CampaignShearOptions(o, k));
+  if (!shear.ok()) return shear.status();
+  if (o.progress) {
+    std::snprintf(line, sizeof line,
+                  "shear %.0f kPa: peak %.2f kPa at %.1f%%, residual %.2f kPa, max dilation "
+                  "%.2f%%, sigma_n rms deviation %.2f%%, %.1f s wall",
+                  sn / 1e3, shear->peak_shear_stress_pa / 1e3, 100.0 * shear->peak_shear_ratio,
+                  shear->residual_shear_stress_pa / 1e3, 100.0 * shear->max_dilation,
+                  100.0 * shear->normal_stress_rms_deviation, shear->wall_seconds);
+    std::lock_guard<std::mutex> lock(progress_mutex);
+    o.progress(line);
+  }
+  return MakeCampaignTest(sn, specimen.value(), std::move(shear.value()));
+}
+
+}  // namespace
+
 StatusOr<CampaignResult> RunCampaign(const CampaignOptions& o) {
   if (Status s = ValidateCampaignOptions(o); !s.ok()) return s;
   const auto start = std::chrono::steady_clock::now();
   // One loose sample for every test: the specimens differ only in their consolidation stress.
   StatusOr<LooseSample> sample = InsertLooseSample(o.specimen);
   if (!sample.ok()) return sample.status();
+  const size_t n = o.normal_stresses_pa.size();
+  std::vector<std::optional<StatusOr<CampaignTest>>> tests(n);
+  std::mutex progress_mutex;
+  const size_t workers = std::min(n, static_cast<size_t>(o.concurrent_tests));
+  if (workers <= 1) {
+    for (size_t k = 0; k < n; ++k) {
+      tests[k] = RunCampaignTest(o, sample.value(), k, progress_mutex);
+      if (!tests[k]->ok()) return tests[k]->status();
+    }
+  } else {
+    // Tests taken in order by `workers` threads; each sets its own OpenMP thread count (an
+    // ICV of the calling thread).
+    const int engine_threads = std::max(1, omp_get_max_threads() / static_cast<int>(workers));
+    std::atomic<size_t> next{0};
+    std::vector<std::thread> pool;
+    for (size_t w = 0; w < workers; ++w) {
+      pool.emplace_back([&] {
+        omp_set_num_threads(engine_threads);
+        for (size_t k = next++; k < n; k = next++) {
+          tests[k] = RunCampaignTest(o, sample.value(), k, progress_mutex);
+        }
+      });
+    }
+    for (std::thread& t : pool) t.join();
+    for (auto& t : tests) {
+      if (!t->ok()) return t->status();
+    }
+  }
   CampaignResult result;
   result.bodies = sample->bodies.size();
-  for (size_t k = 0; k < o.normal_stresses_pa.size(); ++k) {
-    const double sn = o.normal_stresses_pa[k];
-    StatusOr<Specimen> specimen =
-        ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(o, k));
-    if (!specimen.ok()) return specimen.status();
-    char line[256];
-    if (o.progress) {
-      std::snprintf(line, sizeof line,
-                    "specimen %.0f kPa: e = %.4f, Z = %.2f, equilibrium %s, %.1f s wall", sn / 1e3,
-                    specimen->state.void_ratio, specimen->state.coordination.z,
-                    specimen->state.equilibrium ? "yes" : "no", specimen->run.wall_seconds);
-      o.progress(line);
-    }
-    StatusOr<ShearResult> shear = RunDirectShear(specimen.value(), CampaignShearOptions(o, k));
-    if (!shear.ok()) return shear.status();
-    if (o.progress) {
-      std::snprintf(line, sizeof line,
-                    "shear %.0f kPa: peak %.2f kPa at %.1f%%, residual %.2f kPa, max dilation "
-                    "%.2f%%, sigma_n rms deviation %.2f%%, %.1f s wall",
-                    sn / 1e3, shear->peak_shear_stress_pa / 1e3, 100.0 * shear->peak_shear_ratio,
-                    shear->residual_shear_stress_pa / 1e3, 100.0 * shear->max_dilation,
-                    100.0 * shear->normal_stress_rms_deviation, shear->wall_seconds);
-      o.progress(line);
-    }
-    result.tests.push_back(MakeCampaignTest(sn, specimen.value(), std::move(shear.value())));
-  }
+  for (auto& t : tests) result.tests.push_back(std::move(t->value()));
   if (Status s = FitCampaign(o, &result); !s.ok()) return s;
   result.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

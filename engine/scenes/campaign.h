@@ -19,7 +19,12 @@ struct CampaignOptions {
   DirectShearOptions shear;  // normal_stress_pa is set per test
   std::vector<double> normal_stresses_pa = {25e3, 50e3, 75e3, 100e3};
   MohrCoulombIntercept intercept = MohrCoulombIntercept::kFree;
-  // Called after each specimen and each test with a one-line account.
+  // Tests run at once (1 → one after another). Each runs on its own thread with
+  // max(1, OpenMP threads / concurrent_tests) engine threads, so two tests at once on two cores
+  // use both without the fork/join of a shared step. The results are the same as one after
+  // another (each test is deterministic for its thread count; docs/engine.md, "Determinism").
+  int concurrent_tests = 1;
+  // Called after each specimen and each test with a one-line account (serialised).
   std::function<void(const std::string&)> progress;
 };
 

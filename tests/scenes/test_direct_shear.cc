@@ -273,7 +273,30 @@ TEST(Campaign, TwoStressesGiveAMohrCoulombLine) {
   EXPECT_EQ(h5::ReadDoubles(file, "/table/peak_shear_stress_pa").size(), 2u);
   file.close();
   std::filesystem::remove(path);
-  EXPECT_FALSE(RunCampaign(CampaignOptions{c.specimen, c.shear, {50e3}, {}, {}}).ok());
+  CampaignOptions one = c;
+  one.normal_stresses_pa = {50e3};
+  EXPECT_FALSE(RunCampaign(one).ok());
+  CampaignOptions none = c;
+  none.concurrent_tests = 0;
+  EXPECT_NE(RunCampaign(none).status().message().find("campaign.concurrent_tests"),
+            std::string::npos);
+
+  // Both tests at once, one engine thread each: the same results bit for bit as one after
+  // another (each test is deterministic and does not depend on the other).
+  CampaignOptions both = c;
+  both.concurrent_tests = 2;
+  auto r2 = RunCampaign(both);
+  ASSERT_TRUE(r2.ok()) << r2.status().message();
+  ASSERT_EQ(r2->tests.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(r2->tests[k].normal_stress_pa, r->tests[k].normal_stress_pa);
+    EXPECT_EQ(r2->tests[k].specimen.void_ratio, r->tests[k].specimen.void_ratio);
+    EXPECT_EQ(r2->tests[k].shear.peak_shear_stress_pa, r->tests[k].shear.peak_shear_stress_pa);
+    EXPECT_EQ(r2->tests[k].shear.residual_shear_stress_pa,
+              r->tests[k].shear.residual_shear_stress_pa);
+    EXPECT_EQ(r2->tests[k].shear.series.size(), r->tests[k].shear.series.size());
+  }
+  EXPECT_EQ(r2->peak_fit.friction_angle_deg, r->peak_fit.friction_angle_deg);
 }
 
 }  // namespace
