@@ -33,6 +33,7 @@ double CpuNow() {
 SpecimenOptions SmallSpecimen(std::uint64_t seed) {
   SpecimenOptions o;
   o.count = 400;
+  o.sizes.basis = SizeBasis::kByNumber;  // as measured in docs/performance.md
   o.box_x_m = o.box_y_m = 10e-3;
   o.height_m = 30e-3;
   o.rayleigh_fraction = 0.2;

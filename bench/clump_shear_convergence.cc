@@ -131,6 +131,7 @@ int main(int argc, char** argv) {
   }
   SpecimenOptions so;
   so.count = clumps;
+  so.sizes.basis = SizeBasis::kByNumber;  // as measured in docs/performance.md
   so.box_x_m = so.box_y_m = 10e-3;
   so.height_m = 60e-3;
   so.shape_source = std::make_shared<TemplateShapeSource>(std::move(*source));

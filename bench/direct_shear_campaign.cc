@@ -6,7 +6,9 @@
 //   --box_mm 15          box width (paper 25 mm); specimen height/width kept ≈ the paper's 0.7
 //   --count 770          spheres (paper: 18.29 g ≈ 6500 spheres); --count 0 uses --mass_g
 //   --velocity_mm_s 20   shear velocity (paper 1 mm/s); the printed inertial number shows the
-//                        test stays quasi-static (I < 1e-3 averaged over the height)
+//                        test stays quasi-static (I < 1e-3 averaged over the height);
+//                        --inertial_number I instead shears each specimen at the velocity of
+//                        that inertial number (as the accuracy presets; docs/direct-shear.md)
 //   --fraction 0.2       time step / Rayleigh time (paper 0.1); clumps step on the contact rule
 //                        (the default `auto`), --contact_fraction (time step / t_crit, 0 → 0.1)
 // Variants (one at a time, docs/validation.md): --wall_friction (default 0, the walls keep the
@@ -17,8 +19,9 @@
 // Clumps: --templates LIB.h5 (a template library, `graindem templates build … -o LIB.h5`): every
 // particle is a template drawn at random, scaled to the drawn equivalent diameter, randomly
 // oriented (engine/scenes/template_shape_source.h).
-// Size distribution (1–2 mm): --basis number|mass (uniform by number, the default, or by mass as
-// LIGGGHTS' particledistribution/discrete).
+// Size distribution (1–2 mm): --basis mass|number (uniform by mass, the engine's default and
+// LIGGGHTS' particledistribution/discrete, or by number; the 15 mm tables of docs/validation.md
+// before 2026-12-17 are by number).
 // Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --concurrent
 // (tests at once, each on threads / concurrent engine threads), --seed,
 // --output (campaign HDF5 file).
@@ -44,8 +47,8 @@ using namespace graindem;
 int main(int argc, char** argv) {
   double box_mm = 15.0, height_mm = 0.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
   double wall_friction = 0.0, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
-  double servo_gain = 0.3, contact_fraction = 0.0;
-  std::string moving_half = "lower", force = "moving", area = "nominal", basis = "number";
+  double servo_gain = 0.3, contact_fraction = 0.0, inertial_number = 0.0;
+  std::string moving_half = "lower", force = "moving", area = "nominal", basis = "mass";
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
   int count = 770, threads = 0, concurrent = 1;
   unsigned long seed = 1;
@@ -59,6 +62,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--count")) count = std::atoi(v);
     else if (!std::strcmp(f, "--mass_g")) mass_g = std::atof(v);
     else if (!std::strcmp(f, "--velocity_mm_s")) velocity_mm_s = std::atof(v);
+    else if (!std::strcmp(f, "--inertial_number")) inertial_number = std::atof(v);
     else if (!std::strcmp(f, "--fraction")) fraction = std::atof(v);
     else if (!std::strcmp(f, "--contact_fraction")) contact_fraction = std::atof(v);
     else if (!std::strcmp(f, "--wall_friction")) wall_friction = std::atof(v);
@@ -97,8 +101,9 @@ int main(int argc, char** argv) {
   s.count = count;
   s.total_mass_kg = mass_g * 1e-3;
   s.seed = seed;
-  if (basis == "mass") s.sizes.basis = SizeBasis::kByMass;
-  else if (basis != "number") {
+  if (basis == "number") s.sizes.basis = SizeBasis::kByNumber;
+  else if (basis == "mass") s.sizes.basis = SizeBasis::kByMass;
+  else {
     std::fprintf(stderr, "--basis %s: allowed number, mass\n", basis.c_str());
     return 2;
   }
@@ -106,6 +111,7 @@ int main(int argc, char** argv) {
   s.consolidation.wall_speed_m_s = 0.1;
   s.consolidation.max_time_s = 2.0;
   c.shear.shear_velocity_m_s = velocity_mm_s * 1e-3;
+  c.shear.max_inertial_number = inertial_number;
   c.shear.rayleigh_fraction = fraction;
   s.contact_fraction = c.shear.contact_fraction = contact_fraction;
   if (!templates.empty()) {
@@ -164,14 +170,18 @@ int main(int argc, char** argv) {
     std::printf("  %s\n", line.c_str());
     std::fflush(stdout);
   };
-  std::printf("direct shear campaign (%s): box %.1f mm x %.1f mm, %s, v = %.1f mm/s, "
+  std::printf("direct shear campaign (%s): box %.1f mm x %.1f mm, %s, 1-2 mm by %s, "
+              "v = %s, "
               "dt = %.2f t_R, friction %.2f, wall friction %.2f, consolidation friction %.2f, "
               "peak window %.2f%%, moving half %s, force on %s half, %s area, servo gain %.2f, "
               "%d threads, %d tests at once\n",
               templates.empty() ? "spheres" : "clumps", box_mm, box_mm,
               count > 0 ? (std::to_string(count) + " particles").c_str()
                         : (std::to_string(mass_g) + " g").c_str(),
-              velocity_mm_s, fraction, friction, wall_friction, consolidation_friction,
+              basis.c_str(),
+              inertial_number > 0.0 ? ("from I = " + std::to_string(inertial_number)).c_str()
+                                    : (std::to_string(velocity_mm_s) + " mm/s").c_str(),
+              fraction, friction, wall_friction, consolidation_friction,
               100.0 * peak_window, moving_half.c_str(), force.c_str(), area.c_str(), servo_gain,
               omp_get_max_threads(), concurrent);
   const auto t0 = std::chrono::steady_clock::now();
@@ -183,20 +193,21 @@ int main(int argc, char** argv) {
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   std::printf("\n%d %s; time step: %s\n", r->bodies, templates.empty() ? "spheres" : "clumps",
               r->tests.front().shear.time_step_rule.c_str());
-  std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "sigma_n", "e0", "peak tau",
-              "peak at ratio", "resid tau", "max dilat.", "sn rms", "I (mean)", "wall");
-  std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s\n", "[kPa]", "[-]", "[kPa]", "[%]",
-              "[kPa]", "[%]", "[%]", "[-]", "[s]");
+  std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s %10s\n", "sigma_n", "e0",
+              "peak tau", "peak at ratio", "resid tau", "max dilat.", "sn rms", "I (mean)", "v",
+              "wall");
+  std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s %10s\n", "[kPa]", "[-]", "[kPa]",
+              "[%]", "[kPa]", "[%]", "[%]", "[-]", "[mm/s]", "[s]");
   for (const CampaignTest& t : r->tests) {
     double inertial = 0.0;
     for (const ShearSample& p : t.shear.series) inertial += p.inertial_number;
     inertial /= static_cast<double>(t.shear.series.size());
-    std::printf("%10.1f %10.4f %12.2f %14.1f %12.2f %12.2f %10.2f %10.1e %10.1f\n",
+    std::printf("%10.1f %10.4f %12.2f %14.1f %12.2f %12.2f %10.2f %10.1e %10.2f %10.1f\n",
                 t.normal_stress_pa / 1e3, t.specimen.void_ratio,
                 t.shear.peak_shear_stress_pa / 1e3, 100.0 * t.shear.peak_shear_ratio,
                 t.shear.residual_shear_stress_pa / 1e3, 100.0 * t.shear.max_dilation,
                 100.0 * t.shear.normal_stress_rms_deviation, inertial,
-                t.specimen_run.wall_seconds + t.shear.wall_seconds);
+                1e3 * t.shear.rate.velocity_m_s, t.specimen_run.wall_seconds + t.shear.wall_seconds);
   }
   if (!templates.empty()) {
     // e0 above uses the particles' (templates') volumes, as the paper's Fig. 8; clumps that

@@ -144,6 +144,7 @@ int main() {
   {
     SpecimenOptions o;
     o.count = 150;
+    o.sizes.basis = SizeBasis::kByNumber;  // the scene as since 566f723 (the default is by mass now)
     o.box_x_m = o.box_y_m = 8e-3;
     o.height_m = 16e-3;
     o.rayleigh_fraction = 0.2;

@@ -37,6 +37,10 @@ void AddLabFlags(CLI::App* s, LabFlags& f) {
                 "sets the time step and the shear velocity (docs/performance.md)")
       ->check(CLI::IsMember({"fast", "default", "accurate"}));
   s->add_option("--seed", f.seed, "random seed of the insertion (default 1)");
+  s->add_option("--size-basis", f.size_basis,
+                "sizes 1-2 mm uniform by mass (default; the paper's grain count, LIGGGHTS' mass "
+                "fractions) or by number (docs/direct-shear.md)")
+      ->check(CLI::IsMember({"mass", "number"}));
 }
 
 namespace {
@@ -94,6 +98,8 @@ bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) 
   sp.set_target_stress_pa(f.target_stress_pa);
   sp.set_rayleigh_fraction(f.rayleigh_fraction);
   sp.set_seed(f.seed);
+  if (f.size_basis == "number") sp.set_size_basis(v1::SIZE_BASIS_BY_NUMBER);
+  if (f.size_basis == "mass") sp.set_size_basis(v1::SIZE_BASIS_BY_MASS);
   v1::ShearOptions sh;
   sh.set_normal_stress_pa(f.normal_stress_pa);
   sh.set_shear_velocity_m_s(f.shear_velocity_m_s);

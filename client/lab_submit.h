@@ -31,6 +31,7 @@ struct LabFlags {
   // --shear-velocity). Empty → the knobs.
   std::string accuracy;
   std::uint64_t seed = 0;
+  std::string size_basis;  // --size-basis mass|number; empty → the server default (by mass)
 
   bool any() const { return shear_test || specimen || campaign; }
 };

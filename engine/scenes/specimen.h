@@ -39,11 +39,14 @@ enum class SizeBasis {
   kByNumber,  // every particle's d drawn uniformly from [d_min, d_max]
   kByMass,    // the mass (volume) is spread uniformly over [d_min, d_max]: number density ∝ d⁻³
 };
+// The default is by mass: the paper's 18.29 g of 1–2 mm grains counted ≈ 6500, and only the mass
+// basis comes near it (≈ 5040 grains against ≈ 3580 by number); LIGGGHTS' discrete distributions
+// are mass fractions too (docs/direct-shear.md, "Size basis").
 
 struct SizeDistribution {
   double diameter_min_m = 1e-3;  // volume-equivalent diameter
   double diameter_max_m = 2e-3;
-  SizeBasis basis = SizeBasis::kByNumber;
+  SizeBasis basis = SizeBasis::kByMass;
 };
 
 // One particle in its body frame (origin at the centre of mass, principal axes).

@@ -137,8 +137,8 @@ StatusOr<SpecimenOptions> SpecimenOptionsFromProto(const v1::SpecimenSpec& spec,
   Set(spec.total_mass_kg(), o.total_mass_kg);
   Set(spec.diameter_min_m(), o.sizes.diameter_min_m);
   Set(spec.diameter_max_m(), o.sizes.diameter_max_m);
-  o.sizes.basis = spec.size_basis() == v1::SIZE_BASIS_BY_MASS ? SizeBasis::kByMass
-                                                              : SizeBasis::kByNumber;
+  o.sizes.basis = spec.size_basis() == v1::SIZE_BASIS_BY_NUMBER ? SizeBasis::kByNumber
+                                                                : SizeBasis::kByMass;
   Set(spec.target_stress_pa(), o.consolidation.target_stress_pa);
   StatusOr<const AccuracyPreset*> preset = PresetFromProto(spec.accuracy(), f);
   if (!preset.ok()) return preset.status();
@@ -313,11 +313,13 @@ StatusOr<CampaignOptions> CampaignOptionsFromProto(const v1::CampaignSpec& spec,
 double EstimatedParticleCount(const SpecimenOptions& o) {
   if (o.count > 0) return o.count;
   const double d0 = o.sizes.diameter_min_m, d1 = o.sizes.diameter_max_m;
-  // Mean of d³ for d uniform in [d0, d1] (by number); by mass the number is larger, bounded by
-  // the count of the smallest particles.
-  const double mean_d3 = o.sizes.basis == SizeBasis::kByNumber
-                             ? (std::pow(d1, 4) - std::pow(d0, 4)) / (4.0 * (d1 - d0 + 1e-300))
-                             : d0 * d0 * d0;
+  // Mean of d³: by number (d uniform in [d0, d1]) (d1⁴ − d0⁴) / (4 (d1 − d0)); by mass (number
+  // density ∝ d⁻³) 2 (d1 − d0) / (d0⁻² − d1⁻²); d0³ when d0 = d1.
+  const double mean_d3 =
+      !(d1 > d0) ? d0 * d0 * d0
+      : o.sizes.basis == SizeBasis::kByNumber
+          ? (std::pow(d1, 4) - std::pow(d0, 4)) / (4.0 * (d1 - d0))
+          : 2.0 * (d1 - d0) / (1.0 / (d0 * d0) - 1.0 / (d1 * d1));
   const double mean_mass = std::numbers::pi / 6.0 * std::max(mean_d3, 1e-300) * o.density_kg_m3;
   return o.total_mass_kg / mean_mass;
 }

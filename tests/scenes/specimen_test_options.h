@@ -10,6 +10,7 @@ namespace graindem::testing {
 inline SpecimenOptions SmallSpecimen(int count, double box, double height, double stress) {
   SpecimenOptions o;
   o.count = count;
+  o.sizes.basis = SizeBasis::kByNumber;  // the tests' expectations are for sizes by number
   o.box_x_m = o.box_y_m = box;
   o.height_m = height;
   o.rayleigh_fraction = 0.2;
