@@ -26,6 +26,7 @@
 // (tests at once, each on threads / concurrent engine threads), --seed,
 // --output (campaign HDF5 file).
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -191,6 +192,10 @@ int main(int argc, char** argv) {
     return 1;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);  // CPU time of every thread: the cost on a shared machine
+  const double cpu = static_cast<double>(usage.ru_utime.tv_sec + usage.ru_stime.tv_sec) +
+                     1e-6 * static_cast<double>(usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
   std::printf("\n%d %s; time step: %s\n", r->bodies, templates.empty() ? "spheres" : "clumps",
               r->tests.front().shear.time_step_rule.c_str());
   std::printf("%10s %10s %12s %14s %12s %12s %10s %10s %10s %10s\n", "sigma_n", "e0",
@@ -207,7 +212,8 @@ int main(int argc, char** argv) {
                 t.shear.peak_shear_stress_pa / 1e3, 100.0 * t.shear.peak_shear_ratio,
                 t.shear.residual_shear_stress_pa / 1e3, 100.0 * t.shear.max_dilation,
                 100.0 * t.shear.normal_stress_rms_deviation, inertial,
-                1e3 * t.shear.rate.velocity_m_s, t.specimen_run.wall_seconds + t.shear.wall_seconds);
+                1e3 * t.shear.rate.velocity_m_s,
+                t.specimen_run.wall_seconds + t.shear.wall_seconds);
   }
   if (!templates.empty()) {
     // e0 above uses the particles' (templates') volumes, as the paper's Fig. 8; clumps that
@@ -227,7 +233,7 @@ int main(int argc, char** argv) {
   std::printf("residual: phi = %5.1f deg, c = %6.2f kPa, R^2 = %.4f     37 deg | 43 deg\n",
               r->residual_fit.friction_angle_deg, r->residual_fit.cohesion_pa / 1e3,
               r->residual_fit.r_squared);
-  std::printf("wall time: %.1f s\n", wall);
+  std::printf("wall time: %.1f s, CPU time %.1f s (all threads)\n", wall, cpu);
 
   // The same tests read with other conventions (no new simulation): raw peak (largest 0.2%
   // interval), force on the fixed half, per-test secant angles atan(τ/σn), the line through
@@ -303,11 +309,11 @@ int main(int argc, char** argv) {
               f_pp.friction_angle_deg, f_pp.cohesion_pa / 1e3, f_pr.friction_angle_deg,
               f_pr.cohesion_pa / 1e3);
   std::printf("SUMMARY peak %.1f deg (c %.2f kPa, R2 %.3f) residual %.1f deg (c %.2f kPa, R2 "
-              "%.3f) e0 %.3f..%.3f wall %.0f s\n",
+              "%.3f) e0 %.3f..%.3f wall %.0f s cpu %.0f s\n",
               r->peak_fit.friction_angle_deg, r->peak_fit.cohesion_pa / 1e3,
               r->peak_fit.r_squared, r->residual_fit.friction_angle_deg,
               r->residual_fit.cohesion_pa / 1e3, r->residual_fit.r_squared,
-              r->tests.back().specimen.void_ratio, r->tests.front().specimen.void_ratio, wall);
+              r->tests.back().specimen.void_ratio, r->tests.front().specimen.void_ratio, wall, cpu);
   // The curves of docs/validation.md: shear stress and dilation vs shear ratio.
   std::printf("\ncurves: shear ratio [%%], then tau [kPa] and dilation [%%] per sigma_n\n");
   const size_t n = r->tests.front().shear.series.size();
