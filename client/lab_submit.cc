@@ -34,8 +34,10 @@ void AddLabFlags(CLI::App* s, LabFlags& f) {
   s->add_option("--accuracy", f.accuracy,
                 "accuracy preset of the specimen and the shear test: fast (0.2 t_R, inertial "
                 "number <= 1e-3), default (0.1 t_R, I <= 3e-4) or accurate (0.05 t_R, I <= 1e-4); "
-                "sets the time step and the shear velocity (docs/performance.md)")
-      ->check(CLI::IsMember({"fast", "default", "accurate"}));
+                "or campaign (0.1 t_R, I <= 1e-3: measured on the paper's whole campaign, "
+                "docs/validation.md); sets the time step and the shear velocity "
+                "(docs/performance.md)")
+      ->check(CLI::IsMember({"fast", "default", "accurate", "campaign"}));
   s->add_option("--seed", f.seed, "random seed of the insertion (default 1)");
   s->add_option("--size-basis", f.size_basis,
                 "sizes 1-2 mm uniform by mass (default; the paper's grain count, LIGGGHTS' mass "
@@ -49,6 +51,7 @@ v1::Accuracy AccuracyFromName(const std::string& name) {
   if (name == "fast") return v1::ACCURACY_FAST;
   if (name == "default") return v1::ACCURACY_DEFAULT;
   if (name == "accurate") return v1::ACCURACY_ACCURATE;
+  if (name == "campaign") return v1::ACCURACY_CAMPAIGN;
   return v1::ACCURACY_UNSPECIFIED;
 }
 
@@ -57,6 +60,7 @@ std::string AccuracyName(v1::Accuracy a) {
     case v1::ACCURACY_FAST: return "fast";
     case v1::ACCURACY_DEFAULT: return "default";
     case v1::ACCURACY_ACCURATE: return "accurate";
+    case v1::ACCURACY_CAMPAIGN: return "campaign";
     default: return "";
   }
 }
@@ -71,7 +75,7 @@ bool LabSpecFromFlags(const LabFlags& f, v1::JobSpec* spec, std::string* error) 
   }
   const v1::Accuracy accuracy = AccuracyFromName(f.accuracy);
   if (!f.accuracy.empty() && accuracy == v1::ACCURACY_UNSPECIFIED) {
-    *error = "--accuracy " + f.accuracy + ": not one of fast, default, accurate";
+    *error = "--accuracy " + f.accuracy + ": not one of fast, default, accurate, campaign";
     return false;
   }
   if (accuracy != v1::ACCURACY_UNSPECIFIED && f.rayleigh_fraction != 0.0) {

@@ -53,12 +53,26 @@ inline constexpr AccuracyPreset kDefaultAccuracy{"default", 0.1, 3e-4, 1 << 13, 
 inline constexpr AccuracyPreset kAccurateAccuracy{"accurate", 0.05, 1e-4, 1 << 16, 16,
                                                   0.01, 2e-4, 4e-4};
 
+// The three tiers, cheapest first.
 inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets{kFastAccuracy, kDefaultAccuracy,
                                                                 kAccurateAccuracy};
 
-// The preset of that name ("fast", "default", "accurate"), or nullptr.
+// The campaign preset, measured on the paper's whole campaign (18.29 g of spheres by mass in the
+// 25 × 25 mm box, 25–100 kPa; docs/validation.md, "The paper's box"): the default tier's step
+// (0.1 t_R, so the specimens are the default's, bit for bit) and the fast tier's shear-rate
+// ceiling I ≤ 1e-3 (40–76 mm/s there instead of 20 mm/s); what it costs and changes against
+// 0.1 t_R at 20 mm/s is measured there. The fast tier's 0.2 t_R is not used: in that campaign
+// it moved φ_peak by −2 to −4° (other specimens, and lower peaks at 100 kPa).
+inline constexpr AccuracyPreset kCampaignAccuracy{"campaign", 0.1, 1e-3, 1 << 13, 16,
+                                                  0.02, 5e-4, 1e-3};
+
+// Every preset a job or a command can name.
+inline constexpr std::array<AccuracyPreset, 4> kNamedPresets{
+    kFastAccuracy, kDefaultAccuracy, kAccurateAccuracy, kCampaignAccuracy};
+
+// The preset of that name ("fast", "default", "accurate", "campaign"), or nullptr.
 inline const AccuracyPreset* FindAccuracyPreset(std::string_view name) {
-  for (const AccuracyPreset& p : kAccuracyPresets) {
+  for (const AccuracyPreset& p : kNamedPresets) {
     if (p.name == name) return &p;
   }
   return nullptr;

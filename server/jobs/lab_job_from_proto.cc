@@ -52,6 +52,7 @@ StatusOr<const AccuracyPreset*> PresetFromProto(v1::Accuracy a, const std::strin
     case v1::ACCURACY_FAST: return &kFastAccuracy;
     case v1::ACCURACY_DEFAULT: return &kDefaultAccuracy;
     case v1::ACCURACY_ACCURATE: return &kAccurateAccuracy;
+    case v1::ACCURACY_CAMPAIGN: return &kCampaignAccuracy;
     default: break;
   }
   std::string names;

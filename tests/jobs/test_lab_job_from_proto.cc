@@ -63,7 +63,8 @@ TEST_P(Preset, ReachesBothPartsOfACampaign) {
 INSTANTIATE_TEST_SUITE_P(Accuracy, Preset,
                          ::testing::Values(PresetCase{v1::ACCURACY_FAST, &kFastAccuracy},
                                            PresetCase{v1::ACCURACY_DEFAULT, &kDefaultAccuracy},
-                                           PresetCase{v1::ACCURACY_ACCURATE, &kAccurateAccuracy}),
+                                           PresetCase{v1::ACCURACY_ACCURATE, &kAccurateAccuracy},
+                                           PresetCase{v1::ACCURACY_CAMPAIGN, &kCampaignAccuracy}),
                          [](const ::testing::TestParamInfo<PresetCase>& p) {
                            return std::string(p.param.preset->name);
                          });
@@ -182,7 +183,8 @@ TEST(PresetConflict, CampaignPartsAreNamedByTheirPath) {
 
 TEST(PresetConflict, UnknownPresetIsRefusedWithTheAllowedNames) {
   const std::string names =
-      "is not one of ACCURACY_UNSPECIFIED, ACCURACY_FAST, ACCURACY_DEFAULT, ACCURACY_ACCURATE";
+      "is not one of ACCURACY_UNSPECIFIED, ACCURACY_FAST, ACCURACY_DEFAULT, ACCURACY_ACCURATE, "
+      "ACCURACY_CAMPAIGN";
   v1::ShearOptions shear;
   shear.set_accuracy(static_cast<v1::Accuracy>(7));
   ExpectInvalid(ShearOptionsFromProto(shear, "spec.shear_test.shear").status(),

@@ -31,7 +31,8 @@ TEST(AccuracyPresets, DefaultIsTheEngineDefaultAndPresetsAreOrderedByCost) {
     EXPECT_LE(cheap.mass_sample_points_per_replica, dear.mass_sample_points_per_replica);
     EXPECT_GT(cheap.restitution_error, dear.restitution_error);
   }
-  for (const AccuracyPreset& p : kAccuracyPresets) {
+  EXPECT_EQ(FindAccuracyPreset("campaign"), &kNamedPresets[3]);
+  for (const AccuracyPreset& p : kNamedPresets) {
     EXPECT_LE(p.rayleigh_fraction, kMaxRayleighFraction) << p.name;
   }
 }
@@ -59,7 +60,7 @@ TEST(AccuracyPresets, EachTimeStepFractionDeliversItsStatedErrors) {
       cases.push_back({e, speed, BinaryImpact(o).restitution});
     }
   }
-  for (const AccuracyPreset& p : kAccuracyPresets) {
+  for (const AccuracyPreset& p : kNamedPresets) {
     SCOPED_TRACE(std::string(p.name));
     double sq = 0.0;
     int n = 0;
@@ -112,7 +113,7 @@ TEST(AccuracyPresets, EachMassSampleCountDeliversItsStatedVolumeError) {
     box.upper[a] = h;
   }
   const double exact = 4.0 / 3.0 * std::numbers::pi * semi.prod();
-  for (const AccuracyPreset& p : kAccuracyPresets) {
+  for (const AccuracyPreset& p : kNamedPresets) {
     SCOPED_TRACE(std::string(p.name));
     const SamplingOptions o{SamplingMethod::kQuasiMonteCarlo, p.mass_sample_points_per_replica,
                             p.mass_sample_replicas, 3};

@@ -4,7 +4,7 @@ LabProgressText and DurationText), from a graindem.v1.Job message."""
 from graindem.v1 import jobs_pb2
 
 _ACCURACY = {jobs_pb2.ACCURACY_FAST: "fast", jobs_pb2.ACCURACY_DEFAULT: "default",
-             jobs_pb2.ACCURACY_ACCURATE: "accurate"}
+             jobs_pb2.ACCURACY_ACCURATE: "accurate", jobs_pb2.ACCURACY_CAMPAIGN: "campaign"}
 
 
 def duration_text(seconds):
