@@ -31,7 +31,7 @@ class ClumpMembers {
   // After a neighbour build: the active members are those with a listed pair or a candidate wall
   // (ascending). No other member can touch anything before the next build, so the steps in
   // between derive only the active members' kinematics, the force pass visits only them
-  // (contact_kernels.h, ContactKernelArgs::active) and ReduceForces sums only their forces: the
+  // (contact_kernels.h, ContactKernelArgs::active) and the body sums take only their forces: the
   // others' are zero, and leaving out a +0 term changes no sum of the others (a sum that starts
   // at +0 is never −0), so the results are bitwise those of visiting every member. A member of a
   // settled bed's clump is active where it meets a neighbour: 55 % of the members of the paper's
@@ -43,10 +43,14 @@ class ClumpMembers {
   Index active_count() const { return static_cast<Index>(active_.size()); }
   // Per block of `block` members: its active members are active()[start[blk] .. start[blk+1]).
   const Index* block_active_start() const { return block_active_start_.data(); }
+  // Per body: its active members are active()[start[b] .. start[b+1]).
+  const Index* body_active_start() const { return body_active_start_.data(); }
   // The kinematics of every member, including those the steps since SetActive skipped (for
   // the neighbour build and for readers of member positions).
   void Complete(const Bodies& bodies, const MemberSpheres& members) const;
   // Body force and torque = Σ member forces, Σ (arm × force + member torque), plus the weight.
+  // For a world that visits every member (WorldSettings::skip_idle_members false); the indexed
+  // kernels form the same sums in their second pass (ContactKernelArgs::body_force).
   void ReduceForces(Bodies& bodies, const Vec3& gravity) const;
 
   // Current positions of the members the last Update derived (all of them after Complete).

@@ -23,7 +23,14 @@ void PairContacts::Resize(Index pairs) {
 double* ContactBatchScratch::Reserve(Index contacts, Index spheres) {
   const Index lanes = kBatchLanes;
   const Index needed = (contacts + lanes - 1) / lanes * lanes;
-  if (needed > stride) stride = needed + needed / 4 + lanes - (needed + needed / 4) % lanes;
+  if (needed > stride) {
+    // A multiple of 8 doubles (one cache line) with an odd number of lines, so the fields'
+    // starts (f × stride) fall in different sets of the first-level cache instead of piling up
+    // in one set whenever the stride is a multiple of 4 kB.
+    const Index grown = needed + needed / 4;
+    stride = (grown + 7) / 8 * 8;
+    if ((stride / 8) % 2 == 0) stride += 8;
+  }
   const size_t doubles = static_cast<size_t>(stride) * kBatchFields + 4;
   if (storage.size() < doubles) storage.resize(doubles);
   if (pair.size() < static_cast<size_t>(stride)) pair.resize(static_cast<size_t>(stride));
@@ -42,6 +49,70 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
               kBatchMuR - kBatchYEff == 5);
 
 namespace {
+
+// 2. The j side of every pair, gathered per sphere in pair order; gravity. Called inside a
+//    kernel's parallel region (an orphaned worksharing loop). Indexed (clump worlds): per body.
+//    A body's active members' columns are one run of the column list (idle members have none),
+//    walked in one loop that subtracts each pair from its second sphere — per sphere the same
+//    terms in the same order as a loop per sphere, without a loop exit per sphere to mispredict.
+//    Then the members are summed on the body in ascending order, the sums of
+//    ClumpMembers::ReduceForces bit for bit, while the members' forces are still in cache.
+template <bool kGravity, bool kIndexed>
+void GatherSecondSides(const ContactKernelArgs& a) {
+  const NeighborList& neighbors = *a.neighbors;
+  const Index* col_start = neighbors.col_start().data();
+  const Index* col_pair = neighbors.col_pair().data();
+  const std::uint8_t* touching = a.pairs->touching.data();
+  const Vec3* pair_force = a.pairs->force.data();
+  const Vec3* pair_torque_j = a.pairs->torque_j.data();
+  Vec3* force = a.force;
+  Vec3* torque = a.torque;
+  if constexpr (!kIndexed) {
+#pragma omp for schedule(static)
+    for (Index s = 0; s < a.spheres; ++s) {
+      Vec3 f = force[s], t = torque[s];
+      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
+        const Index k = col_pair[c];
+        if (!touching[k]) continue;
+        f -= pair_force[k];
+        t += pair_torque_j[k];
+      }
+      if constexpr (kGravity) f += a.mass[s] * a.gravity;
+      force[s] = f;
+      torque[s] = t;
+    }
+  } else {
+    const Index* partner = neighbors.partner().data();
+    const Index* active = a.active;
+    const Index* body_start = a.body_active_start;
+    const Vec3* x = a.position;
+    const bool weight = a.gravity.squaredNorm() > 0.0;
+#pragma omp for schedule(static)
+    for (Index b = 0; b < a.bodies; ++b) {
+      const Index q_begin = body_start[b], q_end = body_start[b + 1];
+      Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+      if (q_begin < q_end) {
+        const Index c_end = col_start[active[q_end - 1] + 1];
+        for (Index c = col_start[active[q_begin]]; c < c_end; ++c) {
+          const Index k = col_pair[c];
+          if (!touching[k]) continue;
+          const Index s = partner[k];
+          force[s] -= pair_force[k];
+          torque[s] += pair_torque_j[k];
+        }
+        const Vec3 xb = a.body_position[b];
+        for (Index q = q_begin; q < q_end; ++q) {
+          const Index s = active[q];
+          f += force[s];
+          t += (x[s] - xb).cross(force[s]) + torque[s];
+        }
+      }
+      if (weight) f += a.body_mass[b] * a.gravity;
+      a.body_force[b] = f;
+      a.body_torque[b] = t;
+    }
+  }
+}
 
 // kIndexed: visit only a.active's spheres (clump worlds), in the same blocks and order.
 template <ContactTerms kTerms, bool kGravity, bool kIndexed>
@@ -64,8 +135,6 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   const std::vector<Wall>& walls = *a.walls;
   const Index* row_start = neighbors.row_start().data();
   const Index* partner = neighbors.partner().data();
-  const Index* col_start = neighbors.col_start().data();
-  const Index* col_pair = neighbors.col_pair().data();
   Vec3* shear = neighbors.shear().data();
   std::uint8_t* touching = a.pairs->touching.data();
   Vec3* pair_force = a.pairs->force.data();
@@ -78,14 +147,12 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   std::uint8_t* wall_touching = wc.touching();
   Vec3* force = a.force;
   Vec3* torque = a.torque;
-  const Vec3 gravity = a.gravity;
   const Vec3 zero = Vec3::Zero();
   const Index nw = wc.walls();
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   const Index* active = a.active;
   const Index* active_start = a.block_active_start;
-  const Index n_visit = kIndexed ? a.active_count : n;
   int deep = 0;
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
@@ -172,21 +239,8 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
       }
     }
 
-    // 2. The j side of every pair, gathered per sphere in pair order; gravity.
-#pragma omp for schedule(static)
-    for (Index q = 0; q < n_visit; ++q) {
-      const Index s = kIndexed ? active[q] : q;
-      Vec3 f = force[s], t = torque[s];
-      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
-        const Index k = col_pair[c];
-        if (!touching[k]) continue;
-        f -= pair_force[k];
-        t += pair_torque_j[k];
-      }
-      if constexpr (kGravity) f += m[s] * gravity;
-      force[s] = f;
-      torque[s] = t;
-    }
+    // 2. The j side of every pair; gravity; clump members summed on their bodies.
+    GatherSecondSides<kGravity, kIndexed>(a);
   }
   wc.FinishWallForces(n_blocks);
   return deep != 0;
@@ -224,8 +278,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const std::vector<Wall>& walls = *a.walls;
   const Index* row_start = neighbors.row_start().data();
   const Index* partner = neighbors.partner().data();
-  const Index* col_start = neighbors.col_start().data();
-  const Index* col_pair = neighbors.col_pair().data();
+  const Index* first = neighbors.first().data();  // first sphere of each pair
   Vec3* shear = neighbors.shear().data();
   std::uint8_t* touching = a.pairs->touching.data();
   Vec3* pair_force = a.pairs->force.data();
@@ -238,14 +291,12 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   std::uint8_t* wall_touching = wc.touching();
   Vec3* force = a.force;
   Vec3* torque = a.torque;
-  const Vec3 gravity = a.gravity;
   const Vec3 zero = Vec3::Zero();
   const Index nw = wc.walls();
   const Index n_blocks = (n + kContactBlock - 1) / kContactBlock;
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   const Index* active = a.active;
   const Index* active_start = a.block_active_start;
-  const Index n_visit = kIndexed ? a.active_count : n;
   int deep = 0;
   // One material for every sphere: the six coefficients are not gathered per contact.
   const double* uniform =
@@ -311,9 +362,11 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
       const Index blk_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
       const Index blk_end =
           kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
-      // In chunks of kBatchSpheres spheres, so the batch stays in the first-level cache.
-      for (Index s_begin = blk_begin; s_begin < blk_end; s_begin += kBatchSpheres) {
-        const Index s_end = std::min(blk_end, s_begin + kBatchSpheres);
+      // In chunks of kBatchSpheres spheres, so the batch stays in the first-level cache. Clump
+      // members touch ~0.1–0.2 contacts each, so a whole block is one batch (of ~20–50).
+      const Index chunk = kIndexed ? kContactBlock : kBatchSpheres;
+      for (Index s_begin = blk_begin; s_begin < blk_end; s_begin += chunk) {
+        const Index s_end = std::min(blk_end, s_begin + chunk);
         // Spheres [s_begin, s_end) (entries of `active` when indexed): gather their touching
         // pairs field by field, evaluate the law for all of them, then sum per sphere in pair
         // order as the scalar kernel does.
@@ -328,107 +381,135 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
         Index* const batch_pair = b.pair.data();
         Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
         Index count = 0;
-        for (Index q = s_begin; q < s_end; ++q) {
-          const Index i = kIndexed ? active[q] : q;
-          batch_start[q - s_begin] = count;
-          // Indexed (clump members): most listed pairs do not touch, so the i side's kinematics
-          // are read only for those that do.
-          const Vec3 xi = x[i];
-          const double ri = rad[i];
-          const Vec3 vi = kIndexed ? zero : v[i], wi = kIndexed ? zero : w[i];
-          const double mi = kIndexed ? 0.0 : m[i], limit_i = kIndexed ? 0.0 : limit[i];
-          for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
-            const Index j = partner[k];
-            const Vec3 delta = xi - x[j];
+        // Touching pair k of spheres i < j: its fields into lane `count`.
+        auto gather = [&](Index i, Index j, Index k, const Vec3& delta, double rsq)
+                          __attribute__((always_inline)) {
+          const Vec3 vr = v[i] - v[j];
+          const Vec3& wi = w[i];
+          const Vec3& wj = w[j];
+          const Vec3& sk = shear[k];
+          F[kBatchDx][count] = delta.x();
+          F[kBatchDy][count] = delta.y();
+          F[kBatchDz][count] = delta.z();
+          F[kBatchRsq][count] = rsq;
+          F[kBatchRadI][count] = rad[i];
+          F[kBatchRadJ][count] = rad[j];
+          F[kBatchMassI][count] = m[i];
+          F[kBatchMassJ][count] = m[j];
+          F[kBatchVx][count] = vr.x();
+          F[kBatchVy][count] = vr.y();
+          F[kBatchVz][count] = vr.z();
+          F[kBatchWix][count] = wi.x();
+          F[kBatchWiy][count] = wi.y();
+          F[kBatchWiz][count] = wi.z();
+          F[kBatchWjx][count] = wj.x();
+          F[kBatchWjy][count] = wj.y();
+          F[kBatchWjz][count] = wj.z();
+          if (uniform == nullptr) {
+            const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
+            F[kBatchYEff][count] = pc.y_eff;
+            F[kBatchGEff][count] = pc.g_eff;
+            F[kBatchBeta][count] = pc.beta;
+            F[kBatchStSn][count] = pc.sqrt_st_over_sn;
+            F[kBatchMu][count] = pc.friction;
+            F[kBatchMuR][count] = pc.rolling_friction;
+          }
+          F[kBatchLimit][count] = std::min(limit[i], limit[j]);
+          F[kBatchSx][count] = sk.x();
+          F[kBatchSy][count] = sk.y();
+          F[kBatchSz][count] = sk.z();
+          batch_pair[count] = k;
+          ++count;
+        };
+        if constexpr (kIndexed) {
+          // Clump members: the chunk's pairs are one run of the list (idle members have none),
+          // walked in one loop with the first sphere of each pair from the list — no loop exit
+          // per member to mispredict (members have 0–3 listed pairs, most not touching).
+          const Index* owner = first;
+          for (Index k = row_start[i_first]; k < row_start[i_last + 1]; ++k) {
+            const Index i = owner[k], j = partner[k];
+            const Vec3 delta = x[i] - x[j];
             const double rsq = delta.squaredNorm();
-            const double radsum = ri + rad[j];
+            const double radsum = rad[i] + rad[j];
             if (rsq >= radsum * radsum) {
               separate(k);
               continue;
             }
-            const Vec3 vr = (kIndexed ? v[i] : vi) - v[j];
-            const Vec3& wi_k = kIndexed ? w[i] : wi;
-            const Vec3& wj = w[j];
-            const Vec3& sk = shear[k];
-            F[kBatchDx][count] = delta.x();
-            F[kBatchDy][count] = delta.y();
-            F[kBatchDz][count] = delta.z();
-            F[kBatchRsq][count] = rsq;
-            F[kBatchRadI][count] = ri;
-            F[kBatchRadJ][count] = rad[j];
-            F[kBatchMassI][count] = kIndexed ? m[i] : mi;
-            F[kBatchMassJ][count] = m[j];
-            F[kBatchVx][count] = vr.x();
-            F[kBatchVy][count] = vr.y();
-            F[kBatchVz][count] = vr.z();
-            F[kBatchWix][count] = wi_k.x();
-            F[kBatchWiy][count] = wi_k.y();
-            F[kBatchWiz][count] = wi_k.z();
-            F[kBatchWjx][count] = wj.x();
-            F[kBatchWjy][count] = wj.y();
-            F[kBatchWjz][count] = wj.z();
-            if (uniform == nullptr) {
-              const PairCoefficients& pc = materials.pair(mat[i], mat[j]);
-              F[kBatchYEff][count] = pc.y_eff;
-              F[kBatchGEff][count] = pc.g_eff;
-              F[kBatchBeta][count] = pc.beta;
-              F[kBatchStSn][count] = pc.sqrt_st_over_sn;
-              F[kBatchMu][count] = pc.friction;
-              F[kBatchMuR][count] = pc.rolling_friction;
-            }
-            F[kBatchLimit][count] = std::min(kIndexed ? limit[i] : limit_i, limit[j]);
-            F[kBatchSx][count] = sk.x();
-            F[kBatchSy][count] = sk.y();
-            F[kBatchSz][count] = sk.z();
-            batch_pair[count] = k;
-            ++count;
+            gather(i, j, k, delta, rsq);
           }
+        } else {
+          for (Index i = s_begin; i < s_end; ++i) {
+            batch_start[i - s_begin] = count;
+            const Vec3 xi = x[i];
+            const double ri = rad[i];
+            for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
+              const Index j = partner[k];
+              const Vec3 delta = xi - x[j];
+              const double rsq = delta.squaredNorm();
+              const double radsum = ri + rad[j];
+              if (rsq >= radsum * radsum) {
+                separate(k);
+                continue;
+              }
+              gather(i, j, k, delta, rsq);
+            }
+          }
+          batch_start[s_end - s_begin] = count;
         }
-        batch_start[s_end - s_begin] = count;
         if (count > 0) {
           // Lanes past the count: copies of the last contact, computed and ignored.
-          for (Index c = count; c % kBatchLanes != 0; ++c) {
-            for (int f = 0; f <= kBatchSz; ++f) {
-              if (f < gathered || f >= kBatchLimit) F[f][c] = F[f][count - 1];
-            }
+          const Index padded = (count + kBatchLanes - 1) / kBatchLanes * kBatchLanes;
+          for (int f = 0; f <= kBatchSz; ++f) {
+            if (f >= gathered && f < kBatchLimit) continue;  // coefficients not gathered
+            const double last = F[f][count - 1];
+            for (Index c = count; c < padded; ++c) F[f][c] = last;
           }
           if (batch_law(fields, stride, count, uniform, dt, update_shear)) deep = 1;
         }
-        for (Index q = s_begin; q < s_end; ++q) {
-          const Index i = kIndexed ? active[q] : q;
-          Vec3 f = zero, t = zero;
-          for (Index c = batch_start[q - s_begin]; c < batch_start[q - s_begin + 1]; ++c) {
-            const Index k = batch_pair[c];
-            const Vec3 fi(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
-            f += fi;
-            t += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
-            pair_force[k] = fi;
-            pair_torque_j[k] = Vec3(F[kBatchTjx][c], F[kBatchTjy][c], F[kBatchTjz][c]);
-            if constexpr (kFriction) shear[k] = Vec3(F[kBatchSx][c], F[kBatchSy][c], F[kBatchSz][c]);
-            touching[k] = 1;
+        // The i side of each contact into its pair's buffers and summed per sphere in pair
+        // order (0 + f1 + f2 …), then the sphere's walls.
+        auto store = [&](Index c) __attribute__((always_inline)) {
+          const Index k = batch_pair[c];
+          pair_force[k] = Vec3(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
+          pair_torque_j[k] = Vec3(F[kBatchTjx][c], F[kBatchTjy][c], F[kBatchTjz][c]);
+          if constexpr (kFriction) shear[k] = Vec3(F[kBatchSx][c], F[kBatchSy][c], F[kBatchSz][c]);
+          touching[k] = 1;
+          return k;
+        };
+        if constexpr (kIndexed) {
+          for (Index q = s_begin; q < s_end; ++q) {
+            force[active[q]] = zero;
+            torque[active[q]] = zero;
           }
-          wall_law(i, blk, f, t, deep);
-          force[i] = f;
-          torque[i] = t;
+          for (Index c = 0; c < count; ++c) {
+            const Index i = first[store(c)];
+            force[i] += Vec3(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
+            torque[i] += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
+          }
+          if (cand_start[i_first] < cand_start[i_last + 1]) {  // some member has walls
+            for (Index q = s_begin; q < s_end; ++q) {
+              const Index i = active[q];
+              wall_law(i, blk, force[i], torque[i], deep);
+            }
+          }
+        } else {
+          for (Index i = s_begin; i < s_end; ++i) {
+            Vec3 f = zero, t = zero;
+            for (Index c = batch_start[i - s_begin]; c < batch_start[i - s_begin + 1]; ++c) {
+              store(c);
+              f += Vec3(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
+              t += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
+            }
+            wall_law(i, blk, f, t, deep);
+            force[i] = f;
+            torque[i] = t;
+          }
         }
       }
     }
 
-    // 2. The j side of every pair, gathered per sphere in pair order; gravity.
-#pragma omp for schedule(static)
-    for (Index q = 0; q < n_visit; ++q) {
-      const Index s = kIndexed ? active[q] : q;
-      Vec3 f = force[s], t = torque[s];
-      for (Index c = col_start[s]; c < col_start[s + 1]; ++c) {
-        const Index k = col_pair[c];
-        if (!touching[k]) continue;
-        f -= pair_force[k];
-        t += pair_torque_j[k];
-      }
-      if constexpr (kGravity) f += m[s] * gravity;
-      force[s] = f;
-      torque[s] = t;
-    }
+    // 2. The j side of every pair; gravity; clump members summed on their bodies.
+    GatherSecondSides<kGravity, kIndexed>(a);
   }
   wc.FinishWallForces(n_blocks);
   return deep != 0;

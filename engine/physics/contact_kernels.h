@@ -9,6 +9,8 @@
 //      candidate walls; the i side is summed at once, the j side (force on i, torque on j) goes
 //      to a per-pair buffer; each wall's force is summed per block;
 //   2. per sphere s: the j side of every pair in which s is second, in pair order; its weight.
+//      Clump worlds (the indexed kernels) do this per body, and sum the body's members on it
+//      right after (ContactKernelArgs::body_force).
 // Where the CPU has AVX2 the selected kernel evaluates the pair law in SIMD lanes
 // (contact_batch.h) inside step 1 and keeps this order, so the numbers are the same bit for bit.
 #pragma once
@@ -78,6 +80,17 @@ struct ContactKernelArgs {
   const Index* block_active_start = nullptr;
   Vec3* force = nullptr;        // out, per sphere [N]
   Vec3* torque = nullptr;       // out, per sphere [N m]
+  // Indexed kernels (clump worlds): the bodies the active members belong to, in member order.
+  // The second pass sums each body's member forces and torques on it (Σ f, Σ (x − X) × f + t,
+  // member by member in ascending order, then the weight mass × gravity), so no separate pass
+  // over the members does it. Body b's active members are
+  // active[body_active_start[b] .. body_active_start[b + 1]).
+  Index bodies = 0;
+  const Index* body_active_start = nullptr;
+  const Vec3* body_position = nullptr;
+  const double* body_mass = nullptr;
+  Vec3* body_force = nullptr;   // out, per body [N]
+  Vec3* body_torque = nullptr;  // out, per body [N m]
   Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
   double dt = 0.0;
   // False for the set-up computation at the start of a run (LIGGGHTS shearupdate).

@@ -113,6 +113,12 @@ ContactKernelArgs World::KernelArgs() {
     a.active = clump_members_.active();
     a.active_count = clump_members_.active_count();
     a.block_active_start = clump_members_.block_active_start();
+    a.bodies = bodies_.size();
+    a.body_active_start = clump_members_.body_active_start();
+    a.body_position = bodies_.position.data();
+    a.body_mass = bodies_.mass.data();
+    a.body_force = bodies_.force.data();
+    a.body_torque = bodies_.torque.data();
   }
   a.velocity = clumps_ ? clump_members_.velocity() : bodies_.velocity.data();
   a.angular_velocity =
@@ -139,7 +145,10 @@ ContactKernelArgs World::KernelArgs() {
 
 void World::ComputeForces() {
   deep_overlap_ = kernel_(KernelArgs());
-  if (clumps_) clump_members_.ReduceForces(bodies_, settings_.gravity);
+  // The indexed kernels sum the members on their bodies themselves.
+  if (clumps_ && !settings_.skip_idle_members) {
+    clump_members_.ReduceForces(bodies_, settings_.gravity);
+  }
   forces_valid_ = true;
 }
 
