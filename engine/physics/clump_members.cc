@@ -10,8 +10,9 @@ namespace graindem {
 ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
   const size_t nm = static_cast<size_t>(members.size());
   position_.resize(nm);
-  velocity_.resize(nm);
-  omega_.resize(nm);
+  arm_.resize(nm);
+  placed_velocity_.resize(static_cast<size_t>(bodies.size()));
+  placed_omega_.resize(static_cast<size_t>(bodies.size()));
   force_.assign(nm, Vec3::Zero());
   torque_.assign(nm, Vec3::Zero());
   body_mass_.resize(nm);
@@ -31,19 +32,19 @@ ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
 }
 
 void ClumpMembers::Place(const Bodies& bodies, const MemberSpheres& members, Index b,
-                         Index m_begin, Index m_end, const Index* subset, Vec3* position,
-                         Vec3* velocity, Vec3* omega) {
+                         Index m_begin, Index m_end, const Index* subset) const {
   const Mat3 rot = bodies.orientation[b].toRotationMatrix();  // once per body, not member
   const Vec3 xb = bodies.position[b];
-  const Vec3 vb = bodies.velocity[b];
-  const Vec3 wb = bodies.angular_velocity[b];
-  // Scalar components in registers (the same operations in the same order as rot * offset and
-  // wb × arm): the loop is the member pass of every step.
+  placed_velocity_[b] = bodies.velocity[b];
+  placed_omega_[b] = bodies.angular_velocity[b];
+  // Scalar components in registers (the same operations in the same order as rot * offset):
+  // the loop is the member pass of every step.
   const double r00 = rot(0, 0), r01 = rot(0, 1), r02 = rot(0, 2), r10 = rot(1, 0),
                r11 = rot(1, 1), r12 = rot(1, 2), r20 = rot(2, 0), r21 = rot(2, 1),
                r22 = rot(2, 2);
-  const double wx = wb.x(), wy = wb.y(), wz = wb.z();
   const Vec3* offset = members.offset.data();
+  Vec3* position = position_.data();
+  Vec3* arm = arm_.data();
   for (Index q = m_begin; q < m_end; ++q) {
     const Index m = subset != nullptr ? subset[q] : q;
     const double ox = offset[m].x(), oy = offset[m].y(), oz = offset[m].z();
@@ -51,9 +52,7 @@ void ClumpMembers::Place(const Bodies& bodies, const MemberSpheres& members, Ind
     const double ay = r10 * ox + r11 * oy + r12 * oz;
     const double az = r20 * ox + r21 * oy + r22 * oz;
     position[m] = Vec3(xb.x() + ax, xb.y() + ay, xb.z() + az);
-    velocity[m] = Vec3(vb.x() + (wy * az - wz * ay), vb.y() + (wz * ax - wx * az),
-                       vb.z() + (wx * ay - wy * ax));
-    omega[m] = wb;
+    arm[m] = Vec3(ax, ay, az);
   }
 }
 
@@ -66,11 +65,9 @@ double ClumpMembers::Update(const Bodies& bodies, const MemberSpheres& members,
 #pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     if (subset) {
-      Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1], active_.data(),
-            position_.data(), velocity_.data(), omega_.data());
+      Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1], active_.data());
     } else {
-      Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr,
-            position_.data(), velocity_.data(), omega_.data());
+      Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr);
     }
     if (has_reference) {
       // Largest move of a point at unit distance from the centre: |R − R0| = 2 sin(θ/2), θ the
@@ -89,8 +86,7 @@ void ClumpMembers::Complete(const Bodies& bodies, const MemberSpheres& members) 
   const Index n = bodies.size();
 #pragma omp parallel for schedule(static) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
-    Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr,
-          position_.data(), velocity_.data(), omega_.data());
+    Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr);
   }
   partial_ = false;
 }

@@ -1,6 +1,7 @@
-// The member spheres of rigid clumps as the contact kernels see them: world positions and
-// velocities derived from their bodies each step, and the forces the kernels put on them summed
-// back on the bodies. A world of plain spheres has none of this (a sphere is its own body).
+// The member spheres of rigid clumps as the contact kernels see them: world positions and arms
+// derived from their bodies each step (a member's velocity V + ω × arm is formed by the kernel
+// only for the contacts that touch), and the forces the kernels put on them summed back on the
+// bodies. A world of plain spheres has none of this (a sphere is its own body).
 #pragma once
 
 #include <vector>
@@ -17,8 +18,9 @@ class ClumpMembers {
   ClumpMembers() = default;
   ClumpMembers(const Bodies& bodies, const MemberSpheres& members);
 
-  // Member positions, velocities and angular velocities from the bodies — of the active members
-  // only once SetActive has chosen them (see there), of all members before. Returns a bound on the
+  // Member positions and arms from the bodies — of the active members only once SetActive has
+  // chosen them (see there), of all members before — and the bodies' velocities and angular
+  // velocities they move with. Returns a bound on the
   // largest squared displacement of a member since SetReference (the last neighbour build), or
   // +∞ when there is no reference yet. The bound is per body, |Δx_b| + 2 sin(θ/2) a_b (θ the
   // body's rotation since the reference, a_b its farthest member centre): it never
@@ -55,8 +57,14 @@ class ClumpMembers {
 
   // Current positions of the members the last Update derived (all of them after Complete).
   const Vec3* position() const { return position_.data(); }
-  const Vec3* velocity() const { return velocity_.data(); }
-  const Vec3* angular_velocity() const { return omega_.data(); }
+  // Per member, its centre's offset from the body's centre in the world frame, R · offset [m]
+  // (position = body position + arm). Member velocity = body_velocity()[b] +
+  // body_angular_velocity()[b] × arm (contact_kernels.h, ContactKernelArgs::arm).
+  const Vec3* arm() const { return arm_.data(); }
+  // Per body: the velocity and angular velocity at the last Update or Complete (the kinematics
+  // the members were placed with; a later final kick does not move them until the next Update).
+  const Vec3* body_velocity() const { return placed_velocity_.data(); }
+  const Vec3* body_angular_velocity() const { return placed_omega_.data(); }
   // Mass of each member's body: the inertia a contact on that member moves.
   const double* body_mass() const { return body_mass_.data(); }
   // Largest member radius of each member's body: small members sit inside the clump's
@@ -66,13 +74,13 @@ class ClumpMembers {
   Vec3* torque() { return torque_.data(); }
 
  private:
-  // Position, velocity and angular velocity of member m from its body (bitwise the same values
-  // whichever pass derives them).
-  static void Place(const Bodies& bodies, const MemberSpheres& members, Index b, Index m_begin,
-                    Index m_end, const Index* subset, Vec3* position, Vec3* velocity, Vec3* omega);
+  // Position and arm of the members of body b from it, and the body's velocities (bitwise the
+  // same values whichever pass derives them).
+  void Place(const Bodies& bodies, const MemberSpheres& members, Index b, Index m_begin,
+             Index m_end, const Index* subset) const;
 
   // Derived from the bodies, so refreshed by const Complete.
-  mutable std::vector<Vec3> position_, velocity_, omega_;
+  mutable std::vector<Vec3> position_, arm_, placed_velocity_, placed_omega_;
   mutable bool partial_ = false;  // some members' kinematics are older than the last Update
   std::vector<Vec3> force_, torque_;
   bool has_active_ = false;

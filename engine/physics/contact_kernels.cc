@@ -23,14 +23,7 @@ void PairContacts::Resize(Index pairs) {
 double* ContactBatchScratch::Reserve(Index contacts, Index spheres) {
   const Index lanes = kBatchLanes;
   const Index needed = (contacts + lanes - 1) / lanes * lanes;
-  if (needed > stride) {
-    // A multiple of 8 doubles (one cache line) with an odd number of lines, so the fields'
-    // starts (f × stride) fall in different sets of the first-level cache instead of piling up
-    // in one set whenever the stride is a multiple of 4 kB.
-    const Index grown = needed + needed / 4;
-    stride = (grown + 7) / 8 * 8;
-    if ((stride / 8) % 2 == 0) stride += 8;
-  }
+  if (needed > stride) stride = needed + needed / 4 + lanes - (needed + needed / 4) % lanes;
   const size_t doubles = static_cast<size_t>(stride) * kBatchFields + 4;
   if (storage.size() < doubles) storage.resize(doubles);
   if (pair.size() < static_cast<size_t>(stride)) pair.resize(static_cast<size_t>(stride));
@@ -49,6 +42,38 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
               kBatchMuR - kBatchYEff == 5);
 
 namespace {
+
+// The velocity and angular velocity of sphere i: its own (kMembers false), or for a clump
+// member its body's V + ω × arm with the operations of ClumpMembers::Place's former per-member
+// velocity, so the numbers are bitwise those of a velocity stored per member.
+template <bool kMembers>
+struct SphereMotion {
+  const Vec3* v;
+  const Vec3* w;
+  const Index* body;
+  const Vec3* arm;
+  explicit SphereMotion(const ContactKernelArgs& a)
+      : v(a.velocity), w(a.angular_velocity), body(a.member_body), arm(a.arm) {}
+  Vec3 velocity(Index i) const {
+    if constexpr (!kMembers) {
+      return v[i];
+    } else {
+      const Index b = body[i];
+      const Vec3& vb = v[b];
+      const double wx = w[b].x(), wy = w[b].y(), wz = w[b].z();
+      const double ax = arm[i].x(), ay = arm[i].y(), az = arm[i].z();
+      return Vec3(vb.x() + (wy * az - wz * ay), vb.y() + (wz * ax - wx * az),
+                  vb.z() + (wx * ay - wy * ax));
+    }
+  }
+  const Vec3& angular_velocity(Index i) const {
+    if constexpr (!kMembers) {
+      return w[i];
+    } else {
+      return w[body[i]];
+    }
+  }
+};
 
 // 2. The j side of every pair, gathered per sphere in pair order; gravity. Called inside a
 //    kernel's parallel region (an orphaned worksharing loop). Indexed (clump worlds): per body.
@@ -115,7 +140,9 @@ void GatherSecondSides(const ContactKernelArgs& a) {
 }
 
 // kIndexed: visit only a.active's spheres (clump worlds), in the same blocks and order.
-template <ContactTerms kTerms, bool kGravity, bool kIndexed>
+// kMembers: clump members (velocities from their bodies, ContactKernelArgs::arm); kIndexed
+// implies it.
+template <ContactTerms kTerms, bool kGravity, bool kIndexed, bool kMembers>
 bool ComputeContactForces(const ContactKernelArgs& a) {
   constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
                  kLimitForce = kTerms.limit_force;
@@ -125,8 +152,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   NeighborList& neighbors = *a.neighbors;
   const Index n_pairs = neighbors.pair_count();
   const Vec3* x = a.position;
-  const Vec3* v = a.velocity;
-  const Vec3* w = a.angular_velocity;
+  const SphereMotion<kMembers> motion(a);
   const double* m = a.mass;
   const double* rad = a.radius;
   const double* limit = a.overlap_limit;
@@ -195,7 +221,8 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
           g.m_eff = m[i] * m[j] / (m[i] + m[j]);
           g.arm_i = ri - 0.5 * overlap;
           g.arm_j = rad[j] - 0.5 * overlap;
-          const ContactKinematics kin{v[i] - v[j], w[i], w[j]};
+          const ContactKinematics kin{motion.velocity(i) - motion.velocity(j),
+                                     motion.angular_velocity(i), motion.angular_velocity(j)};
           const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
               g, kin, materials.pair(mat[i], mat[j]), dt, update_shear, shear[k]);
           f += cf.force_i;
@@ -226,7 +253,8 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
           g.m_eff = m[i];
           g.arm_i = ri - 0.5 * g.overlap;
           g.arm_j = 0.0;
-          const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
+          const ContactKinematics kin{motion.velocity(i) - wall.velocity,
+                                     motion.angular_velocity(i), zero};
           const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
               g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
           wall_contact_force[slot] = cf.force_i;
@@ -253,12 +281,12 @@ constexpr Index kBatchSpheres = 32;
 // The same pass with the pair law batched in SIMD lanes (contact_batch.h): bitwise the same
 // numbers as ComputeContactForces, which stays the scalar reference (and is kept apart, not
 // merged with this one, so its code is exactly what it was).
-template <ContactTerms kTerms, bool kGravity, bool kIndexed>
+template <ContactTerms kTerms, bool kGravity, bool kIndexed, bool kMembers>
 bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const ContactBatchLaw batch_law = SelectContactBatchLaw(kTerms.friction, kTerms.rolling,
                                                           kTerms.limit_force);
   if (batch_law == nullptr) {
-    return ComputeContactForces<kTerms, kGravity, kIndexed>(a);  // forced scalar
+    return ComputeContactForces<kTerms, kGravity, kIndexed, kMembers>(a);  // forced scalar
   }
   constexpr bool kFriction = kTerms.friction, kRolling = kTerms.rolling,
                  kLimitForce = kTerms.limit_force;
@@ -268,6 +296,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   NeighborList& neighbors = *a.neighbors;
   const Index n_pairs = neighbors.pair_count();
   const Vec3* x = a.position;
+  const SphereMotion<kMembers> motion(a);
   const Vec3* v = a.velocity;
   const Vec3* w = a.angular_velocity;
   const double* m = a.mass;
@@ -343,7 +372,8 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
       g.m_eff = m[i];
       g.arm_i = ri - 0.5 * g.overlap;
       g.arm_j = 0.0;
-      const ContactKinematics kin{v[i] - wall.velocity, w[i], zero};
+      const ContactKinematics kin{motion.velocity(i) - wall.velocity,
+                                 motion.angular_velocity(i), zero};
       const ContactForce cf = HertzMindlin<kFriction, kRolling, kLimitForce>(
           g, kin, materials.pair(mat[i], wall.material), dt, update_shear, wall_shear[slot]);
       wall_contact_force[slot] = cf.force_i;
@@ -381,20 +411,19 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
         Index* const batch_pair = b.pair.data();
         Index* const batch_start = b.start.data();  // per sphere i: batch_start[i - s_begin]
         Index count = 0;
-        // Touching pair k of spheres i < j: its fields into lane `count`.
-        auto gather = [&](Index i, Index j, Index k, const Vec3& delta, double rsq)
-                          __attribute__((always_inline)) {
-          const Vec3 vr = v[i] - v[j];
-          const Vec3& wi = w[i];
-          const Vec3& wj = w[j];
+        // Touching pair k of spheres i < j: its fields into lane `count` (the i side's radius,
+        // mass, limit, vi − vj and ωi as the caller has them).
+        auto gather = [&](Index i, Index j, Index k, const Vec3& delta, double rsq, double ri,
+                          double mi, double limit_i, const Vec3& vr, const Vec3& wi,
+                          const Vec3& wj) __attribute__((always_inline)) {
           const Vec3& sk = shear[k];
           F[kBatchDx][count] = delta.x();
           F[kBatchDy][count] = delta.y();
           F[kBatchDz][count] = delta.z();
           F[kBatchRsq][count] = rsq;
-          F[kBatchRadI][count] = rad[i];
+          F[kBatchRadI][count] = ri;
           F[kBatchRadJ][count] = rad[j];
-          F[kBatchMassI][count] = m[i];
+          F[kBatchMassI][count] = mi;
           F[kBatchMassJ][count] = m[j];
           F[kBatchVx][count] = vr.x();
           F[kBatchVy][count] = vr.y();
@@ -414,12 +443,20 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
             F[kBatchMu][count] = pc.friction;
             F[kBatchMuR][count] = pc.rolling_friction;
           }
-          F[kBatchLimit][count] = std::min(limit[i], limit[j]);
+          F[kBatchLimit][count] = std::min(limit_i, limit[j]);
           F[kBatchSx][count] = sk.x();
           F[kBatchSy][count] = sk.y();
           F[kBatchSz][count] = sk.z();
           batch_pair[count] = k;
           ++count;
+        };
+        // Clump members: most listed pairs do not touch, so the i side's kinematics are read
+        // (and its velocity formed) only for those that do.
+        auto gather_member = [&](Index i, Index j, Index k, const Vec3& delta, double rsq)
+                                 __attribute__((always_inline)) {
+          gather(i, j, k, delta, rsq, rad[i], m[i], limit[i],
+                 motion.velocity(i) - motion.velocity(j), motion.angular_velocity(i),
+                 motion.angular_velocity(j));
         };
         if constexpr (kIndexed) {
           // Clump members: the chunk's pairs are one run of the list (idle members have none),
@@ -435,13 +472,16 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
               separate(k);
               continue;
             }
-            gather(i, j, k, delta, rsq);
+            gather_member(i, j, k, delta, rsq);
           }
         } else {
           for (Index i = s_begin; i < s_end; ++i) {
             batch_start[i - s_begin] = count;
             const Vec3 xi = x[i];
             const double ri = rad[i];
+            // Plain spheres: the i side's kinematics once per sphere.
+            const Vec3 vi = kMembers ? zero : v[i], wi = kMembers ? zero : w[i];
+            const double mi = kMembers ? 0.0 : m[i], limit_i = kMembers ? 0.0 : limit[i];
             for (Index k = row_start[i]; k < row_start[i + 1]; ++k) {
               const Index j = partner[k];
               const Vec3 delta = xi - x[j];
@@ -451,7 +491,11 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
                 separate(k);
                 continue;
               }
-              gather(i, j, k, delta, rsq);
+              if constexpr (kMembers) {
+                gather_member(i, j, k, delta, rsq);
+              } else {
+                gather(i, j, k, delta, rsq, ri, mi, limit_i, vi - v[j], wi, w[j]);
+              }
             }
           }
           batch_start[s_end - s_begin] = count;
@@ -525,29 +569,33 @@ constexpr unsigned TableIndex(ContactTerms t, bool gravity, bool batched) {
          (gravity ? 8u : 0u) | (batched ? 16u : 0u);
 }
 
-template <bool kIndexed, unsigned... kBits>
+template <bool kIndexed, bool kMembers, unsigned... kBits>
 constexpr std::array<ContactKernel, sizeof...(kBits)> MakeKernelTable(
     std::integer_sequence<unsigned, kBits...>) {
   return {((kBits & 16u) != 0
-               ? &ComputeContactForcesBatched<TermsOf(kBits), (kBits & 8u) != 0, kIndexed>
-               : &ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0, kIndexed>)...};
+               ? &ComputeContactForcesBatched<TermsOf(kBits), (kBits & 8u) != 0, kIndexed, kMembers>
+               : &ComputeContactForces<TermsOf(kBits), (kBits & 8u) != 0, kIndexed, kMembers>)...};
 }
 
-// Every combination of ContactTerms × gravity × law path, instantiated once; the indexed
-// kernels (clump worlds, which add the weight per body: no gravity) likewise.
-constexpr auto kKernelTable = MakeKernelTable<false>(std::make_integer_sequence<unsigned, 32>{});
-constexpr auto kIndexedKernelTable =
-    MakeKernelTable<true>(std::integer_sequence<unsigned, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19,
-                                                20, 21, 22, 23>{});
+// Every combination of ContactTerms × gravity × law path for plain spheres, instantiated once;
+// the clump-member kernels (which add the weight per body: no gravity), visiting every member
+// or the active ones, likewise.
+constexpr auto kKernelTable =
+    MakeKernelTable<false, false>(std::make_integer_sequence<unsigned, 32>{});
+using NoGravityBits =
+    std::integer_sequence<unsigned, 0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23>;
+constexpr auto kMemberKernelTable = MakeKernelTable<false, true>(NoGravityBits{});
+constexpr auto kIndexedKernelTable = MakeKernelTable<true, true>(NoGravityBits{});
 
 }  // namespace
 
-ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed) {
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed, bool members) {
   const bool batched =
       SelectContactBatchLaw(terms.friction, terms.rolling, terms.limit_force) != nullptr;
-  if (indexed && !gravity) {
+  if ((indexed || members) && !gravity) {
     // Entries 0–7 unbatched, 8–15 batched.
-    return kIndexedKernelTable[TableIndex(terms, false, false) + (batched ? 8u : 0u)];
+    const unsigned entry = TableIndex(terms, false, false) + (batched ? 8u : 0u);
+    return indexed ? kIndexedKernelTable[entry] : kMemberKernelTable[entry];
   }
   return kKernelTable[TableIndex(terms, gravity, batched)];
 }

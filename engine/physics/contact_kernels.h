@@ -61,6 +61,12 @@ struct ContactKernelArgs {
   const Vec3* position = nullptr;
   const Vec3* velocity = nullptr;
   const Vec3* angular_velocity = nullptr;
+  // Clump worlds: velocity and angular_velocity are per body, and sphere s moves with body
+  // b = member_body[s] at velocity[b] + angular_velocity[b] × arm[s] (arm: the member centre's
+  // world-frame offset from the body centre), formed only for the contacts that touch. Null:
+  // velocity and angular_velocity are per sphere.
+  const Index* member_body = nullptr;
+  const Vec3* arm = nullptr;
   const double* mass = nullptr;           // the mass a contact on the sphere moves [kg]
   const double* radius = nullptr;         // [m]
   const double* overlap_limit = nullptr;  // overlap at which a contact is not resolved [m]
@@ -102,10 +108,12 @@ struct ContactKernelArgs {
 using ContactKernel = bool (*)(const ContactKernelArgs&);
 
 // The specialisation for these terms; `gravity` adds the weight in the kernel (plain-sphere
-// worlds; clump worlds add it per body when member forces are summed); `indexed` visits only
-// ContactKernelArgs::active (clump worlds; without gravity only — with it every sphere is
-// visited, which gives the same numbers).
-ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed = false);
+// worlds; clump worlds add it per body when member forces are summed); `members` reads the
+// velocities of clump members from their bodies (ContactKernelArgs::arm); `indexed` also visits
+// only ContactKernelArgs::active and sums the members on their bodies. The member kernels are
+// compiled without gravity only: a clump world never asks for it.
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed = false,
+                                  bool members = false);
 // How run files and summaries name it: "spheres" or "clumps", then each term it computes, e.g.
 // "spheres+friction+gravity".
 std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity);

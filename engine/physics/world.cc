@@ -60,7 +60,8 @@ void World::SelectKernels(bool force_general) {
   // Clump worlds add the weight per body when member forces are summed, not per member.
   const bool any_gravity = settings_.gravity.squaredNorm() > 0.0;
   const bool kernel_gravity = !clumps_ && (force_general || any_gravity);
-  kernel_ = SelectContactKernel(terms, kernel_gravity, clumps_ && settings_.skip_idle_members);
+  kernel_ = SelectContactKernel(terms, kernel_gravity, clumps_ && settings_.skip_idle_members,
+                                clumps_);
   kernel_name_ = ContactKernelName(clumps_, terms, kernel_gravity || (clumps_ && any_gravity));
   forces_valid_ = false;
 }
@@ -120,9 +121,14 @@ ContactKernelArgs World::KernelArgs() {
     a.body_force = bodies_.force.data();
     a.body_torque = bodies_.torque.data();
   }
-  a.velocity = clumps_ ? clump_members_.velocity() : bodies_.velocity.data();
+  // Clump worlds: the bodies' velocities the members were placed with, and the members' arms.
+  a.velocity = clumps_ ? clump_members_.body_velocity() : bodies_.velocity.data();
   a.angular_velocity =
-      clumps_ ? clump_members_.angular_velocity() : bodies_.angular_velocity.data();
+      clumps_ ? clump_members_.body_angular_velocity() : bodies_.angular_velocity.data();
+  if (clumps_) {
+    a.member_body = members_.body.data();
+    a.arm = clump_members_.arm();
+  }
   a.mass = clumps_ ? clump_members_.body_mass() : bodies_.mass.data();
   a.radius = members_.radius.data();
   a.overlap_limit = overlap_limits();
