@@ -81,7 +81,7 @@ struct SphereMotion {
 //    walked in one loop that subtracts each pair from its second sphere — per sphere the same
 //    terms in the same order as a loop per sphere, without a loop exit per sphere to mispredict.
 //    Then the members are summed on the body in ascending order, the sums of
-//    ClumpMembers::ReduceForces bit for bit, while the members' forces are still in cache.
+//    ClumpMembers::ReduceForces bit for bit, without a pass of their own.
 template <bool kGravity, bool kIndexed>
 void GatherSecondSides(const ContactKernelArgs& a) {
   const NeighborList& neighbors = *a.neighbors;
@@ -280,7 +280,7 @@ constexpr Index kBatchSpheres = 32;
 
 // The same pass with the pair law batched in SIMD lanes (contact_batch.h): bitwise the same
 // numbers as ComputeContactForces, which stays the scalar reference (and is kept apart, not
-// merged with this one, so its code is exactly what it was).
+// merged with this one, so its first pass is the plain loop per sphere it always was).
 template <ContactTerms kTerms, bool kGravity, bool kIndexed, bool kMembers>
 bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   const ContactBatchLaw batch_law = SelectContactBatchLaw(kTerms.friction, kTerms.rolling,
