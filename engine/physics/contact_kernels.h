@@ -9,6 +9,8 @@
 //      candidate walls; the i side is summed at once, the j side (force on i, torque on j) goes
 //      to a per-pair buffer; each wall's force is summed per block;
 //   2. per sphere s: the j side of every pair in which s is second, in pair order; its weight.
+//      Clump worlds (the indexed kernels) do this per body, and sum the body's members on it
+//      right after (ContactKernelArgs::body_force).
 // Where the CPU has AVX2 the selected kernel evaluates the pair law in SIMD lanes
 // (contact_batch.h) inside step 1 and keeps this order, so the numbers are the same bit for bit.
 #pragma once
@@ -59,6 +61,12 @@ struct ContactKernelArgs {
   const Vec3* position = nullptr;
   const Vec3* velocity = nullptr;
   const Vec3* angular_velocity = nullptr;
+  // Clump worlds: velocity and angular_velocity are per body, and sphere s moves with body
+  // b = member_body[s] at velocity[b] + angular_velocity[b] × arm[s] (arm: the member centre's
+  // world-frame offset from the body centre), formed only for the contacts that touch. Null:
+  // velocity and angular_velocity are per sphere.
+  const Index* member_body = nullptr;
+  const Vec3* arm = nullptr;
   const double* mass = nullptr;           // the mass a contact on the sphere moves [kg]
   const double* radius = nullptr;         // [m]
   const double* overlap_limit = nullptr;  // overlap at which a contact is not resolved [m]
@@ -78,6 +86,17 @@ struct ContactKernelArgs {
   const Index* block_active_start = nullptr;
   Vec3* force = nullptr;        // out, per sphere [N]
   Vec3* torque = nullptr;       // out, per sphere [N m]
+  // Indexed kernels (clump worlds): the bodies the active members belong to, in member order.
+  // The second pass sums each body's member forces and torques on it (Σ f, Σ (x − X) × f + t,
+  // member by member in ascending order, then the weight mass × gravity), so no separate pass
+  // over the members does it. Body b's active members are
+  // active[body_active_start[b] .. body_active_start[b + 1]).
+  Index bodies = 0;
+  const Index* body_active_start = nullptr;
+  const Vec3* body_position = nullptr;
+  const double* body_mass = nullptr;
+  Vec3* body_force = nullptr;   // out, per body [N]
+  Vec3* body_torque = nullptr;  // out, per body [N m]
   Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
   double dt = 0.0;
   // False for the set-up computation at the start of a run (LIGGGHTS shearupdate).
@@ -89,10 +108,12 @@ struct ContactKernelArgs {
 using ContactKernel = bool (*)(const ContactKernelArgs&);
 
 // The specialisation for these terms; `gravity` adds the weight in the kernel (plain-sphere
-// worlds; clump worlds add it per body when member forces are summed); `indexed` visits only
-// ContactKernelArgs::active (clump worlds; without gravity only — with it every sphere is
-// visited, which gives the same numbers).
-ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed = false);
+// worlds; clump worlds add it per body when member forces are summed); `members` reads the
+// velocities of clump members from their bodies (ContactKernelArgs::arm); `indexed` also visits
+// only ContactKernelArgs::active and sums the members on their bodies. The member kernels are
+// compiled without gravity only: a clump world never asks for it.
+ContactKernel SelectContactKernel(ContactTerms terms, bool gravity, bool indexed = false,
+                                  bool members = false);
 // How run files and summaries name it: "spheres" or "clumps", then each term it computes, e.g.
 // "spheres+friction+gravity".
 std::string ContactKernelName(bool clumps, ContactTerms terms, bool gravity);

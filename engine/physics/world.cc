@@ -60,7 +60,8 @@ void World::SelectKernels(bool force_general) {
   // Clump worlds add the weight per body when member forces are summed, not per member.
   const bool any_gravity = settings_.gravity.squaredNorm() > 0.0;
   const bool kernel_gravity = !clumps_ && (force_general || any_gravity);
-  kernel_ = SelectContactKernel(terms, kernel_gravity, clumps_ && settings_.skip_idle_members);
+  kernel_ = SelectContactKernel(terms, kernel_gravity, clumps_ && settings_.skip_idle_members,
+                                clumps_);
   kernel_name_ = ContactKernelName(clumps_, terms, kernel_gravity || (clumps_ && any_gravity));
   forces_valid_ = false;
 }
@@ -113,10 +114,21 @@ ContactKernelArgs World::KernelArgs() {
     a.active = clump_members_.active();
     a.active_count = clump_members_.active_count();
     a.block_active_start = clump_members_.block_active_start();
+    a.bodies = bodies_.size();
+    a.body_active_start = clump_members_.body_active_start();
+    a.body_position = bodies_.position.data();
+    a.body_mass = bodies_.mass.data();
+    a.body_force = bodies_.force.data();
+    a.body_torque = bodies_.torque.data();
   }
-  a.velocity = clumps_ ? clump_members_.velocity() : bodies_.velocity.data();
+  // Clump worlds: the bodies' velocities the members were placed with, and the members' arms.
+  a.velocity = clumps_ ? clump_members_.body_velocity() : bodies_.velocity.data();
   a.angular_velocity =
-      clumps_ ? clump_members_.angular_velocity() : bodies_.angular_velocity.data();
+      clumps_ ? clump_members_.body_angular_velocity() : bodies_.angular_velocity.data();
+  if (clumps_) {
+    a.member_body = members_.body.data();
+    a.arm = clump_members_.arm();
+  }
   a.mass = clumps_ ? clump_members_.body_mass() : bodies_.mass.data();
   a.radius = members_.radius.data();
   a.overlap_limit = overlap_limits();
@@ -139,7 +151,10 @@ ContactKernelArgs World::KernelArgs() {
 
 void World::ComputeForces() {
   deep_overlap_ = kernel_(KernelArgs());
-  if (clumps_) clump_members_.ReduceForces(bodies_, settings_.gravity);
+  // The indexed kernels sum the members on their bodies themselves.
+  if (clumps_ && !settings_.skip_idle_members) {
+    clump_members_.ReduceForces(bodies_, settings_.gravity);
+  }
   forces_valid_ = true;
 }
 
