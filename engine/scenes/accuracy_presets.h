@@ -66,16 +66,16 @@ inline constexpr std::array<AccuracyPreset, 3> kAccuracyPresets{kFastAccuracy, k
 inline constexpr AccuracyPreset kCampaignAccuracy{"campaign", 0.1, 1e-3, 1 << 13, 16,
                                                   0.02, 5e-4, 1e-3};
 
-// Every preset a job or a command can name.
+// Every preset a job or a command can name (copies, for tests that visit each one).
 inline constexpr std::array<AccuracyPreset, 4> kNamedPresets{
     kFastAccuracy, kDefaultAccuracy, kAccurateAccuracy, kCampaignAccuracy};
 
 // The preset of that name ("fast", "default", "accurate", "campaign"), or nullptr.
 inline const AccuracyPreset* FindAccuracyPreset(std::string_view name) {
-  for (const AccuracyPreset& p : kNamedPresets) {
+  for (const AccuracyPreset& p : kAccuracyPresets) {
     if (p.name == name) return &p;
   }
-  return nullptr;
+  return name == kCampaignAccuracy.name ? &kCampaignAccuracy : nullptr;
 }
 
 // Shear velocity [m/s] that puts a box of height H [m], mean diameter d [m], normal stress σn

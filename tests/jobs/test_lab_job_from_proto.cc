@@ -242,10 +242,10 @@ TEST(PresetRun, FastShearTestRecordsTheVelocityOfItsInertialNumberCeiling) {
   EXPECT_DOUBLE_EQ(h5::ReadDoubleAttribute(root, "max_inertial_number"), 1e-3);
   EXPECT_DOUBLE_EQ(sn, 50e3);
   // The consolidated specimen: H between the walls well below the 25 mm it was poured into,
-  // d the number mean of 1–2 mm diameters.
+  // d the number mean of 1–2 mm diameters drawn by mass (the default basis): 4/3 mm.
   EXPECT_GT(h, 5e-3);
   EXPECT_LT(h, 20e-3);
-  EXPECT_NEAR(d, 1.5e-3, 0.1e-3);
+  EXPECT_NEAR(d, 4.0 / 3.0 * 1e-3, 0.1e-3);
   EXPECT_NEAR(v, 1e-3 * h / d * std::sqrt(sn / 2600.0), 1e-12 * v);
   EXPECT_LE(i0, 1e-3 * (1.0 + 1e-12));
   EXPECT_NEAR(i0, 1e-3, 1e-12);

@@ -31,7 +31,7 @@ TEST(AccuracyPresets, DefaultIsTheEngineDefaultAndPresetsAreOrderedByCost) {
     EXPECT_LE(cheap.mass_sample_points_per_replica, dear.mass_sample_points_per_replica);
     EXPECT_GT(cheap.restitution_error, dear.restitution_error);
   }
-  EXPECT_EQ(FindAccuracyPreset("campaign"), &kNamedPresets[3]);
+  EXPECT_EQ(FindAccuracyPreset("campaign"), &kCampaignAccuracy);
   for (const AccuracyPreset& p : kNamedPresets) {
     EXPECT_LE(p.rayleigh_fraction, kMaxRayleighFraction) << p.name;
   }
