@@ -2,6 +2,11 @@
 if(TARGET graindem_liggghts_driver)
   add_executable(bench_sphere_bed sphere_bed_bench.cc)
   target_link_libraries(bench_sphere_bed PRIVATE graindem_liggghts_driver graindem_warnings)
+  # The sphere direct shear campaign in graindem and LIGGGHTS side by side
+  # (docs/validation-liggghts.md).
+  add_executable(bench_liggghts_shear_campaign liggghts_shear_campaign.cc)
+  target_link_libraries(bench_liggghts_shear_campaign PRIVATE graindem_liggghts_driver
+                                                              graindem_warnings)
   if(TARGET graindem_shape)
     add_executable(bench_multisphere multisphere_bench.cc)
     target_link_libraries(bench_multisphere PRIVATE graindem_liggghts_driver graindem_shape

@@ -362,6 +362,41 @@ PeakPick PickPeak(const std::vector<ShearSample>& series, double window_ratio,
   return p;
 }
 
+void SummarizeShearSeries(const DirectShearOptions& o, ShearResult* result) {
+  const std::vector<ShearSample>& series = result->series;
+  double res_sum = 0.0, dev2 = 0.0, sig_sum = 0.0;
+  int res_n = 0, n = 0;
+  const PeakPick pick = PickPeak(series, o.peak_window_ratio, o.sample_interval_ratio);
+  result->peak_shear_stress_pa = pick.peak_pa;
+  result->peak_shear_ratio = pick.peak_ratio;
+  result->peak_shear_stress_raw_pa = pick.raw_peak_pa;
+  result->shear_stress_noise_pa = pick.noise_pa;
+  const double target = result->normal_stress_target_pa;
+  for (size_t k = 1; k < series.size(); ++k) {  // k = 0 is the state before shearing
+    const ShearSample& p = series[k];
+    if (p.shear_ratio >= o.residual_from_ratio - 1e-12) {
+      res_sum += p.shear_stress_pa;
+      ++res_n;
+    }
+    const double dev = (p.normal_stress_pa - target) / target;
+    dev2 += dev * dev;
+    sig_sum += p.normal_stress_pa;
+    ++n;
+    result->normal_stress_max_deviation =
+        std::max(result->normal_stress_max_deviation, std::abs(dev));
+    result->max_dilation = std::max(result->max_dilation, p.dilation);
+  }
+  if (res_n > 0) result->residual_shear_stress_pa = res_sum / res_n;
+  if (n > 0) {
+    result->normal_stress_rms_deviation = std::sqrt(dev2 / n);
+    result->normal_stress_mean_pa = sig_sum / n;
+  }
+  const double to_deg = 180.0 / std::numbers::pi;
+  result->peak_friction_angle_deg = std::atan(result->peak_shear_stress_pa / target) * to_deg;
+  result->residual_friction_angle_deg =
+      std::atan(result->residual_shear_stress_pa / target) * to_deg;
+}
+
 Status ValidateDirectShearOptions(const DirectShearOptions& o) {
   auto positive = [](double v, const char* field, const char* unit) -> Status {
     if (v > 0.0 && std::isfinite(v)) return Status::Ok();
@@ -617,40 +652,9 @@ StatusOr<ShearResult> RunDirectShear(const Specimen& sp, const DirectShearOption
   if (!s.ok()) return s;
   if (rec->has_peak()) result.snapshots.push_back(rec->take_peak());
 
-  // Macro summary.
-  const std::vector<ShearSample>& series = result.series;
-  double res_sum = 0.0, dev2 = 0.0, sig_sum = 0.0;
-  int res_n = 0, n = 0;
-  const PeakPick pick = PickPeak(series, o.peak_window_ratio, o.sample_interval_ratio);
-  result.peak_shear_stress_pa = pick.peak_pa;
-  result.peak_shear_ratio = pick.peak_ratio;
-  result.peak_shear_stress_raw_pa = pick.raw_peak_pa;
-  result.shear_stress_noise_pa = pick.noise_pa;
-  for (size_t k = 1; k < series.size(); ++k) {  // k = 0 is the state before shearing
-    const ShearSample& p = series[k];
-    if (p.shear_ratio >= o.residual_from_ratio - 1e-12) {
-      res_sum += p.shear_stress_pa;
-      ++res_n;
-    }
-    const double dev = (p.normal_stress_pa - result.normal_stress_target_pa) /
-                       result.normal_stress_target_pa;
-    dev2 += dev * dev;
-    sig_sum += p.normal_stress_pa;
-    ++n;
-    result.normal_stress_max_deviation = std::max(result.normal_stress_max_deviation, std::abs(dev));
-    result.max_dilation = std::max(result.max_dilation, p.dilation);
-  }
-  if (res_n > 0) result.residual_shear_stress_pa = res_sum / res_n;
-  if (n > 0) {
-    result.normal_stress_rms_deviation = std::sqrt(dev2 / n);
-    result.normal_stress_mean_pa = sig_sum / n;
-  }
-  const double to_deg = 180.0 / std::numbers::pi;
-  result.peak_friction_angle_deg =
-      std::atan(result.peak_shear_stress_pa / result.normal_stress_target_pa) * to_deg;
-  result.residual_friction_angle_deg =
-      std::atan(result.residual_shear_stress_pa / result.normal_stress_target_pa) * to_deg;
-  const double displacement = series.empty() ? 0.0 : series.back().displacement_m;
+  SummarizeShearSeries(o, &result);
+  const double displacement =
+      result.series.empty() ? 0.0 : result.series.back().displacement_m;
   result.escaped_bodies = CountEscaped(world, g, o.moving_half, displacement);
   result.steps = world.step_count();
   result.wall_seconds =

@@ -230,6 +230,13 @@ struct PeakPick {
 PeakPick PickPeak(const std::vector<ShearSample>& series, double window_ratio,
                   double sample_interval_ratio);
 
+// The summary of result->series (sample 0: the state before shearing) under the options
+// conventions: peak (PickPeak), residual = mean τ over shear ratios ≥ residual_from_ratio, max
+// dilation, σn mean / RMS / max deviation from result->normal_stress_target_pa (which must be
+// set), and the per-test angles atan(τ / σn,target). RunDirectShear's own summary; other codes'
+// series (the LIGGGHTS shear box, tests/support) are read with it too.
+void SummarizeShearSeries(const DirectShearOptions& options, ShearResult* result);
+
 StatusOr<ShearResult> RunDirectShear(const Specimen& specimen, const DirectShearOptions& options);
 
 }  // namespace graindem

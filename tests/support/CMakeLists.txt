@@ -1,2 +1,2 @@
-add_library(graindem_liggghts_driver STATIC liggghts_driver.cc)
+add_library(graindem_liggghts_driver STATIC liggghts_driver.cc liggghts_shear.cc)
 target_link_libraries(graindem_liggghts_driver PUBLIC graindem_engine PRIVATE graindem_warnings)

@@ -1,0 +1,337 @@
+#include "tests/support/liggghts_shear.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#include "engine/analysis/inertial_number.h"
+#include "engine/analysis/void_ratio.h"
+
+namespace graindem::liggghts {
+namespace {
+
+namespace fs = std::filesystem;
+
+// An ASCII STL solid of axis-aligned rectangles, each given by its four corners in order.
+class Stl {
+ public:
+  void Rect(const Vec3& a, const Vec3& b, const Vec3& c, const Vec3& d) {
+    Tri(a, b, c);
+    Tri(a, c, d);
+  }
+  // The rectangle {x = x0} × [y0, y1] × [z0, z1] (and the like for y, z).
+  void X(double x, double y0, double y1, double z0, double z1) {
+    Rect({x, y0, z0}, {x, y1, z0}, {x, y1, z1}, {x, y0, z1});
+  }
+  void Y(double y, double x0, double x1, double z0, double z1) {
+    Rect({x0, y, z0}, {x1, y, z0}, {x1, y, z1}, {x0, y, z1});
+  }
+  void Z(double z, double x0, double x1, double y0, double y1) {
+    Rect({x0, y0, z}, {x1, y0, z}, {x1, y1, z}, {x0, y1, z});
+  }
+  Status Write(const fs::path& path, const std::string& name) const {
+    std::ofstream f(path);
+    f << std::setprecision(17) << "solid " << name << "\n" << body_.str() << "endsolid " << name
+      << "\n";
+    return f ? Status::Ok() : Internal("liggghts driver: cannot write " + path.string());
+  }
+
+ private:
+  void Tri(const Vec3& a, const Vec3& b, const Vec3& c) {
+    const Vec3 n = (b - a).cross(c - a).normalized();
+    body_ << std::setprecision(17) << " facet normal " << n.x() << " " << n.y() << " " << n.z()
+          << "\n  outer loop\n";
+    for (const Vec3* p : {&a, &b, &c}) {
+      body_ << "   vertex " << p->x() << " " << p->y() << " " << p->z() << "\n";
+    }
+    body_ << "  endloop\n endfacet\n";
+  }
+  std::ostringstream body_;
+};
+
+// Rows of a `fix ave/time` file: step, then the values.
+std::map<long long, std::vector<double>> ReadAveTime(const fs::path& path) {
+  std::map<long long, std::vector<double>> rows;
+  std::ifstream f(path);
+  std::string line;
+  while (std::getline(f, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream row(line);
+    long long step = 0;
+    if (!(row >> step)) continue;
+    std::vector<double> v;
+    double x = 0.0;
+    while (row >> x) v.push_back(x);
+    rows[step] = v;
+  }
+  return rows;
+}
+
+std::string RunLiggghts(const fs::path& dir, const std::string& input, int ranks) {
+  std::string cmd = "cd '" + dir.string() + "' && ";
+  if (ranks > 1) {
+    cmd += "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
+  }
+  cmd += "liggghts -in " + input + " -log log.txt > screen.txt 2>&1";
+  return std::system(cmd.c_str()) == 0 ? "" : "liggghts failed; see " + (dir / "screen.txt").string();
+}
+
+// Sum of LIGGGHTS' "Loop time of …" lines [s].
+double LoopSeconds(const fs::path& log_path) {
+  std::ifstream log(log_path);
+  std::string line;
+  double seconds = 0.0;
+  while (std::getline(log, line)) {
+    if (line.rfind("Loop time of ", 0) == 0) seconds += std::stod(line.substr(13));
+  }
+  return seconds;
+}
+
+}  // namespace
+
+StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& options) {
+  const DirectShearOptions& o = options.shear;
+  if (o.moving_half != ShearedHalf::kLower) {
+    return InvalidArgument(
+        "liggghts shear box: moving_half must be lower (the LIGGGHTS servo moves the top platen "
+        "along z only and refuses a second motion of the same mesh)");
+  }
+  if (!(options.time_step > 0.0)) {
+    return InvalidArgument("liggghts shear box: time_step must be > 0 s");
+  }
+  if (sp.bodies.size() == 0 || sp.walls.size() < 2 ||
+      sp.members.size() != sp.bodies.size()) {
+    return InvalidArgument("liggghts shear box: needs a specimen of spheres (one member per body)");
+  }
+  if (Status s = ValidateDirectShearOptions(o); !s.ok()) return s;
+  fs::create_directories(options.work_dir);
+  const fs::path dir(options.work_dir);
+  const auto start = std::chrono::steady_clock::now();
+
+  const double lx = sp.box_x_m, ly = sp.box_y_m, area = lx * ly;
+  const double zb = sp.walls[kSpecimenBottom].point.z(), zt = sp.walls[kSpecimenTop].point.z();
+  const double zm = 0.5 * (zb + zt);
+  double r_max = 0.0, r_min = std::numeric_limits<double>::max();
+  for (double r : sp.members.radius) {
+    r_max = std::max(r_max, r);
+    r_min = std::min(r_min, r);
+  }
+  const double margin = 2.0 * r_max;
+  const double wing = o.max_shear_ratio * lx + 2.0 * margin;
+  const double upper_top = zt + (zt - zm) + margin;
+  const double v = o.shear_velocity_m_s;
+  const double dt = options.time_step;
+  const double sigma = o.normal_stress_pa > 0.0 ? o.normal_stress_pa : sp.target_stress_pa;
+  const double skin = options.neighbor_skin > 0.0 ? options.neighbor_skin : 0.5 * r_min;
+
+  // Meshes (see the header): the lower box carries the moving wing, the upper one the fixed.
+  {
+    Stl bottom, top, lower, upper;
+    bottom.Z(zb, -margin, lx + margin, -margin, ly + margin);
+    top.Z(zt, -margin, lx + margin, -margin, ly + margin);
+    const double l0 = zb - margin;
+    lower.X(0.0, 0.0, ly, l0, zm);
+    lower.X(lx, 0.0, ly, l0, zm);
+    lower.Y(0.0, 0.0, lx, l0, zm);
+    lower.Y(ly, 0.0, lx, l0, zm);
+    lower.Z(zm, -wing, 0.0, 0.0, ly);
+    upper.X(0.0, 0.0, ly, zm, upper_top);
+    upper.X(lx, 0.0, ly, zm, upper_top);
+    upper.Y(0.0, 0.0, lx, zm, upper_top);
+    upper.Y(ly, 0.0, lx, zm, upper_top);
+    upper.Z(zm, lx, lx + wing, 0.0, ly);
+    for (auto [stl, name] : {std::pair{&bottom, "bottom"}, {&top, "top"}, {&lower, "lower"},
+                             {&upper, "upper"}}) {
+      if (Status s = stl->Write(dir / (std::string(name) + ".stl"), name); !s.ok()) return s;
+    }
+  }
+
+  // Servo gain: graindem's α F / (k_w Δt) per unit relative error, as LIGGGHTS' v_max kp.
+  const Material& m = sp.material;
+  const double y_eff_wall = 1.0 / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio) /
+                                   m.youngs_modulus_pa);
+  double k_w = 0.0;
+  for (Index b = 0; b < sp.bodies.size(); ++b) {
+    const double r = sp.members.radius[static_cast<size_t>(b)];
+    const double overlap = r - (zt - sp.bodies.position[static_cast<size_t>(b)].z());
+    if (overlap > 0.0) k_w += 2.0 * y_eff_wall * std::sqrt(r * overlap);
+  }
+  const double force_target = sigma * area;
+  const double v_max = o.servo.max_speed_m_s;
+  // No contact yet: approach at v_max (graindem's servo does the same with k_w = 0).
+  const double kp = k_w > 0.0 ? o.servo.gain_fraction * force_target / (k_w * dt * v_max) : 1e3;
+
+  // Domain: the box, the wings and their travel, with room for a grain flung out.
+  const double travel = o.max_shear_ratio * lx;
+  const Vec3 lo(-wing - 2.0 * margin, -2.0 * margin, zb - 3.0 * margin);
+  const Vec3 hi(lx + wing + travel + 2.0 * margin, ly + 2.0 * margin, upper_top + 2.0 * margin);
+  {
+    std::ofstream data(dir / "data.txt");
+    data << std::setprecision(17) << "graindem specimen\n\n"
+         << sp.bodies.size() << " atoms\n2 atom types\n\n"
+         << lo.x() << " " << hi.x() << " xlo xhi\n" << lo.y() << " " << hi.y() << " ylo yhi\n"
+         << lo.z() << " " << hi.z() << " zlo zhi\n\nAtoms\n\n";
+    for (Index b = 0; b < sp.bodies.size(); ++b) {
+      const size_t i = static_cast<size_t>(b);
+      const Vec3& x = sp.bodies.position[i];
+      const double r = sp.members.radius[i];
+      const double density = sp.bodies.mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+      data << i + 1 << " 1 " << 2.0 * r << " " << density << " " << x.x() << " " << x.y() << " "
+           << x.z() << "\n";
+    }
+    data << "\nVelocities\n\n";
+    for (Index b = 0; b < sp.bodies.size(); ++b) {
+      const size_t i = static_cast<size_t>(b);
+      const Vec3& u = sp.bodies.velocity[i];
+      const Vec3& w = sp.bodies.angular_velocity[i];
+      data << i + 1 << " " << u.x() << " " << u.y() << " " << u.z() << " " << w.x() << " "
+           << w.y() << " " << w.z() << "\n";
+    }
+  }
+
+  const long long every = std::max<long long>(1, std::llround(o.sample_interval_ratio * lx / (v * dt)));
+  long long steps = static_cast<long long>(std::ceil(travel / (v * dt)));
+  steps = (steps + every - 1) / every * every;
+  const std::string model = "model hertz tangential history";
+  std::ostringstream in;
+  in << std::setprecision(17)
+     << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
+     << "communicate single vel yes\nunits si\nread_data data.txt\n"
+     << "neighbor " << skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
+     << "fix m_Y all property/global youngsModulus peratomtype " << m.youngs_modulus_pa << " "
+     << m.youngs_modulus_pa << "\n"
+     << "fix m_nu all property/global poissonsRatio peratomtype " << m.poisson_ratio << " "
+     << m.poisson_ratio << "\n"
+     << "fix m_e all property/global coefficientRestitution peratomtypepair 2 " << m.restitution
+     << " " << m.restitution << " " << m.restitution << " " << m.restitution << "\n"
+     // Type 1 particles, type 2 walls: μ_pp = friction, μ_pw = wall_friction.
+     << "fix m_mu all property/global coefficientFriction peratomtypepair 2 " << o.friction << " "
+     << o.wall_friction << " " << o.wall_friction << " " << o.wall_friction << "\n"
+     << "pair_style gran " << model << "\npair_coeff * *\ntimestep " << dt << "\n"
+     << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
+     << "fix lower all mesh/surface/stress file lower.stl type 2\n"
+     << "fix upper all mesh/surface/stress file upper.stl type 2\n"
+     << "fix top all mesh/surface/stress/servo file top.stl type 2 com " << 0.5 * lx << " "
+     << 0.5 * ly << " " << zt << " ctrlPV force axis 0 0 -1 target_val " << force_target
+     << " vel_max " << v_max << " kp " << kp << "\n"
+     << "fix walls all wall/gran " << model
+     << " mesh n_meshes 4 meshes bottom lower upper top\n"
+     << "fix move_b all move/mesh mesh bottom linear " << v << " 0 0\n"
+     << "fix move_l all move/mesh mesh lower linear " << v << " 0 0\n";
+  const double g = sp.gravity.norm();
+  if (g > 0.0) {
+    const Vec3 d = sp.gravity / g;
+    in << "fix gravi all gravity " << g << " vector " << d.x() << " " << d.y() << " " << d.z()
+       << "\n";
+  }
+  // Interval averages of the wall forces (every step, written every `every` steps), and the
+  // top platen's height at the end of each interval.
+  in << "fix integr all nve/sphere\n"
+     << "fix forces all ave/time 1 " << every << " " << every
+     << " f_bottom[1] f_lower[1] f_upper[1] f_top[1] f_top[3] f_upper[3] file forces.txt\n"
+     << "fix topz all ave/time " << every << " 1 " << every << " f_top[9] file top.txt\n"
+     << "thermo_style custom step atoms f_top[3] f_top[9] ke\nthermo_modify norm no lost ignore\n"
+     << "thermo " << std::max<long long>(1, steps / 20) << "\nrun " << steps << "\n";
+  std::ofstream(dir / "in.shear") << in.str();
+  if (std::string err = RunLiggghts(dir, "in.shear", options.mpi_ranks); !err.empty()) {
+    return Internal(err);
+  }
+
+  ShearBoxRun run;
+  run.wall_stiffness_n_m = k_w;
+  run.servo_kp = kp;
+  run.loop_seconds = LoopSeconds(dir / "log.txt");
+  const auto forces = ReadAveTime(dir / "forces.txt");
+  const auto topz = ReadAveTime(dir / "top.txt");
+  ShearResult& r = run.result;
+  r.options = o;
+  r.options.checkpoints = {};
+  r.normal_stress_target_pa = sigma;
+  r.bodies = sp.bodies.size();
+  r.time_step_s = dt;
+  r.initial_void_ratio = sp.state.void_ratio;
+  double solid = 0.0, sum_d = 0.0;
+  for (double vol : sp.body_volume_m3) {
+    solid += vol;
+    sum_d += std::cbrt(6.0 / M_PI * vol);
+  }
+  const double d_mean = sum_d / static_cast<double>(sp.body_volume_m3.size());
+  r.rate.velocity_m_s = v;
+  r.rate.height_m = zt - zb;
+  r.rate.mean_diameter_m = d_mean;
+  r.rate.normal_stress_pa = sigma;
+  r.rate.inertial_number = InertialNumber(v / (zt - zb), d_mean, sigma, sp.density_kg_m3);
+  const double h0 = zt - zb;
+  ShearSample first;
+  first.top_wall_z_m = zt;
+  first.normal_stress_pa = first.normal_stress_corrected_pa = sigma;
+  first.void_ratio = VoidRatio(area * h0, solid);
+  r.series.push_back(first);
+  for (const auto& [step, f] : forces) {
+    if (f.size() < 6 || step <= 0) continue;
+    ShearSample s;
+    s.time_s = static_cast<double>(step) * dt;
+    s.displacement_m = v * s.time_s;
+    s.shear_ratio = s.displacement_m / lx;
+    const double a_cor = std::max(1e-30, (lx - s.displacement_m) * ly);
+    // Particles resist the moving half's +x motion (force on it along −x) and drag the fixed
+    // half along +x.
+    const double f_moving = -(f[0] + f[1]), f_fixed = f[2] + f[3];
+    s.shear_stress_moving_nominal_pa = f_moving / area;
+    s.shear_stress_moving_corrected_pa = f_moving / a_cor;
+    s.shear_stress_fixed_nominal_pa = f_fixed / area;
+    double fs = f_moving;
+    if (o.force_measure == ShearForceMeasure::kFixedHalf) fs = f_fixed;
+    if (o.force_measure == ShearForceMeasure::kMeanOfHalves) fs = 0.5 * (f_moving + f_fixed);
+    s.shear_stress_pa = fs / (o.area == ShearArea::kNominal ? area : a_cor);
+    s.normal_stress_pa = f[4] / area;
+    s.normal_stress_corrected_pa = f[4] / a_cor;
+    s.upper_box_vertical_stress_pa = (f[4] + f[5]) / area;
+    const auto z = topz.find(step);
+    s.top_wall_z_m = z != topz.end() && !z->second.empty() ? z->second[0] : zt;
+    s.volume_change_m3 = area * (s.top_wall_z_m - zt);
+    const double height = s.top_wall_z_m - zb;
+    s.dilation = (height - h0) / h0;
+    s.void_ratio = VoidRatio(area * height, solid);
+    s.inertial_number = InertialNumber(v / height, d_mean, s.normal_stress_pa, sp.density_kg_m3);
+    r.series.push_back(s);
+  }
+  if (r.series.size() < 2 || r.series.back().shear_ratio < o.max_shear_ratio - 1e-9) {
+    return Internal("liggghts shear box: the series in " + (dir / "forces.txt").string() +
+                    " ends before the final shear ratio");
+  }
+  SummarizeShearSeries(o, &r);
+  r.steps = steps;
+  // Atoms LIGGGHTS lost: the last thermo row's atom count.
+  {
+    std::ifstream log(dir / "log.txt");
+    std::string line;
+    bool table = false;
+    long long atoms = static_cast<long long>(sp.bodies.size());
+    while (std::getline(log, line)) {
+      if (line.find("Step Atoms") != std::string::npos) {
+        table = true;
+        continue;
+      }
+      if (line.rfind("Loop time", 0) == 0) table = false;
+      if (table) {
+        std::istringstream row(line);
+        long long st = 0, n = 0;
+        if (row >> st >> n) atoms = n;
+      }
+    }
+    run.lost_atoms = static_cast<long long>(sp.bodies.size()) - atoms;
+    r.escaped_bodies = static_cast<Index>(run.lost_atoms);
+  }
+  r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+}  // namespace graindem::liggghts
