@@ -1,7 +1,8 @@
 // The sphere direct shear campaign of bench_direct_shear_campaign in graindem and in LIGGGHTS 3.8
 // on the identical grains, side by side (docs/validation-liggghts.md). One loose sample (graindem's
-// insertion), consolidated by graindem to each σn; each specimen is sheared by graindem
-// (RunDirectShear) and by LIGGGHTS (tests/support/liggghts_shear.h: the same box of mesh walls,
+// insertion), consolidated to each σn by graindem and by LIGGGHTS (liggghts::ConsolidateSample);
+// graindem's specimens are sheared by graindem (RunDirectShear) and by LIGGGHTS, LIGGGHTS' own
+// specimens by LIGGGHTS (tests/support/liggghts_shear.h: the same box of mesh walls,
 // wings, wall friction, servo target and gain, shear velocity and time step). Both series are
 // read with the same code (SummarizeShearSeries: peak = 1 % moving average, residual = mean over
 // shear ratios ≥ 15 %) and fitted with the same Mohr–Coulomb code.
@@ -10,7 +11,10 @@
 // --mass_g 18.29, --basis number|mass, --velocity_mm_s 20, --fraction 0.2 (time step / Rayleigh
 // time), --wall_friction 0, --friction 0.4, --servo_gain 0.3, --stresses_kpa 25,50,75,100,
 // --seed 1, --threads (graindem OpenMP threads), --ranks 1 (LIGGGHTS MPI ranks), --work_dir
-// (LIGGGHTS input and output files, default /tmp/liggghts_shear_campaign).
+// (LIGGGHTS input and output files, default /tmp/liggghts_shear_campaign),
+// --liggghts_consolidation 1 (0: LIGGGHTS shears graindem's specimens only; 1: it also
+// consolidates the same loose sample itself and shears its own specimens, so void ratios are
+// compared too).
 #include <omp.h>
 
 #include <chrono>
@@ -92,7 +96,7 @@ int main(int argc, char** argv) {
   double box_mm = 15.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
   double wall_friction = 0.0, friction = 0.4, servo_gain = 0.3;
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
-  int count = 770, threads = 0, ranks = 1;
+  int count = 770, threads = 0, ranks = 1, liggghts_consolidation = 1;
   unsigned long seed = 1;
   std::string basis = "number", work_dir = "/tmp/liggghts_shear_campaign";
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -119,6 +123,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--ranks")) ranks = std::atoi(v);
+    else if (!std::strcmp(f, "--liggghts_consolidation")) liggghts_consolidation = std::atoi(v);
     else if (!std::strcmp(f, "--work_dir")) work_dir = v;
     else {
       std::fprintf(stderr, "unknown flag %s\n", f);
@@ -185,8 +190,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "error: %s\n", sample.status().message().c_str());
     return 1;
   }
-  std::vector<Row> ours, theirs;
-  double our_wall = 0.0, their_wall = 0.0;
+  std::vector<Row> ours, theirs, own;
+  double our_wall = 0.0, their_wall = 0.0, own_wall = 0.0;
   for (size_t k = 0; k < c.normal_stresses_pa.size(); ++k) {
     const double sn = c.normal_stresses_pa[k];
     StatusOr<Specimen> sp = ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(c, k));
@@ -230,18 +235,75 @@ int main(int argc, char** argv) {
                 l->lost_atoms, l->result.peak_shear_stress_pa / 1e3,
                 100.0 * l->result.peak_shear_ratio, l->result.residual_shear_stress_pa / 1e3);
     std::fflush(stdout);
+    if (!liggghts_consolidation) continue;
+
+    // LIGGGHTS from the loose sample: its own consolidation, then its shear.
+    liggghts::ConsolidationRunOptions co;
+    co.work_dir = lo.work_dir + "_consolidation";
+    co.specimen = CampaignSpecimenOptions(c, k);
+    co.time_step = sp->run.time_step_s;
+    co.mpi_ranks = ranks;
+    StatusOr<liggghts::ConsolidationRun> lc = liggghts::ConsolidateSample(sample.value(), co);
+    if (!lc.ok()) {
+      std::fprintf(stderr, "error: %s\n", lc.status().message().c_str());
+      return 1;
+    }
+    std::printf("  LIGGGHTS %.0f kPa consolidation: e0 %.4f (graindem %.4f), approach %.4f s + "
+                "servo %.4f s simulated (graindem %.4f + %.4f s), top %.2f kPa, bottom %.2f kPa, "
+                "E_k %.2e J (U_est %.2e J), equilibrium %s, kp %.2f, %.1f s wall\n",
+                sn / 1e3, lc->specimen.state.void_ratio, sp->state.void_ratio,
+                lc->approach_time_s, lc->servo_time_s, sp->run.approach_time_s,
+                sp->run.servo_time_s, lc->specimen.state.top_stress_pa / 1e3,
+                lc->specimen.state.bottom_stress_pa / 1e3, lc->kinetic_energy_j,
+                lc->elastic_energy_estimate_j, lc->specimen.state.equilibrium ? "yes" : "no",
+                lc->servo_kp, lc->wall_seconds);
+    std::fflush(stdout);
+    lo.work_dir += "_own";
+    StatusOr<liggghts::ShearBoxRun> l2 = liggghts::RunDirectShear(lc->specimen, lo);
+    if (!l2.ok()) {
+      std::fprintf(stderr, "error: %s\n", l2.status().message().c_str());
+      return 1;
+    }
+    const double own_test_wall = lc->wall_seconds + l2->result.wall_seconds;
+    own_wall += own_test_wall;
+    own.push_back(MakeRow(sn, lc->specimen.state.void_ratio, l2->result, own_test_wall));
+    std::printf("  LIGGGHTS %.0f kPa shear of its own specimen: %.1f s, lost atoms %lld, peak "
+                "%.2f kPa at %.1f %%, residual %.2f kPa\n",
+                sn / 1e3, l2->result.wall_seconds, l2->lost_atoms,
+                l2->result.peak_shear_stress_pa / 1e3, 100.0 * l2->result.peak_shear_ratio,
+                l2->result.residual_shear_stress_pa / 1e3);
+    std::fflush(stdout);
   }
-  std::printf("\n%lld spheres; specimens consolidated by graindem (e0 identical by construction)\n",
+  std::printf("\n%lld spheres, one loose sample (graindem's insertion)\n",
               static_cast<long long>(sample->bodies.size()));
   PrintTable("graindem (consolidation + shear)", ours, our_wall);
-  PrintTable("LIGGGHTS 3.8 (shear of graindem's specimens)", theirs, their_wall);
-  const auto free_line = MohrCoulombIntercept::kFree;
-  std::printf("\ndifference LIGGGHTS - graindem: peak phi %+.2f deg, residual phi %+.2f deg "
-              "(free intercept)\n",
-              Fit(theirs, false, free_line).friction_angle_deg -
-                  Fit(ours, false, free_line).friction_angle_deg,
-              Fit(theirs, true, free_line).friction_angle_deg -
-                  Fit(ours, true, free_line).friction_angle_deg);
+  if (!own.empty()) {
+    PrintTable("LIGGGHTS 3.8 (consolidation of the same loose sample + shear)", own, own_wall);
+  }
+  PrintTable("LIGGGHTS 3.8 (shear of graindem's specimens: e0 identical by construction)", theirs,
+             their_wall);
+  const auto free_line = MohrCoulombIntercept::kFree, origin = MohrCoulombIntercept::kThroughOrigin;
+  auto difference = [&](const char* what, const std::vector<Row>& rows) {
+    if (rows.empty()) return;
+    double de = 0.0;
+    for (size_t k = 0; k < rows.size(); ++k) de = std::max(de, std::abs(rows[k].e0 - ours[k].e0));
+    std::printf("difference LIGGGHTS (%s) - graindem: peak phi %+.2f deg, residual phi %+.2f deg "
+                "(free intercept); through origin %+.2f / %+.2f deg; largest |e0 difference| "
+                "%.4f\n",
+                what,
+                Fit(rows, false, free_line).friction_angle_deg -
+                    Fit(ours, false, free_line).friction_angle_deg,
+                Fit(rows, true, free_line).friction_angle_deg -
+                    Fit(ours, true, free_line).friction_angle_deg,
+                Fit(rows, false, origin).friction_angle_deg -
+                    Fit(ours, false, origin).friction_angle_deg,
+                Fit(rows, true, origin).friction_angle_deg -
+                    Fit(ours, true, origin).friction_angle_deg,
+                de);
+  };
+  std::printf("\n");
+  difference("own consolidation", own);
+  difference("graindem's specimens", theirs);
   std::printf("total wall time %.1f s\n",
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
   return 0;

@@ -94,6 +94,125 @@ double LoopSeconds(const fs::path& log_path) {
   return seconds;
 }
 
+// A LIGGGHTS data file of spheres (type 1) in the box [lo, hi].
+void WriteSpheres(const fs::path& path, const Vec3& lo, const Vec3& hi,
+                  const std::vector<Vec3>& x, const std::vector<Vec3>& v,
+                  const std::vector<Vec3>& w, const std::vector<double>& radius,
+                  const std::vector<double>& mass) {
+  std::ofstream data(path);
+  data << std::setprecision(17) << "graindem spheres\n\n" << x.size() << " atoms\n2 atom types\n\n"
+       << lo.x() << " " << hi.x() << " xlo xhi\n" << lo.y() << " " << hi.y() << " ylo yhi\n"
+       << lo.z() << " " << hi.z() << " zlo zhi\n\nAtoms\n\n";
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double r = radius[i];
+    const double density = mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
+    data << i + 1 << " 1 " << 2.0 * r << " " << density << " " << x[i].x() << " " << x[i].y()
+         << " " << x[i].z() << "\n";
+  }
+  data << "\nVelocities\n\n";
+  for (size_t i = 0; i < x.size(); ++i) {
+    data << i + 1 << " " << v[i].x() << " " << v[i].y() << " " << v[i].z() << " " << w[i].x()
+         << " " << w[i].y() << " " << w[i].z() << "\n";
+  }
+}
+
+// The material lines of both codes' contact law: type 1 particles, type 2 walls, particle μ
+// and particle–wall μ.
+std::string MaterialLines(const Material& m, double friction, double wall_friction) {
+  std::ostringstream in;
+  in << std::setprecision(17)
+     << "fix m_Y all property/global youngsModulus peratomtype " << m.youngs_modulus_pa << " "
+     << m.youngs_modulus_pa << "\n"
+     << "fix m_nu all property/global poissonsRatio peratomtype " << m.poisson_ratio << " "
+     << m.poisson_ratio << "\n"
+     << "fix m_e all property/global coefficientRestitution peratomtypepair 2 " << m.restitution
+     << " " << m.restitution << " " << m.restitution << " " << m.restitution << "\n"
+     << "fix m_mu all property/global coefficientFriction peratomtypepair 2 " << friction << " "
+     << wall_friction << " " << wall_friction << " " << wall_friction << "\n"
+     << "pair_style gran model hertz tangential history\npair_coeff * *\n";
+  return in.str();
+}
+
+std::string Header(double skin) {
+  std::ostringstream in;
+  in << std::setprecision(17)
+     << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
+     << "communicate single vel yes\nunits si\nread_data data.txt\n"
+     << "neighbor " << skin << " bin\nneigh_modify delay 0 every 1 check yes\n";
+  return in.str();
+}
+
+std::string Gravity(const Vec3& gravity) {
+  const double g = gravity.norm();
+  if (!(g > 0.0)) return "";
+  const Vec3 d = gravity / g;
+  std::ostringstream in;
+  in << std::setprecision(17) << "fix gravi all gravity " << g << " vector " << d.x() << " "
+     << d.y() << " " << d.z() << "\n";
+  return in.str();
+}
+
+// Σ 2 Y* √(R δ) over the spheres touching the plane z = z_top from below [N/m] (graindem's
+// WallServo::ContactStiffness for a top wall of the particles' material).
+double TopStiffness(const Material& m, const std::vector<Vec3>& x, const std::vector<double>& radius,
+                    double z_top) {
+  const double y_eff = m.youngs_modulus_pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+  double k = 0.0;
+  for (size_t i = 0; i < x.size(); ++i) {
+    const double overlap = radius[i] - (z_top - x[i].z());
+    if (overlap > 0.0) k += 2.0 * y_eff * std::sqrt(radius[i] * overlap);
+  }
+  return k;
+}
+
+// The last "TAG v1 v2 …" line LIGGGHTS printed.
+std::vector<double> Printed(const fs::path& log_path, const std::string& tag) {
+  std::ifstream log(log_path);
+  std::string line;
+  std::vector<double> values;
+  while (std::getline(log, line)) {
+    if (line.rfind(tag + " ", 0) != 0) continue;
+    std::istringstream row(line.substr(tag.size()));
+    values.clear();
+    double v = 0.0;
+    while (row >> v) values.push_back(v);
+  }
+  return values;
+}
+
+// A `write_dump … custom … id x y z vx vy vz omegax omegay omegaz` file, by atom id − 1.
+bool ReadState(const fs::path& path, size_t n, std::vector<Vec3>* x, std::vector<Vec3>* v,
+               std::vector<Vec3>* w) {
+  std::ifstream dump(path);
+  std::string line;
+  x->assign(n, Vec3::Zero());
+  v->assign(n, Vec3::Zero());
+  w->assign(n, Vec3::Zero());
+  size_t read = 0;
+  while (std::getline(dump, line)) {
+    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
+    while (std::getline(dump, line)) {
+      std::istringstream row(line);
+      size_t id = 0;
+      Vec3 a, b, c;
+      if (!(row >> id >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z() >> c.x() >> c.y() >>
+            c.z()) ||
+          id < 1 || id > n) {
+        continue;
+      }
+      (*x)[id - 1] = a;
+      (*v)[id - 1] = b;
+      (*w)[id - 1] = c;
+      ++read;
+    }
+  }
+  return read == n;
+}
+
+const char* kStateDump =
+    "id x y z vx vy vz omegax omegay omegaz modify sort id format \"%d %.17g %.17g %.17g %.17g "
+    "%.17g %.17g %.17g %.17g %.17g\"\n";
+
 }  // namespace
 
 StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& options) {
@@ -331,6 +450,208 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
     r.escaped_bodies = static_cast<Index>(run.lost_atoms);
   }
   r.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return run;
+}
+
+StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
+                                             const ConsolidationRunOptions& options) {
+  const SpecimenOptions& so = options.specimen;
+  const ConsolidationOptions& c = so.consolidation;
+  if (Status s = ValidateSpecimenOptions(so); !s.ok()) return s;
+  if (!(options.time_step > 0.0)) {
+    return InvalidArgument("liggghts consolidation: time_step must be > 0 s");
+  }
+  const size_t n = static_cast<size_t>(sample.bodies.size());
+  if (n == 0 || sample.members.size() != sample.bodies.size()) {
+    return InvalidArgument("liggghts consolidation: needs a loose sample of spheres");
+  }
+  fs::create_directories(options.work_dir);
+  const fs::path dir(options.work_dir);
+  const auto start = std::chrono::steady_clock::now();
+  const double lx = so.box_x_m, ly = so.box_y_m, h = so.height_m, area = lx * ly;
+  const double dt = options.time_step, v = c.wall_speed_m_s, sigma = c.target_stress_pa;
+  double r_max = 0.0, r_min = std::numeric_limits<double>::max(), solid = 0.0, sum_d = 0.0;
+  for (double r : sample.members.radius) {
+    r_max = std::max(r_max, r);
+    r_min = std::min(r_min, r);
+  }
+  for (double vol : sample.body_volume_m3) {
+    solid += vol;
+    sum_d += std::cbrt(6.0 / M_PI * vol);
+  }
+  const double d_mean = sum_d / static_cast<double>(n);
+  const double margin = 2.0 * r_max;
+  const double skin = options.neighbor_skin > 0.0 ? options.neighbor_skin : 0.5 * r_min;
+  const Vec3 lo(-margin, -margin, -margin), hi(lx + margin, ly + margin, h + margin);
+  const std::vector<double>& radius = sample.members.radius;
+  const std::vector<double>& mass = sample.bodies.mass;
+  const Material& m = so.material;
+  const std::string model = "model hertz tangential history";
+  std::ostringstream walls;
+  walls << std::setprecision(17)
+        << "fix side_x0 all wall/gran " << model << " primitive type 2 xplane 0\n"
+        << "fix side_x1 all wall/gran " << model << " primitive type 2 xplane " << lx << "\n"
+        << "fix side_y0 all wall/gran " << model << " primitive type 2 yplane 0\n"
+        << "fix side_y1 all wall/gran " << model << " primitive type 2 yplane " << ly << "\n";
+  auto platens = [&](double z_bottom, double z_top) -> Status {
+    Stl bottom, top;
+    bottom.Z(z_bottom, -margin, lx + margin, -margin, ly + margin);
+    top.Z(z_top, -margin, lx + margin, -margin, ly + margin);
+    if (Status s = bottom.Write(dir / "bottom.stl", "bottom"); !s.ok()) return s;
+    return top.Write(dir / "top.stl", "top");
+  };
+  const long long max_steps = static_cast<long long>(std::ceil(c.max_time_s / dt));
+
+  // 1. Approach: both platens at v until the mean of their stresses reaches the target.
+  WriteSpheres(dir / "data.txt", lo, hi, sample.bodies.position, sample.bodies.velocity,
+               sample.bodies.angular_velocity, radius, mass);
+  if (Status s = platens(0.0, h); !s.ok()) return s;
+  {
+    std::ostringstream in;
+    in << std::setprecision(17) << Header(skin)
+       << MaterialLines(m, c.friction, c.friction) << "timestep " << dt << "\n" << walls.str()
+       << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
+       << "fix top all mesh/surface/stress file top.stl type 2\n"
+       << "fix walls all wall/gran " << model << " mesh n_meshes 2 meshes bottom top\n"
+       << "fix move_b all move/mesh mesh bottom linear 0 0 " << v << "\n"
+       << "fix move_t all move/mesh mesh top linear 0 0 " << -v << "\n"
+       << Gravity(so.gravity) << "fix integr all nve/sphere\n"
+       << "variable sm equal (f_top[3]-f_bottom[3])/" << 2.0 * area << "\n"
+       << "variable st equal step\n"
+       << "thermo_style custom step atoms f_top[3] f_bottom[3] ke\n"
+       << "thermo_modify norm no lost ignore\nthermo 10000\n"
+       << "label coarse\nrun 100 post no\n"
+       << "if \"${sm} < " << 0.5 * sigma << " && ${st} < " << max_steps
+       << "\" then \"jump SELF coarse\"\n"
+       << "label fine\n"
+       << "if \"${sm} >= " << sigma << " || ${st} >= " << max_steps
+       << "\" then \"jump SELF done\"\n"
+       << "run 2 post no\njump SELF fine\nlabel done\n"
+       << "print \"APPROACH_END ${st} ${sm}\"\n"
+       << "write_dump all custom approach.dump " << kStateDump;
+    std::ofstream(dir / "in.approach") << in.str();
+  }
+  if (std::string err = RunLiggghts(dir, "in.approach", options.mpi_ranks); !err.empty()) {
+    return Internal(err);
+  }
+  ConsolidationRun run;
+  run.loop_seconds = LoopSeconds(dir / "log.txt");
+  const std::vector<double> end_a = Printed(dir / "log.txt", "APPROACH_END");
+  if (end_a.size() < 2) return Internal("liggghts consolidation: no APPROACH_END in the log");
+  const long long steps_a = std::llround(end_a[0]);
+  if (end_a[1] < sigma) {
+    return FailedPrecondition(
+        "liggghts consolidation: the vertical stress did not reach the target within "
+        "max_time_s");
+  }
+  run.approach_time_s = static_cast<double>(steps_a) * dt;
+  const double z_bottom = v * run.approach_time_s, z_top0 = h - v * run.approach_time_s;
+  std::vector<Vec3> x, u, w;
+  if (!ReadState(dir / "approach.dump", n, &x, &u, &w)) {
+    return Internal("liggghts consolidation: incomplete approach.dump (atoms lost?)");
+  }
+
+  // 2. Servo on the top platen, the bottom at rest, until equilibrium.
+  const double k_w = TopStiffness(m, x, radius, z_top0);
+  const double force = sigma * area;
+  const double kp = k_w > 0.0 ? c.servo.gain_fraction * force / (k_w * dt * c.servo.max_speed_m_s)
+                              : 1e3;
+  run.servo_kp = kp;
+  const double y_pp = m.youngs_modulus_pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
+  const double f_star = sigma * d_mean * d_mean;
+  const double overlap = std::pow(3.0 * f_star / (4.0 * y_pp * std::sqrt(0.25 * d_mean)), 2.0 / 3.0);
+  run.elastic_energy_estimate_j = 0.4 * sigma * area * (z_top0 - z_bottom) * overlap / d_mean;
+  const EquilibriumCriterion& e = c.equilibrium;
+  const long long every = e.check_interval_steps;
+  WriteSpheres(dir / "data.txt", lo, hi, x, u, w, radius, mass);
+  if (Status s = platens(z_bottom, z_top0); !s.ok()) return s;
+  {
+    std::ostringstream in;
+    in << std::setprecision(17) << Header(skin)
+       << MaterialLines(m, c.friction, c.friction) << "timestep " << dt << "\n" << walls.str()
+       << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
+       << "fix top all mesh/surface/stress/servo file top.stl type 2 com " << 0.5 * lx << " "
+       << 0.5 * ly << " " << z_top0 << " ctrlPV force axis 0 0 -1 target_val " << force
+       << " vel_max " << c.servo.max_speed_m_s << " kp " << kp << "\n"
+       << "fix walls all wall/gran " << model << " mesh n_meshes 2 meshes bottom top\n"
+       << Gravity(so.gravity) << "fix integr all nve/sphere\n"
+       << "compute rke all erotate/sphere\n"
+       << "fix avg all ave/time 1 " << every << " " << every << " f_top[3] f_bottom[3]\n"
+       << "thermo_style custom step atoms f_top[3] f_top[9] ke c_rke\n"
+       << "thermo_modify norm no lost ignore\nthermo " << every << "\n"
+       << "variable st equal step\nvariable ek equal ke+c_rke\n"
+       << "variable ok equal \"abs(f_avg[1]/" << area << "-" << sigma << ") <= "
+       << e.stress_tolerance * sigma << " && v_ek <= "
+       << e.max_kinetic_energy_ratio * run.elastic_energy_estimate_j << "\"\n"
+       << "variable pass equal 0\n"
+       << "label servo\nrun " << every << " post no\n"
+       << "if \"${ok} == 1\" then \"variable pass equal ${pass}+1\" else \"variable pass equal 0\"\n"
+       << "if \"${pass} >= " << e.consecutive_checks << " || ${st} >= " << max_steps - steps_a
+       << "\" then \"jump SELF done\"\n"
+       << "jump SELF servo\nlabel done\n"
+       << "variable zt equal f_top[9]\nvariable stop equal f_avg[1]/" << area
+       << "\nvariable sbot equal -f_avg[2]/" << area << "\n"
+       << "print \"SERVO_END ${st} ${pass} ${zt} ${stop} ${sbot} ${ek}\"\n"
+       << "write_dump all custom servo.dump " << kStateDump;
+    std::ofstream(dir / "in.servo") << in.str();
+  }
+  if (std::string err = RunLiggghts(dir, "in.servo", options.mpi_ranks); !err.empty()) {
+    return Internal(err);
+  }
+  run.loop_seconds += LoopSeconds(dir / "log.txt");
+  const std::vector<double> end_b = Printed(dir / "log.txt", "SERVO_END");
+  if (end_b.size() < 6) return Internal("liggghts consolidation: no SERVO_END in the log");
+  if (!ReadState(dir / "servo.dump", n, &x, &u, &w)) {
+    return Internal("liggghts consolidation: incomplete servo.dump (atoms lost?)");
+  }
+  run.servo_time_s = end_b[0] * dt;
+  run.kinetic_energy_j = end_b[5];
+  const double z_top = end_b[2];
+
+  Specimen& sp = run.specimen;
+  sp.box_x_m = lx;
+  sp.box_y_m = ly;
+  sp.density_kg_m3 = so.density_kg_m3;
+  sp.material = so.material;
+  sp.gravity = so.gravity;
+  sp.seed = so.seed;
+  sp.target_stress_pa = sigma;
+  sp.shape_source = "spheres";
+  sp.bodies = sample.bodies;
+  sp.bodies.position = x;
+  sp.bodies.velocity = u;
+  sp.bodies.angular_velocity = w;
+  sp.members = sample.members;
+  sp.shape_names = sample.shape_names;
+  sp.body_shape = sample.body_shape;
+  sp.body_volume_m3 = sample.body_volume_m3;
+  auto plane = [](const char* name, const Vec3& point, const Vec3& normal) {
+    Wall wall;
+    wall.name = name;
+    wall.kind = WallKind::kPlane;
+    wall.point = point;
+    wall.normal = normal;
+    return wall;
+  };
+  sp.walls = {plane("bottom", Vec3(0, 0, z_bottom), Vec3::UnitZ()),
+              plane("top", Vec3(0, 0, z_top), -Vec3::UnitZ()),
+              plane("x_min", Vec3::Zero(), Vec3::UnitX()),
+              plane("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
+              plane("y_min", Vec3::Zero(), Vec3::UnitY()),
+              plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  sp.state.height_m = z_top - z_bottom;
+  sp.state.top_stress_pa = end_b[3];
+  sp.state.bottom_stress_pa = end_b[4];
+  sp.state.solid_volume_m3 = solid;
+  sp.state.void_ratio = VoidRatio(area * sp.state.height_m, solid);
+  sp.state.equilibrium = end_b[1] >= e.consecutive_checks;
+  sp.run.time_step_s = dt;
+  sp.run.approach_time_s = run.approach_time_s;
+  sp.run.servo_time_s = run.servo_time_s;
+  sp.run.steps = steps_a + std::llround(end_b[0]);
+  run.wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  sp.run.wall_seconds = run.wall_seconds;
   return run;
 }
 

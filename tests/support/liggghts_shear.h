@@ -55,4 +55,37 @@ struct ShearBoxRun {
 // velocities and angular velocities, between the specimen's bottom and top walls.
 StatusOr<ShearBoxRun> RunDirectShear(const Specimen& specimen, const ShearBoxOptions& options);
 
+// Consolidation of a loose sample in LIGGGHTS, as ConsolidateSpecimen: friction 0 (particles
+// and walls), the side walls planes (`primitive`), the bottom and top mesh planes approaching
+// at wall_speed_m_s each until the mean of their stresses reaches the target (checked every
+// 100 steps below half the target, every 2 steps above), then the bottom stops and the top is
+// servo-controlled (mesh/surface/stress/servo; consolidation.servo's α and v_max mapped as in
+// the shear box, k_w from the state where the approach ended) until the top stress averaged over
+// each check interval is within stress_tolerance of the target and the kinetic energy
+// (translational + rotational) is at most max_kinetic_energy_ratio × U_est, on
+// consecutive_checks checks in a row, or max_time_s runs out (then equilibrium = false).
+// U_est = (2/5) σ V δ*/d̄ stands in for graindem's Σ_c (2/5) f_n δ_n (LIGGGHTS' input language
+// cannot sum it): δ* is the Hertz overlap of two spheres of the mean diameter d̄ pressed by
+// σ d̄², V the box volume. graindem's unbalanced-force criterion has no counterpart here.
+struct ConsolidationRunOptions {
+  std::string work_dir;
+  SpecimenOptions specimen;  // box, density, material, gravity, consolidation
+  double time_step = 0.0;    // [s]
+  double neighbor_skin = 0.0;  // [m]; 0 → 0.5 × the smallest radius
+  int mpi_ranks = 1;
+};
+
+struct ConsolidationRun {
+  Specimen specimen;  // bodies at the end, walls at rest, state (void ratio, height, stresses)
+  double approach_time_s = 0.0, servo_time_s = 0.0;
+  double kinetic_energy_j = 0.0;         // at the end
+  double elastic_energy_estimate_j = 0.0;  // U_est
+  double servo_kp = 0.0;
+  double loop_seconds = 0.0;
+  double wall_seconds = 0.0;
+};
+
+StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
+                                             const ConsolidationRunOptions& options);
+
 }  // namespace graindem::liggghts
