@@ -10,3 +10,8 @@ graindem_test(engine_tests
 graindem_test(liggghts_crosscheck_tests
   SOURCES test_liggghts_crosscheck.cc
   LIBS graindem_liggghts_driver)
+
+# The direct shear box and consolidation in LIGGGHTS beside graindem (skipped without it).
+graindem_test(liggghts_shear_tests
+  SOURCES test_liggghts_shear.cc
+  LIBS graindem_liggghts_driver)

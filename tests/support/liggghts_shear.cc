@@ -79,8 +79,9 @@ std::string RunLiggghts(const fs::path& dir, const std::string& input, int ranks
   if (ranks > 1) {
     cmd += "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
   }
-  cmd += "liggghts -in " + input + " -log log.txt > screen.txt 2>&1";
-  return std::system(cmd.c_str()) == 0 ? "" : "liggghts failed; see " + (dir / "screen.txt").string();
+  cmd += "liggghts -in " + input + " -log " + input + ".log > " + input + ".screen 2>&1";
+  return std::system(cmd.c_str()) == 0 ? ""
+                                       : "liggghts failed; see " + (dir / (input + ".screen")).string();
 }
 
 // Sum of LIGGGHTS' "Loop time of …" lines [s].
@@ -133,11 +134,11 @@ std::string MaterialLines(const Material& m, double friction, double wall_fricti
   return in.str();
 }
 
-std::string Header(double skin) {
+std::string Header(double skin, const char* data = "data.txt") {
   std::ostringstream in;
   in << std::setprecision(17)
      << "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\n"
-     << "communicate single vel yes\nunits si\nread_data data.txt\n"
+     << "communicate single vel yes\nunits si\nread_data " << data << "\n"
      << "neighbor " << skin << " bin\nneigh_modify delay 0 every 1 check yes\n";
   return in.str();
 }
@@ -165,53 +166,54 @@ double TopStiffness(const Material& m, const std::vector<Vec3>& x, const std::ve
   return k;
 }
 
-// The last "TAG v1 v2 …" line LIGGGHTS printed.
-std::vector<double> Printed(const fs::path& log_path, const std::string& tag) {
-  std::ifstream log(log_path);
-  std::string line;
-  std::vector<double> values;
-  while (std::getline(log, line)) {
-    if (line.rfind(tag + " ", 0) != 0) continue;
-    std::istringstream row(line.substr(tag.size()));
-    values.clear();
-    double v = 0.0;
-    while (row >> v) values.push_back(v);
-  }
-  return values;
-}
-
-// A `write_dump … custom … id x y z vx vy vz omegax omegay omegaz` file, by atom id − 1.
+// The frame of `step` (< 0: the last frame) of a dump of id x y z vx vy vz ωx ωy ωz rows, by
+// atom id − 1; false unless that frame holds all n atoms.
 bool ReadState(const fs::path& path, size_t n, std::vector<Vec3>* x, std::vector<Vec3>* v,
-               std::vector<Vec3>* w) {
+               std::vector<Vec3>* w, long long step = -1) {
   std::ifstream dump(path);
   std::string line;
-  x->assign(n, Vec3::Zero());
-  v->assign(n, Vec3::Zero());
-  w->assign(n, Vec3::Zero());
+  long long frame_step = -1;
+  bool found = false, in_atoms = false, wanted = false;
   size_t read = 0;
   while (std::getline(dump, line)) {
-    if (line.rfind("ITEM: ATOMS", 0) != 0) continue;
-    while (std::getline(dump, line)) {
-      std::istringstream row(line);
-      size_t id = 0;
-      Vec3 a, b, c;
-      if (!(row >> id >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z() >> c.x() >> c.y() >>
-            c.z()) ||
-          id < 1 || id > n) {
-        continue;
+    if (line.rfind("ITEM:", 0) == 0) {
+      in_atoms = false;
+      if (line.rfind("ITEM: TIMESTEP", 0) == 0 && std::getline(dump, line)) {
+        if (found && step >= 0) break;  // the wanted frame is complete
+        frame_step = std::stoll(line);
+      } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+        in_atoms = true;
+        wanted = step < 0 || frame_step == step;
+        if (wanted) {
+          found = true;
+          x->assign(n, Vec3::Zero());
+          v->assign(n, Vec3::Zero());
+          w->assign(n, Vec3::Zero());
+          read = 0;
+        }
       }
-      (*x)[id - 1] = a;
-      (*v)[id - 1] = b;
-      (*w)[id - 1] = c;
-      ++read;
+      continue;
     }
+    if (!in_atoms || !wanted) continue;
+    std::istringstream row(line);
+    size_t id = 0;
+    Vec3 a, b, c;
+    if (!(row >> id >> a.x() >> a.y() >> a.z() >> b.x() >> b.y() >> b.z() >> c.x() >> c.y() >>
+          c.z()) ||
+        id < 1 || id > n) {
+      continue;
+    }
+    (*x)[id - 1] = a;
+    (*v)[id - 1] = b;
+    (*w)[id - 1] = c;
+    ++read;
   }
-  return read == n;
+  return found && read == n;
 }
 
-const char* kStateDump =
-    "id x y z vx vy vz omegax omegay omegaz modify sort id format \"%d %.17g %.17g %.17g %.17g "
-    "%.17g %.17g %.17g %.17g %.17g\"\n";
+const char* kDumpColumns = "id x y z vx vy vz omegax omegay omegaz\n";
+const char* kDumpFormat =
+    "\"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
 
 }  // namespace
 
@@ -366,7 +368,7 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
   ShearBoxRun run;
   run.wall_stiffness_n_m = k_w;
   run.servo_kp = kp;
-  run.loop_seconds = LoopSeconds(dir / "log.txt");
+  run.loop_seconds = LoopSeconds(dir / "in.shear.log");
   const auto forces = ReadAveTime(dir / "forces.txt");
   const auto topz = ReadAveTime(dir / "top.txt");
   ShearResult& r = run.result;
@@ -430,7 +432,7 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
   r.steps = steps;
   // Atoms LIGGGHTS lost: the last thermo row's atom count.
   {
-    std::ifstream log(dir / "log.txt");
+    std::ifstream log(dir / "in.shear.log");
     std::string line;
     bool table = false;
     long long atoms = static_cast<long long>(sp.bodies.size());
@@ -502,111 +504,159 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
   };
   const long long max_steps = static_cast<long long>(std::ceil(c.max_time_s / dt));
 
-  // 1. Approach: both platens at v until the mean of their stresses reaches the target.
+  // LIGGGHTS gives every contact that exists when a run starts one uncapped tangential damping
+  // force (its setup force computation), even with μ = 0: frictionless grains, which can never
+  // lose a spin, were left spinning at up to 600 rad/s by a consolidation made of many short
+  // runs or of an approach run and a servo run. So the consolidation is one uninterrupted run
+  // from the loose sample, with both phases in the platens' velocity variables: the bottom at
+  // +v up to step S, the top at −v up to S and after it under graindem's servo law
+  //   v_top = −clamp(α (F_target − F_top) / (k_w Δt), ±v_max)
+  // (F_top from the last force computation, as graindem's; k_w evaluated once, at S). S, the
+  // first step at which the mean of the two platens' stresses reaches the target, and the state
+  // at S (for k_w) come from a first run of the approach alone; both runs are the same up to S
+  // (serial LIGGGHTS is deterministic). The second run is timed so that the checks (every
+  // check_interval_steps after S) fall on its dump steps; it is repeated, twice as long, until
+  // the criterion holds or max_time_s is reached.
   WriteSpheres(dir / "data.txt", lo, hi, sample.bodies.position, sample.bodies.velocity,
                sample.bodies.angular_velocity, radius, mass);
-  if (Status s = platens(0.0, h); !s.ok()) return s;
-  {
+  if (Status st = platens(0.0, h); !st.ok()) return st;
+  const double force = sigma * area;
+  const EquilibriumCriterion& e = c.equilibrium;
+  const long long every = e.check_interval_steps;
+  // One consolidation run of `steps` steps from step `first`; the approach ends after step
+  // `switch_step` (the same step counter), gain = α / (k_w Δt) [m/(s N)].
+  auto consolidation = [&](long long first, long long switch_step, long long steps, double gain,
+                           long long dump_every) -> Status {
+    const double vmax = c.servo.max_speed_m_s;
     std::ostringstream in;
     in << std::setprecision(17) << Header(skin)
        << MaterialLines(m, c.friction, c.friction) << "timestep " << dt << "\n" << walls.str()
+       << "reset_timestep " << first << "\n"
        << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
        << "fix top all mesh/surface/stress file top.stl type 2\n"
        << "fix walls all wall/gran " << model << " mesh n_meshes 2 meshes bottom top\n"
-       << "fix move_b all move/mesh mesh bottom linear 0 0 " << v << "\n"
-       << "fix move_t all move/mesh mesh top linear 0 0 " << -v << "\n"
+       << "variable zero equal 0\n"
+       << "variable on equal step<=" << switch_step << "\n"
+       << "variable vb equal " << v << "*v_on\n"
+       // clamp(x, ±a) = (|x + a| − |x − a|) / 2
+       << "variable cmd equal " << gain << "*(" << force << "-f_top[3])\n"
+       << "variable vt equal -" << v << "*v_on-(1-v_on)*0.5*(abs(v_cmd+" << vmax
+       << ")-abs(v_cmd-" << vmax << "))\n"
+       << "fix move_b all move/mesh mesh bottom linear/variable v_zero v_zero v_vb\n"
+       << "fix move_t all move/mesh mesh top linear/variable v_zero v_zero v_vt\n"
        << Gravity(so.gravity) << "fix integr all nve/sphere\n"
-       << "variable sm equal (f_top[3]-f_bottom[3])/" << 2.0 * area << "\n"
-       << "variable st equal step\n"
-       << "thermo_style custom step atoms f_top[3] f_bottom[3] ke\n"
-       << "thermo_modify norm no lost ignore\nthermo 10000\n"
-       << "label coarse\nrun 100 post no\n"
-       << "if \"${sm} < " << 0.5 * sigma << " && ${st} < " << max_steps
-       << "\" then \"jump SELF coarse\"\n"
-       << "label fine\n"
-       << "if \"${sm} >= " << sigma << " || ${st} >= " << max_steps
-       << "\" then \"jump SELF done\"\n"
-       << "run 2 post no\njump SELF fine\nlabel done\n"
-       << "print \"APPROACH_END ${st} ${sm}\"\n"
-       << "write_dump all custom approach.dump " << kStateDump;
-    std::ofstream(dir / "in.approach") << in.str();
-  }
-  if (std::string err = RunLiggghts(dir, "in.approach", options.mpi_ranks); !err.empty()) {
-    return Internal(err);
-  }
+       << "compute ket all ke\ncompute ker all erotate/sphere\n"
+       << "fix record all ave/time 1 1 1 f_top[3] f_bottom[3] v_cmd c_ket c_ker file "
+          "consolidation.txt\n"
+       << "thermo_style custom step atoms f_top[3] f_bottom[3] c_ket c_ker\n"
+       << "thermo_modify norm no lost ignore\nthermo " << std::max<long long>(1, steps / 10)
+       << "\ndump d all custom " << dump_every << " consolidation.dump " << kDumpColumns
+       << "dump_modify d sort id format " << kDumpFormat << "run " << steps << "\n";
+    std::ofstream(dir / "in.consolidation") << in.str();
+    if (std::string err = RunLiggghts(dir, "in.consolidation", options.mpi_ranks); !err.empty()) {
+      return Internal(err);
+    }
+    return Status::Ok();
+  };
   ConsolidationRun run;
-  run.loop_seconds = LoopSeconds(dir / "log.txt");
-  const std::vector<double> end_a = Printed(dir / "log.txt", "APPROACH_END");
-  if (end_a.size() < 2) return Internal("liggghts consolidation: no APPROACH_END in the log");
-  const long long steps_a = std::llround(end_a[0]);
-  if (end_a[1] < sigma) {
-    return FailedPrecondition(
-        "liggghts consolidation: the vertical stress did not reach the target within "
-        "max_time_s");
+  // 1. The approach alone, first for the length graindem's expected height (e ≈ 0.6) gives,
+  // doubled until the stress crosses the target.
+  const double h_expected = ExpectedConsolidatedHeight(solid, area);
+  long long steps_a = std::max<long long>(
+      1000, std::llround(1.3 * std::max(0.0, h - h_expected) / (2.0 * v * dt)));
+  long long crossing = -1;
+  while (crossing < 0) {
+    steps_a = std::min(steps_a, max_steps);
+    if (Status st = consolidation(0, max_steps + 1, steps_a, 0.0, steps_a); !st.ok()) return st;
+    run.loop_seconds += LoopSeconds(dir / "in.consolidation.log");
+    for (const auto& [step, f] : ReadAveTime(dir / "consolidation.txt")) {
+      if (f.size() >= 2 && step > 0 && 0.5 * (f[0] - f[1]) / area >= sigma) {
+        crossing = step;
+        break;
+      }
+    }
+    if (crossing < 0 && steps_a >= max_steps) {
+      return FailedPrecondition(
+          "liggghts consolidation: the vertical stress did not reach the target within "
+          "max_time_s");
+    }
+    if (crossing < 0) steps_a *= 2;
   }
-  run.approach_time_s = static_cast<double>(steps_a) * dt;
-  const double z_bottom = v * run.approach_time_s, z_top0 = h - v * run.approach_time_s;
+  // The state at S: the same run again, to S.
+  if (crossing != steps_a) {
+    if (Status st = consolidation(0, max_steps + 1, crossing, 0.0, crossing); !st.ok()) return st;
+    run.loop_seconds += LoopSeconds(dir / "in.consolidation.log");
+  }
+  run.approach_time_s = static_cast<double>(crossing) * dt;
+  const double z_bottom = v * run.approach_time_s;
+  const double z_top0 = h - v * run.approach_time_s;
   std::vector<Vec3> x, u, w;
-  if (!ReadState(dir / "approach.dump", n, &x, &u, &w)) {
-    return Internal("liggghts consolidation: incomplete approach.dump (atoms lost?)");
+  if (!ReadState(dir / "consolidation.dump", n, &x, &u, &w, crossing)) {
+    return Internal("liggghts consolidation: no complete frame at the end of the approach");
   }
-
-  // 2. Servo on the top platen, the bottom at rest, until equilibrium.
   const double k_w = TopStiffness(m, x, radius, z_top0);
-  const double force = sigma * area;
-  const double kp = k_w > 0.0 ? c.servo.gain_fraction * force / (k_w * dt * c.servo.max_speed_m_s)
-                              : 1e3;
-  run.servo_kp = kp;
+  const double gain = k_w > 0.0 ? c.servo.gain_fraction / (k_w * dt) : 1e3 / force;
+  run.servo_kp = gain * force / c.servo.max_speed_m_s;  // as LIGGGHTS' kp
   const double y_pp = m.youngs_modulus_pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
   const double f_star = sigma * d_mean * d_mean;
   const double overlap = std::pow(3.0 * f_star / (4.0 * y_pp * std::sqrt(0.25 * d_mean)), 2.0 / 3.0);
   run.elastic_energy_estimate_j = 0.4 * sigma * area * (z_top0 - z_bottom) * overlap / d_mean;
-  const EquilibriumCriterion& e = c.equilibrium;
-  const long long every = e.check_interval_steps;
-  WriteSpheres(dir / "data.txt", lo, hi, x, u, w, radius, mass);
-  if (Status s = platens(z_bottom, z_top0); !s.ok()) return s;
-  {
-    std::ostringstream in;
-    in << std::setprecision(17) << Header(skin)
-       << MaterialLines(m, c.friction, c.friction) << "timestep " << dt << "\n" << walls.str()
-       << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
-       << "fix top all mesh/surface/stress/servo file top.stl type 2 com " << 0.5 * lx << " "
-       << 0.5 * ly << " " << z_top0 << " ctrlPV force axis 0 0 -1 target_val " << force
-       << " vel_max " << c.servo.max_speed_m_s << " kp " << kp << "\n"
-       << "fix walls all wall/gran " << model << " mesh n_meshes 2 meshes bottom top\n"
-       << Gravity(so.gravity) << "fix integr all nve/sphere\n"
-       << "compute rke all erotate/sphere\n"
-       << "fix avg all ave/time 1 " << every << " " << every << " f_top[3] f_bottom[3]\n"
-       << "thermo_style custom step atoms f_top[3] f_top[9] ke c_rke\n"
-       << "thermo_modify norm no lost ignore\nthermo " << every << "\n"
-       << "variable st equal step\nvariable ek equal ke+c_rke\n"
-       << "variable ok equal \"abs(f_avg[1]/" << area << "-" << sigma << ") <= "
-       << e.stress_tolerance * sigma << " && v_ek <= "
-       << e.max_kinetic_energy_ratio * run.elastic_energy_estimate_j << "\"\n"
-       << "variable pass equal 0\n"
-       << "label servo\nrun " << every << " post no\n"
-       << "if \"${ok} == 1\" then \"variable pass equal ${pass}+1\" else \"variable pass equal 0\"\n"
-       << "if \"${pass} >= " << e.consecutive_checks << " || ${st} >= " << max_steps - steps_a
-       << "\" then \"jump SELF done\"\n"
-       << "jump SELF servo\nlabel done\n"
-       << "variable zt equal f_top[9]\nvariable stop equal f_avg[1]/" << area
-       << "\nvariable sbot equal -f_avg[2]/" << area << "\n"
-       << "print \"SERVO_END ${st} ${pass} ${zt} ${stop} ${sbot} ${ek}\"\n"
-       << "write_dump all custom servo.dump " << kStateDump;
-    std::ofstream(dir / "in.servo") << in.str();
+
+  // 2. Approach and servo in one run; checks at S + k·every, read from the per-step record.
+  // Step numbers start at `first` so that S + k·every are multiples of `every` (dump steps).
+  const long long first = (every - crossing % every) % every;
+  const long long s_abs = first + crossing;
+  const long long max_servo = std::max<long long>(every, max_steps - crossing);
+  long long steps_b = std::min(max_servo, 20 * every);
+  long long done_step = -1, last_step = 0;
+  double top_avg = 0.0, bottom_avg = 0.0, kinetic = 0.0, z_top = z_top0;
+  for (;;) {
+    if (Status st = consolidation(first, s_abs, crossing + steps_b, gain, every); !st.ok()) {
+      return st;
+    }
+    run.loop_seconds += LoopSeconds(dir / "in.consolidation.log");
+    const auto record = ReadAveTime(dir / "consolidation.txt");
+    double sum_top = 0.0, sum_bottom = 0.0, z = z_top0;
+    long long samples = 0;
+    int passed = 0;
+    for (const auto& [step, f] : record) {
+      if (f.size() < 5 || step <= s_abs) continue;
+      // In the servo phase the top moves in each step by the command of the step before
+      // (F_top of the last force computation), clamped to ±v_max.
+      const auto prev = record.find(step - 1);
+      if (prev != record.end() && prev->second.size() >= 5) {
+        const double vmax = c.servo.max_speed_m_s;
+        z -= std::clamp(prev->second[2], -vmax, vmax) * dt;
+      }
+      sum_top += f[0];
+      sum_bottom += f[1];
+      ++samples;
+      if ((step - s_abs) % every != 0) continue;
+      top_avg = sum_top / static_cast<double>(samples) / area;
+      bottom_avg = -sum_bottom / static_cast<double>(samples) / area;
+      sum_top = sum_bottom = 0.0;
+      samples = 0;
+      kinetic = f[3] + f[4];
+      last_step = step;
+      z_top = z;
+      const bool ok = std::abs(top_avg - sigma) <= e.stress_tolerance * sigma &&
+                      kinetic <= e.max_kinetic_energy_ratio * run.elastic_energy_estimate_j;
+      passed = ok ? passed + 1 : 0;
+      if (passed >= e.consecutive_checks) {
+        done_step = step;
+        break;
+      }
+    }
+    if (done_step >= 0 || steps_b >= max_servo) break;
+    steps_b = std::min(max_servo, 2 * steps_b);
   }
-  if (std::string err = RunLiggghts(dir, "in.servo", options.mpi_ranks); !err.empty()) {
-    return Internal(err);
+  const long long end_step = done_step >= 0 ? done_step : last_step;
+  if (!ReadState(dir / "consolidation.dump", n, &x, &u, &w, end_step)) {
+    return Internal("liggghts consolidation: no complete frame of step " +
+                    std::to_string(end_step) + " in consolidation.dump (atoms lost?)");
   }
-  run.loop_seconds += LoopSeconds(dir / "log.txt");
-  const std::vector<double> end_b = Printed(dir / "log.txt", "SERVO_END");
-  if (end_b.size() < 6) return Internal("liggghts consolidation: no SERVO_END in the log");
-  if (!ReadState(dir / "servo.dump", n, &x, &u, &w)) {
-    return Internal("liggghts consolidation: incomplete servo.dump (atoms lost?)");
-  }
-  run.servo_time_s = end_b[0] * dt;
-  run.kinetic_energy_j = end_b[5];
-  const double z_top = end_b[2];
+  run.servo_time_s = static_cast<double>(end_step - s_abs) * dt;
+  run.kinetic_energy_j = kinetic;
 
   Specimen& sp = run.specimen;
   sp.box_x_m = lx;
@@ -640,15 +690,15 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
               plane("y_min", Vec3::Zero(), Vec3::UnitY()),
               plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
   sp.state.height_m = z_top - z_bottom;
-  sp.state.top_stress_pa = end_b[3];
-  sp.state.bottom_stress_pa = end_b[4];
+  sp.state.top_stress_pa = top_avg;
+  sp.state.bottom_stress_pa = bottom_avg;
   sp.state.solid_volume_m3 = solid;
   sp.state.void_ratio = VoidRatio(area * sp.state.height_m, solid);
-  sp.state.equilibrium = end_b[1] >= e.consecutive_checks;
+  sp.state.equilibrium = done_step >= 0;
   sp.run.time_step_s = dt;
   sp.run.approach_time_s = run.approach_time_s;
   sp.run.servo_time_s = run.servo_time_s;
-  sp.run.steps = steps_a + std::llround(end_b[0]);
+  sp.run.steps = end_step - first;
   run.wall_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   sp.run.wall_seconds = run.wall_seconds;
