@@ -48,7 +48,7 @@ DirectShearOptions Shear(double friction) {
 std::string WorkDir(const std::string& name) { return ::testing::TempDir() + "/liggghts_" + name; }
 
 StatusOr<liggghts::ShearBoxRun> LiggghtsShear(const Specimen& sp, const ShearResult& ours,
-                                               double friction, const std::string& name) {
+                                              double friction, const std::string& name) {
   liggghts::ShearBoxOptions o;
   o.work_dir = WorkDir(name);
   o.shear = Shear(friction);
@@ -56,9 +56,9 @@ StatusOr<liggghts::ShearBoxRun> LiggghtsShear(const Specimen& sp, const ShearRes
   return liggghts::RunDirectShear(sp, o);
 }
 
-#define SKIP_WITHOUT_LIGGGHTS()                                                              \
-  if (!liggghts::Available()) {                                                              \
-    GTEST_SKIP() << "liggghts is not installed (deploy/install-deps.sh installs it)";        \
+#define SKIP_WITHOUT_LIGGGHTS()                                                       \
+  if (!liggghts::Available()) {                                                       \
+    GTEST_SKIP() << "liggghts is not installed (deploy/install-deps.sh installs it)"; \
   }
 
 TEST(LiggghtsShearBox, HoldsTheNormalStressAndCarriesGraindemsShearStress) {

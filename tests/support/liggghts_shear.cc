@@ -38,8 +38,8 @@ class Stl {
   }
   Status Write(const fs::path& path, const std::string& name) const {
     std::ofstream f(path);
-    f << std::setprecision(17) << "solid " << name << "\n" << body_.str() << "endsolid " << name
-      << "\n";
+    f << std::setprecision(17) << "solid " << name << "\n"
+      << body_.str() << "endsolid " << name << "\n";
     return f ? Status::Ok() : Internal("liggghts driver: cannot write " + path.string());
   }
 
@@ -80,8 +80,9 @@ std::string RunLiggghts(const fs::path& dir, const std::string& input, int ranks
     cmd += "mpirun --allow-run-as-root --oversubscribe -np " + std::to_string(ranks) + " ";
   }
   cmd += "liggghts -in " + input + " -log " + input + ".log > " + input + ".screen 2>&1";
-  return std::system(cmd.c_str()) == 0 ? ""
-                                       : "liggghts failed; see " + (dir / (input + ".screen")).string();
+  return std::system(cmd.c_str()) == 0
+             ? ""
+             : "liggghts failed; see " + (dir / (input + ".screen")).string();
 }
 
 // Sum of LIGGGHTS' "Loop time of …" lines [s].
@@ -96,24 +97,25 @@ double LoopSeconds(const fs::path& log_path) {
 }
 
 // A LIGGGHTS data file of spheres (type 1) in the box [lo, hi].
-void WriteSpheres(const fs::path& path, const Vec3& lo, const Vec3& hi,
-                  const std::vector<Vec3>& x, const std::vector<Vec3>& v,
-                  const std::vector<Vec3>& w, const std::vector<double>& radius,
-                  const std::vector<double>& mass) {
+void WriteSpheres(const fs::path& path, const Vec3& lo, const Vec3& hi, const std::vector<Vec3>& x,
+                  const std::vector<Vec3>& v, const std::vector<Vec3>& w,
+                  const std::vector<double>& radius, const std::vector<double>& mass) {
   std::ofstream data(path);
-  data << std::setprecision(17) << "graindem spheres\n\n" << x.size() << " atoms\n2 atom types\n\n"
-       << lo.x() << " " << hi.x() << " xlo xhi\n" << lo.y() << " " << hi.y() << " ylo yhi\n"
+  data << std::setprecision(17) << "graindem spheres\n\n"
+       << x.size() << " atoms\n2 atom types\n\n"
+       << lo.x() << " " << hi.x() << " xlo xhi\n"
+       << lo.y() << " " << hi.y() << " ylo yhi\n"
        << lo.z() << " " << hi.z() << " zlo zhi\n\nAtoms\n\n";
   for (size_t i = 0; i < x.size(); ++i) {
     const double r = radius[i];
     const double density = mass[i] / (4.0 / 3.0 * M_PI * r * r * r);
-    data << i + 1 << " 1 " << 2.0 * r << " " << density << " " << x[i].x() << " " << x[i].y()
-         << " " << x[i].z() << "\n";
+    data << i + 1 << " 1 " << 2.0 * r << " " << density << " " << x[i].x() << " " << x[i].y() << " "
+         << x[i].z() << "\n";
   }
   data << "\nVelocities\n\n";
   for (size_t i = 0; i < x.size(); ++i) {
-    data << i + 1 << " " << v[i].x() << " " << v[i].y() << " " << v[i].z() << " " << w[i].x()
-         << " " << w[i].y() << " " << w[i].z() << "\n";
+    data << i + 1 << " " << v[i].x() << " " << v[i].y() << " " << v[i].z() << " " << w[i].x() << " "
+         << w[i].y() << " " << w[i].z() << "\n";
   }
 }
 
@@ -121,9 +123,8 @@ void WriteSpheres(const fs::path& path, const Vec3& lo, const Vec3& hi,
 // and particle–wall μ.
 std::string MaterialLines(const Material& m, double friction, double wall_friction) {
   std::ostringstream in;
-  in << std::setprecision(17)
-     << "fix m_Y all property/global youngsModulus peratomtype " << m.youngs_modulus_pa << " "
-     << m.youngs_modulus_pa << "\n"
+  in << std::setprecision(17) << "fix m_Y all property/global youngsModulus peratomtype "
+     << m.youngs_modulus_pa << " " << m.youngs_modulus_pa << "\n"
      << "fix m_nu all property/global poissonsRatio peratomtype " << m.poisson_ratio << " "
      << m.poisson_ratio << "\n"
      << "fix m_e all property/global coefficientRestitution peratomtypepair 2 " << m.restitution
@@ -155,8 +156,8 @@ std::string Gravity(const Vec3& gravity) {
 
 // Σ 2 Y* √(R δ) over the spheres touching the plane z = z_top from below [N/m] (graindem's
 // WallServo::ContactStiffness for a top wall of the particles' material).
-double TopStiffness(const Material& m, const std::vector<Vec3>& x, const std::vector<double>& radius,
-                    double z_top) {
+double TopStiffness(const Material& m, const std::vector<Vec3>& x,
+                    const std::vector<double>& radius, double z_top) {
   const double y_eff = m.youngs_modulus_pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
   double k = 0.0;
   for (size_t i = 0; i < x.size(); ++i) {
@@ -212,8 +213,7 @@ bool ReadState(const fs::path& path, size_t n, std::vector<Vec3>* x, std::vector
 }
 
 const char* kDumpColumns = "id x y z vx vy vz omegax omegay omegaz\n";
-const char* kDumpFormat =
-    "\"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
+const char* kDumpFormat = "\"%d %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g %.17g\"\n";
 
 }  // namespace
 
@@ -227,8 +227,7 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
   if (!(options.time_step > 0.0)) {
     return InvalidArgument("liggghts shear box: time_step must be > 0 s");
   }
-  if (sp.bodies.size() == 0 || sp.walls.size() < 2 ||
-      sp.members.size() != sp.bodies.size()) {
+  if (sp.bodies.size() == 0 || sp.walls.size() < 2 || sp.members.size() != sp.bodies.size()) {
     return InvalidArgument("liggghts shear box: needs a specimen of spheres (one member per body)");
   }
   if (Status s = ValidateDirectShearOptions(o); !s.ok()) return s;
@@ -268,16 +267,16 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
     upper.Y(0.0, 0.0, lx, zm, upper_top);
     upper.Y(ly, 0.0, lx, zm, upper_top);
     upper.Z(zm, lx, lx + wing, 0.0, ly);
-    for (auto [stl, name] : {std::pair{&bottom, "bottom"}, {&top, "top"}, {&lower, "lower"},
-                             {&upper, "upper"}}) {
+    for (auto [stl, name] :
+         {std::pair{&bottom, "bottom"}, {&top, "top"}, {&lower, "lower"}, {&upper, "upper"}}) {
       if (Status s = stl->Write(dir / (std::string(name) + ".stl"), name); !s.ok()) return s;
     }
   }
 
   // Servo gain: graindem's α F / (k_w Δt) per unit relative error, as LIGGGHTS' v_max kp.
   const Material& m = sp.material;
-  const double y_eff_wall = 1.0 / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio) /
-                                   m.youngs_modulus_pa);
+  const double y_eff_wall =
+      1.0 / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio) / m.youngs_modulus_pa);
   double k_w = 0.0;
   for (Index b = 0; b < sp.bodies.size(); ++b) {
     const double r = sp.members.radius[static_cast<size_t>(b)];
@@ -297,7 +296,8 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
     std::ofstream data(dir / "data.txt");
     data << std::setprecision(17) << "graindem specimen\n\n"
          << sp.bodies.size() << " atoms\n2 atom types\n\n"
-         << lo.x() << " " << hi.x() << " xlo xhi\n" << lo.y() << " " << hi.y() << " ylo yhi\n"
+         << lo.x() << " " << hi.x() << " xlo xhi\n"
+         << lo.y() << " " << hi.y() << " ylo yhi\n"
          << lo.z() << " " << hi.z() << " zlo zhi\n\nAtoms\n\n";
     for (Index b = 0; b < sp.bodies.size(); ++b) {
       const size_t i = static_cast<size_t>(b);
@@ -312,12 +312,13 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
       const size_t i = static_cast<size_t>(b);
       const Vec3& u = sp.bodies.velocity[i];
       const Vec3& w = sp.bodies.angular_velocity[i];
-      data << i + 1 << " " << u.x() << " " << u.y() << " " << u.z() << " " << w.x() << " "
-           << w.y() << " " << w.z() << "\n";
+      data << i + 1 << " " << u.x() << " " << u.y() << " " << u.z() << " " << w.x() << " " << w.y()
+           << " " << w.z() << "\n";
     }
   }
 
-  const long long every = std::max<long long>(1, std::llround(o.sample_interval_ratio * lx / (v * dt)));
+  const long long every =
+      std::max<long long>(1, std::llround(o.sample_interval_ratio * lx / (v * dt)));
   long long steps = static_cast<long long>(std::ceil(travel / (v * dt)));
   steps = (steps + every - 1) / every * every;
   const std::string model = "model hertz tangential history";
@@ -331,7 +332,8 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
      << "fix m_nu all property/global poissonsRatio peratomtype " << m.poisson_ratio << " "
      << m.poisson_ratio << "\n"
      << "fix m_e all property/global coefficientRestitution peratomtypepair 2 " << m.restitution
-     << " " << m.restitution << " " << m.restitution << " " << m.restitution << "\n"
+     << " " << m.restitution << " " << m.restitution << " " << m.restitution
+     << "\n"
      // Type 1 particles, type 2 walls: μ_pp = friction, μ_pw = wall_friction.
      << "fix m_mu all property/global coefficientFriction peratomtypepair 2 " << o.friction << " "
      << o.wall_friction << " " << o.wall_friction << " " << o.wall_friction << "\n"
@@ -342,8 +344,7 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& sp, const ShearBoxOptions& 
      << "fix top all mesh/surface/stress/servo file top.stl type 2 com " << 0.5 * lx << " "
      << 0.5 * ly << " " << zt << " ctrlPV force axis 0 0 -1 target_val " << force_target
      << " vel_max " << v_max << " kp " << kp << "\n"
-     << "fix walls all wall/gran " << model
-     << " mesh n_meshes 4 meshes bottom lower upper top\n"
+     << "fix walls all wall/gran " << model << " mesh n_meshes 4 meshes bottom lower upper top\n"
      << "fix move_b all move/mesh mesh bottom linear " << v << " 0 0\n"
      << "fix move_l all move/mesh mesh lower linear " << v << " 0 0\n";
   const double g = sp.gravity.norm();
@@ -490,8 +491,8 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
   const Material& m = so.material;
   const std::string model = "model hertz tangential history";
   std::ostringstream walls;
-  walls << std::setprecision(17)
-        << "fix side_x0 all wall/gran " << model << " primitive type 2 xplane 0\n"
+  walls << std::setprecision(17) << "fix side_x0 all wall/gran " << model
+        << " primitive type 2 xplane 0\n"
         << "fix side_x1 all wall/gran " << model << " primitive type 2 xplane " << lx << "\n"
         << "fix side_y0 all wall/gran " << model << " primitive type 2 yplane 0\n"
         << "fix side_y1 all wall/gran " << model << " primitive type 2 yplane " << ly << "\n";
@@ -529,19 +530,20 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
                            long long dump_every) -> Status {
     const double vmax = c.servo.max_speed_m_s;
     std::ostringstream in;
-    in << std::setprecision(17) << Header(skin)
-       << MaterialLines(m, c.friction, c.friction) << "timestep " << dt << "\n" << walls.str()
-       << "reset_timestep " << first << "\n"
+    in << std::setprecision(17) << Header(skin) << MaterialLines(m, c.friction, c.friction)
+       << "timestep " << dt << "\n"
+       << walls.str() << "reset_timestep " << first << "\n"
        << "fix bottom all mesh/surface/stress file bottom.stl type 2\n"
        << "fix top all mesh/surface/stress file top.stl type 2\n"
        << "fix walls all wall/gran " << model << " mesh n_meshes 2 meshes bottom top\n"
        << "variable zero equal 0\n"
        << "variable on equal step<=" << switch_step << "\n"
-       << "variable vb equal " << v << "*v_on\n"
+       << "variable vb equal " << v
+       << "*v_on\n"
        // clamp(x, ±a) = (|x + a| − |x − a|) / 2
        << "variable cmd equal " << gain << "*(" << force << "-f_top[3])\n"
-       << "variable vt equal -" << v << "*v_on-(1-v_on)*0.5*(abs(v_cmd+" << vmax
-       << ")-abs(v_cmd-" << vmax << "))\n"
+       << "variable vt equal -" << v << "*v_on-(1-v_on)*0.5*(abs(v_cmd+" << vmax << ")-abs(v_cmd-"
+       << vmax << "))\n"
        << "fix move_b all move/mesh mesh bottom linear/variable v_zero v_zero v_vb\n"
        << "fix move_t all move/mesh mesh top linear/variable v_zero v_zero v_vt\n"
        << Gravity(so.gravity) << "fix integr all nve/sphere\n"
@@ -562,8 +564,8 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
   // 1. The approach alone, first for the length graindem's expected height (e ≈ 0.6) gives,
   // doubled until the stress crosses the target.
   const double h_expected = ExpectedConsolidatedHeight(solid, area);
-  long long steps_a = std::max<long long>(
-      1000, std::llround(1.3 * std::max(0.0, h - h_expected) / (2.0 * v * dt)));
+  long long steps_a =
+      std::max<long long>(1000, std::llround(1.3 * std::max(0.0, h - h_expected) / (2.0 * v * dt)));
   long long crossing = -1;
   while (crossing < 0) {
     steps_a = std::min(steps_a, max_steps);
@@ -599,7 +601,8 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
   run.servo_kp = gain * force / c.servo.max_speed_m_s;  // as LIGGGHTS' kp
   const double y_pp = m.youngs_modulus_pa / (2.0 * (1.0 - m.poisson_ratio * m.poisson_ratio));
   const double f_star = sigma * d_mean * d_mean;
-  const double overlap = std::pow(3.0 * f_star / (4.0 * y_pp * std::sqrt(0.25 * d_mean)), 2.0 / 3.0);
+  const double overlap =
+      std::pow(3.0 * f_star / (4.0 * y_pp * std::sqrt(0.25 * d_mean)), 2.0 / 3.0);
   run.elastic_energy_estimate_j = 0.4 * sigma * area * (z_top0 - z_bottom) * overlap / d_mean;
 
   // 2. Approach and servo in one run; checks at S + k·every, read from the per-step record.

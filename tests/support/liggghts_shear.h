@@ -44,11 +44,11 @@ struct ShearBoxOptions {
 };
 
 struct ShearBoxRun {
-  ShearResult result;          // series and summary in graindem's conventions
+  ShearResult result;               // series and summary in graindem's conventions
   double wall_stiffness_n_m = 0.0;  // k_w at the start [N/m]
-  double servo_kp = 0.0;       // LIGGGHTS kp from α, k_w, Δt, v_max
-  double loop_seconds = 0.0;   // LIGGGHTS' "Loop time of …"
-  long long lost_atoms = 0;    // atoms LIGGGHTS dropped (left its domain)
+  double servo_kp = 0.0;            // LIGGGHTS kp from α, k_w, Δt, v_max
+  double loop_seconds = 0.0;        // LIGGGHTS' "Loop time of …"
+  long long lost_atoms = 0;         // atoms LIGGGHTS dropped (left its domain)
 };
 
 // Shears a specimen of spheres (one member per body) in LIGGGHTS, starting from its positions,
@@ -69,8 +69,8 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& specimen, const ShearBoxOpt
 // σ d̄², V the box volume. graindem's unbalanced-force criterion has no counterpart here.
 struct ConsolidationRunOptions {
   std::string work_dir;
-  SpecimenOptions specimen;  // box, density, material, gravity, consolidation
-  double time_step = 0.0;    // [s]
+  SpecimenOptions specimen;    // box, density, material, gravity, consolidation
+  double time_step = 0.0;      // [s]
   double neighbor_skin = 0.0;  // [m]; 0 → 0.5 × the smallest radius
   int mpi_ranks = 1;
 };
@@ -78,7 +78,7 @@ struct ConsolidationRunOptions {
 struct ConsolidationRun {
   Specimen specimen;  // bodies at the end, walls at rest, state (void ratio, height, stresses)
   double approach_time_s = 0.0, servo_time_s = 0.0;
-  double kinetic_energy_j = 0.0;         // at the end
+  double kinetic_energy_j = 0.0;           // at the end
   double elastic_energy_estimate_j = 0.0;  // U_est
   double servo_kp = 0.0;
   double loop_seconds = 0.0;
