@@ -14,7 +14,7 @@
 // (LIGGGHTS input and output files, default /tmp/liggghts_shear_campaign),
 // --liggghts_consolidation 1 (0: LIGGGHTS shears graindem's specimens only; 1: it also
 // consolidates the same loose sample itself and shears its own specimens, so void ratios are
-// compared too).
+// compared too), --shear_graindem_specimens 1 (0: LIGGGHTS does not shear graindem's specimens).
 #include <omp.h>
 
 #include <chrono>
@@ -96,7 +96,8 @@ int main(int argc, char** argv) {
   double box_mm = 15.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
   double wall_friction = 0.0, friction = 0.4, servo_gain = 0.3;
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
-  int count = 770, threads = 0, ranks = 1, liggghts_consolidation = 1;
+  int count = 770, threads = 0, ranks = 1, liggghts_consolidation = 1,
+      shear_graindem_specimens = 1;
   unsigned long seed = 1;
   std::string basis = "number", work_dir = "/tmp/liggghts_shear_campaign";
   for (int k = 1; k + 1 < argc; k += 2) {
@@ -124,6 +125,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--ranks")) ranks = std::atoi(v);
     else if (!std::strcmp(f, "--liggghts_consolidation")) liggghts_consolidation = std::atoi(v);
+    else if (!std::strcmp(f, "--shear_graindem_specimens")) shear_graindem_specimens = std::atoi(v);
     else if (!std::strcmp(f, "--work_dir")) work_dir = v;
     else {
       std::fprintf(stderr, "unknown flag %s\n", f);
@@ -221,20 +223,22 @@ int main(int argc, char** argv) {
     lo.shear.shear_velocity_m_s = g->options.shear_velocity_m_s;
     lo.time_step = g->time_step_s;
     lo.mpi_ranks = ranks;
-    StatusOr<liggghts::ShearBoxRun> l = liggghts::RunDirectShear(sp.value(), lo);
-    if (!l.ok()) {
-      std::fprintf(stderr, "error: %s\n", l.status().message().c_str());
-      return 1;
+    if (shear_graindem_specimens) {
+      StatusOr<liggghts::ShearBoxRun> l = liggghts::RunDirectShear(sp.value(), lo);
+      if (!l.ok()) {
+        std::fprintf(stderr, "error: %s\n", l.status().message().c_str());
+        return 1;
+      }
+      their_wall += l->result.wall_seconds;
+      theirs.push_back(MakeRow(sn, sp->state.void_ratio, l->result, l->result.wall_seconds));
+      std::printf("  LIGGGHTS %.0f kPa: shear %.1f s (loop %.1f s, %lld steps), k_w %.3e N/m -> "
+                  "kp %.2f, lost atoms %lld, peak %.2f kPa at %.1f %%, residual %.2f kPa\n",
+                  sn / 1e3, l->result.wall_seconds, l->loop_seconds,
+                  static_cast<long long>(l->result.steps), l->wall_stiffness_n_m, l->servo_kp,
+                  l->lost_atoms, l->result.peak_shear_stress_pa / 1e3,
+                  100.0 * l->result.peak_shear_ratio, l->result.residual_shear_stress_pa / 1e3);
+      std::fflush(stdout);
     }
-    their_wall += l->result.wall_seconds;
-    theirs.push_back(MakeRow(sn, sp->state.void_ratio, l->result, l->result.wall_seconds));
-    std::printf("  LIGGGHTS %.0f kPa: shear %.1f s (loop %.1f s, %lld steps), k_w %.3e N/m -> "
-                "kp %.2f, lost atoms %lld, peak %.2f kPa at %.1f %%, residual %.2f kPa\n",
-                sn / 1e3, l->result.wall_seconds, l->loop_seconds,
-                static_cast<long long>(l->result.steps), l->wall_stiffness_n_m, l->servo_kp,
-                l->lost_atoms, l->result.peak_shear_stress_pa / 1e3,
-                100.0 * l->result.peak_shear_ratio, l->result.residual_shear_stress_pa / 1e3);
-    std::fflush(stdout);
     if (!liggghts_consolidation) continue;
 
     // LIGGGHTS from the loose sample: its own consolidation, then its shear.
@@ -280,8 +284,10 @@ int main(int argc, char** argv) {
   if (!own.empty()) {
     PrintTable("LIGGGHTS 3.8 (consolidation of the same loose sample + shear)", own, own_wall);
   }
-  PrintTable("LIGGGHTS 3.8 (shear of graindem's specimens: e0 identical by construction)", theirs,
-             their_wall);
+  if (!theirs.empty()) {
+    PrintTable("LIGGGHTS 3.8 (shear of graindem's specimens: e0 identical by construction)",
+               theirs, their_wall);
+  }
   const auto free_line = MohrCoulombIntercept::kFree, origin = MohrCoulombIntercept::kThroughOrigin;
   auto difference = [&](const char* what, const std::vector<Row>& rows) {
     if (rows.empty()) return;
