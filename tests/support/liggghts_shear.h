@@ -58,15 +58,20 @@ StatusOr<ShearBoxRun> RunDirectShear(const Specimen& specimen, const ShearBoxOpt
 // Consolidation of a loose sample in LIGGGHTS, as ConsolidateSpecimen: friction 0 (particles
 // and walls), the side walls planes (`primitive`), the bottom and top mesh planes approaching
 // at wall_speed_m_s each until the mean of their stresses reaches the target (checked every
-// 100 steps below half the target, every 2 steps above), then the bottom stops and the top is
-// servo-controlled (mesh/surface/stress/servo; consolidation.servo's α and v_max mapped as in
-// the shear box, k_w from the state where the approach ended) until the top stress averaged over
-// each check interval is within stress_tolerance of the target and the kinetic energy
-// (translational + rotational) is at most max_kinetic_energy_ratio × U_est, on
-// consecutive_checks checks in a row, or max_time_s runs out (then equilibrium = false).
-// U_est = (2/5) σ V δ*/d̄ stands in for graindem's Σ_c (2/5) f_n δ_n (LIGGGHTS' input language
-// cannot sum it): δ* is the Hertz overlap of two spheres of the mean diameter d̄ pressed by
-// σ d̄², V the box volume. graindem's unbalanced-force criterion has no counterpart here.
+// step), then the bottom stops and the top follows graindem's servo law
+// v = clamp(α (F_target − F) / (k_w Δt), ±v_max) (consolidation.servo; k_w from the state where
+// the approach ended, held fixed), written in the platens' `move/mesh linear/variable`
+// velocities so that both phases are one uninterrupted LIGGGHTS run (a run that starts again
+// gives every existing contact an uncapped tangential damping force, which spins frictionless
+// grains). It ends when the top stress averaged over each check interval is within
+// stress_tolerance of the target and the kinetic energy (translational + rotational) is at most
+// max_kinetic_energy_ratio × U_est, on consecutive_checks checks in a row, or when max_time_s
+// runs out (then equilibrium = false). U_est = (2/5) σ V δ*/d̄ stands in for graindem's
+// Σ_c (2/5) f_n δ_n (LIGGGHTS' input language cannot sum it): δ* is the Hertz overlap of two
+// spheres of the mean diameter d̄ pressed by σ d̄², V the box volume. graindem's
+// unbalanced-force criterion has no counterpart here. The approach is run first alone (to find
+// its last step S and the state there), then again to S, then with the servo phase (serial
+// LIGGGHTS is deterministic, so all three agree up to S).
 struct ConsolidationRunOptions {
   std::string work_dir;
   SpecimenOptions specimen;    // box, density, material, gravity, consolidation
@@ -80,7 +85,7 @@ struct ConsolidationRun {
   double approach_time_s = 0.0, servo_time_s = 0.0;
   double kinetic_energy_j = 0.0;           // at the end
   double elastic_energy_estimate_j = 0.0;  // U_est
-  double servo_kp = 0.0;
+  double servo_kp = 0.0;  // α F_target / (k_w Δt v_max): the gain as a LIGGGHTS servo kp
   double loop_seconds = 0.0;
   double wall_seconds = 0.0;
 };
