@@ -8,7 +8,8 @@
 // shear ratios ≥ 15 %) and fitted with the same Mohr–Coulomb code.
 //
 // Flags (defaults = docs/validation.md's default run): --box_mm 15, --count 770 (0 → --mass_g),
-// --mass_g 18.29, --basis number|mass, --velocity_mm_s 20, --fraction 0.2 (time step / Rayleigh
+// --mass_g 18.29, --basis mass|number (the engine's default by mass; docs/validation.md's 15 mm
+// run is by number), --velocity_mm_s 20, --fraction 0.2 (time step / Rayleigh
 // time), --wall_friction 0, --friction 0.4, --servo_gain 0.3, --stresses_kpa 25,50,75,100,
 // --seed 1, --threads (graindem OpenMP threads), --ranks 1 (LIGGGHTS MPI ranks), --work_dir
 // (LIGGGHTS input and output files, default /tmp/liggghts_shear_campaign),
@@ -99,7 +100,7 @@ int main(int argc, char** argv) {
   int count = 770, threads = 0, ranks = 1, liggghts_consolidation = 1,
       shear_graindem_specimens = 1;
   unsigned long seed = 1;
-  std::string basis = "number", work_dir = "/tmp/liggghts_shear_campaign";
+  std::string basis = "mass", work_dir = "/tmp/liggghts_shear_campaign";
   for (int k = 1; k + 1 < argc; k += 2) {
     const char* f = argv[k];
     const char* v = argv[k + 1];
@@ -148,7 +149,8 @@ int main(int argc, char** argv) {
   s.consolidation.wall_speed_m_s = 0.1;
   s.consolidation.max_time_s = 2.0;
   if (basis == "mass") s.sizes.basis = SizeBasis::kByMass;
-  else if (basis != "number") {
+  else if (basis == "number") s.sizes.basis = SizeBasis::kByNumber;
+  else {
     std::fprintf(stderr, "--basis %s: allowed number, mass\n", basis.c_str());
     return 2;
   }
