@@ -4,7 +4,7 @@
 # 1–2 mm sand spheres in a 25 × 25 mm box, frictionless consolidation to 50 kPa, μ = 0.4, sheared
 # at constant normal stress to 20%), watches it, fetches the result, prints the friction figures
 # and writes the report with its plots. One knob differs from the paper: 40 mm/s instead of
-# 1 mm/s (inertial number ≈ 5e-4, still quasi-static — results converge below 1e-3,
+# 1 mm/s (inertial number ≈ 7e-4, still quasi-static — results converge below 1e-3,
 # docs/performance.md; 40× less time).
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,7 +23,7 @@ for _ in $(seq 100); do [ -s "$data/port" ] && break; sleep 0.1; done
 server="127.0.0.1:$(cat "$data/port")"
 echo "graindemd listening on $server (log: $data/graindemd.log)"
 
-echo "main job: a direct shear test of 3532 spheres, about 190000 time steps: about 2 min on an" \
+echo "main job: a direct shear test of 5001 spheres, about 193000 time steps: about 3 min on an" \
   "idle 2-core machine; the line below shows the stage, its figures, the steps and the time left"
 ./build/graindem submit --shear-test --job-id quickstart-shear --shear-velocity 0.04 \
   --server "$server" --watch
