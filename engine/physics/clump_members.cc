@@ -15,6 +15,7 @@ ClumpMembers::ClumpMembers(const Bodies& bodies, const MemberSpheres& members) {
   placed_omega_.resize(static_cast<size_t>(bodies.size()));
   force_.assign(nm, Vec3::Zero());
   torque_.assign(nm, Vec3::Zero());
+  touched_.assign(nm, 0);
   body_mass_.resize(nm);
   for (size_t m = 0; m < nm; ++m) body_mass_[m] = bodies.mass[members.body[m]];
   overlap_limit_.assign(nm, 0.0);

@@ -4,6 +4,7 @@
 // bodies. A world of plain spheres has none of this (a sphere is its own body).
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "engine/geometry/vec.h"
@@ -72,6 +73,8 @@ class ClumpMembers {
   const double* overlap_limit() const { return overlap_limit_.data(); }
   Vec3* force() { return force_.data(); }
   Vec3* torque() { return torque_.data(); }
+  // Per member: 1 where a contact touched it in the last force pass (ContactKernelArgs::touched).
+  std::uint8_t* touched() { return touched_.data(); }
 
  private:
   // Position and arm of the members of body b from it, and the body's velocities (bitwise the
@@ -83,6 +86,7 @@ class ClumpMembers {
   mutable std::vector<Vec3> position_, arm_, placed_velocity_, placed_omega_;
   mutable bool partial_ = false;  // some members' kinematics are older than the last Update
   std::vector<Vec3> force_, torque_;
+  std::vector<std::uint8_t> touched_;
   bool has_active_ = false;
   std::vector<Index> active_, body_active_start_, block_active_start_;
   std::vector<double> body_mass_, overlap_limit_;

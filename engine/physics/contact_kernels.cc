@@ -112,6 +112,7 @@ void GatherSecondSides(const ContactKernelArgs& a) {
     const Index* body_start = a.body_active_start;
     const Vec3* x = a.position;
     const bool weight = a.gravity.squaredNorm() > 0.0;
+    std::uint8_t* touched = a.touched;
 #pragma omp for schedule(static)
     for (Index b = 0; b < a.bodies; ++b) {
       const Index q_begin = body_start[b], q_end = body_start[b + 1];
@@ -124,12 +125,29 @@ void GatherSecondSides(const ContactKernelArgs& a) {
           const Index s = partner[k];
           force[s] -= pair_force[k];
           torque[s] += pair_torque_j[k];
+          touched[s] = 1;
         }
+        // Only the members a contact touched: the others' force and torque are +0 (set so by
+        // the first pass, nothing added since), and their terms (±0: the arm × +0 may be −0)
+        // change no bit of f and t, which start at +0 and so are never −0 (round to nearest:
+        // x + (−x) = +0, +0 + −0 = +0). They are picked without a branch, in chunks, in
+        // ascending order.
         const Vec3 xb = a.body_position[b];
-        for (Index q = q_begin; q < q_end; ++q) {
-          const Index s = active[q];
-          f += force[s];
-          t += (x[s] - xb).cross(force[s]) + torque[s];
+        constexpr Index kChunk = 64;
+        Index picked[kChunk];
+        for (Index q0 = q_begin; q0 < q_end; q0 += kChunk) {
+          const Index q1 = std::min(q_end, q0 + kChunk);
+          Index count = 0;
+          for (Index q = q0; q < q1; ++q) {
+            const Index s = active[q];
+            picked[count] = s;
+            count += touched[s];
+          }
+          for (Index e = 0; e < count; ++e) {
+            const Index s = picked[e];
+            f += force[s];
+            t += (x[s] - xb).cross(force[s]) + torque[s];
+          }
         }
       }
       if (weight) f += a.body_mass[b] * a.gravity;
@@ -192,6 +210,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
       for (Index q = q_begin; q < q_end; ++q) {
         const Index i = kIndexed ? active[q] : q;
         Vec3 f = zero, t = zero;
+        std::uint8_t hit = 0;  // some contact of i touches (indexed: ContactKernelArgs::touched)
         const Vec3 xi = x[i];
         const double ri = rad[i];
         const double limit_i = limit[i];
@@ -230,6 +249,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
           pair_force[k] = cf.force_i;
           pair_torque_j[k] = cf.torque_j;
           touching[k] = 1;
+          hit = 1;
         }
         for (Index c = cand_start[i]; c < cand_start[i + 1]; ++c) {
           const Index wi = cand[c];
@@ -245,6 +265,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
             continue;
           }
           wall_touching[slot] = 1;
+          hit = 1;
           ContactGeometry g;
           g.normal = touch->normal;
           g.overlap = ri - touch->distance;
@@ -264,6 +285,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
         }
         force[i] = f;
         torque[i] = t;
+        if constexpr (kIndexed) a.touched[i] = hit;
       }
     }
 
@@ -332,6 +354,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
       a.one_material >= 0 ? &materials.pair(a.one_material, a.one_material).y_eff : nullptr;
   const int gathered = uniform != nullptr ? kBatchYEff : kBatchSx + 3;
   a.pairs->batch.resize(static_cast<size_t>(omp_get_max_threads()));
+  std::uint8_t* touched = a.touched;  // indexed only (ContactKernelArgs::touched)
 
   // A listed pair whose spheres are apart: clear its history once (most listed pairs stay apart
   // for many steps; the flag saves rewriting their buffers every step).
@@ -364,6 +387,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
         continue;
       }
       wall_touching[slot] = 1;
+      if constexpr (kIndexed) touched[i] = 1;
       ContactGeometry g;
       g.normal = touch->normal;
       g.overlap = ri - touch->distance;
@@ -524,11 +548,13 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
           for (Index q = s_begin; q < s_end; ++q) {
             force[active[q]] = zero;
             torque[active[q]] = zero;
+            touched[active[q]] = 0;
           }
           for (Index c = 0; c < count; ++c) {
             const Index i = first[store(c)];
             force[i] += Vec3(F[kBatchFx][c], F[kBatchFy][c], F[kBatchFz][c]);
             torque[i] += Vec3(F[kBatchTix][c], F[kBatchTiy][c], F[kBatchTiz][c]);
+            touched[i] = 1;
           }
           if (cand_start[i_first] < cand_start[i_last + 1]) {  // some member has walls
             for (Index q = s_begin; q < s_end; ++q) {

@@ -97,6 +97,11 @@ struct ContactKernelArgs {
   const double* body_mass = nullptr;
   Vec3* body_force = nullptr;   // out, per body [N]
   Vec3* body_torque = nullptr;  // out, per body [N m]
+  // Indexed kernels: per sphere, written for the active ones, 1 where some contact of the sphere
+  // touched this step (a pair on either side or a wall), else 0. The body sums leave out the
+  // members with 0: their force and torque are +0, and a sum that starts at +0 is never −0, so
+  // adding ±0 to it changes no bit (the ~85 % of active members that touch nothing).
+  std::uint8_t* touched = nullptr;
   Vec3 gravity = Vec3::Zero();  // added per sphere by kernels compiled with gravity
   double dt = 0.0;
   // False for the set-up computation at the start of a run (LIGGGHTS shearupdate).

@@ -120,6 +120,7 @@ ContactKernelArgs World::KernelArgs() {
     a.body_mass = bodies_.mass.data();
     a.body_force = bodies_.force.data();
     a.body_torque = bodies_.torque.data();
+    a.touched = clump_members_.touched();
   }
   // Clump worlds: the bodies' velocities the members were placed with, and the members' arms.
   a.velocity = clumps_ ? clump_members_.body_velocity() : bodies_.velocity.data();
