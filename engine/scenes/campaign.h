@@ -23,6 +23,8 @@ struct CampaignOptions {
   // max(1, OpenMP threads / concurrent_tests) engine threads, so two tests at once on two cores
   // use both without the fork/join of a shared step. The results are the same as one after
   // another (each test is deterministic for its thread count; docs/engine.md, "Determinism").
+  // The specimen's and shear test's own progress callbacks are then called from the test
+  // threads; `progress` below is serialised.
   int concurrent_tests = 1;
   // Called after each specimen and each test with a one-line account (serialised).
   std::function<void(const std::string&)> progress;
