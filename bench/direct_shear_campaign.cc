@@ -37,6 +37,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_flags.h"
 #include "engine/analysis/mohr_coulomb.h"
 #include "engine/io/shear_result.h"
 #include "engine/io/template_library.h"
@@ -75,15 +76,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--force")) force = v;
     else if (!std::strcmp(f, "--area")) area = v;
     else if (!std::strcmp(f, "--basis")) basis = v;
-    else if (!std::strcmp(f, "--stresses_kpa")) {
-      stresses_kpa.clear();
-      for (const char* p = v; *p != '\0';) {
-        char* end = nullptr;
-        stresses_kpa.push_back(std::strtod(p, &end));
-        if (end == p) break;
-        p = *end == ',' ? end + 1 : end;
-      }
-    }
+    else if (!std::strcmp(f, "--stresses_kpa")) stresses_kpa = bench::ParseDoubleList(v);
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--concurrent")) concurrent = std::atoi(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);

@@ -26,6 +26,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/bench_flags.h"
 #include "engine/analysis/mohr_coulomb.h"
 #include "engine/scenes/campaign.h"
 #include "tests/support/liggghts_driver.h"
@@ -113,15 +114,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--wall_friction")) wall_friction = std::atof(v);
     else if (!std::strcmp(f, "--friction")) friction = std::atof(v);
     else if (!std::strcmp(f, "--servo_gain")) servo_gain = std::atof(v);
-    else if (!std::strcmp(f, "--stresses_kpa")) {
-      stresses_kpa.clear();
-      for (const char* p = v; *p != '\0';) {
-        char* end = nullptr;
-        stresses_kpa.push_back(std::strtod(p, &end));
-        if (end == p) break;
-        p = *end == ',' ? end + 1 : end;
-      }
-    }
+    else if (!std::strcmp(f, "--stresses_kpa")) stresses_kpa = bench::ParseDoubleList(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--threads")) threads = std::atoi(v);
     else if (!std::strcmp(f, "--ranks")) ranks = std::atoi(v);
