@@ -314,6 +314,12 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
   };
   std::vector<Vec3> centre;
   std::vector<double> radius;
+  // Members of the inserted clumps in the box frame (body k's are [member_begin[k],
+  // member_begin[k + 1])); a plain sphere has none here, its centre and radius say it all.
+  std::vector<size_t> member_begin = {0};
+  std::vector<Vec3> member_centre;
+  std::vector<double> member_radius;
+  std::vector<Vec3> trial_centre;  // the candidate clump's members at the attempt's pose
   std::uniform_real_distribution<double> unit(0.0, 1.0);
 
   LooseSample sample;
@@ -321,18 +327,48 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
   for (size_t idx : order) {
     const ParticleShape& p = shapes[idx];
     const double r = p.bounding_radius_m;
+    // A plain sphere is tested by its radius and drawn in the order it always was (position,
+    // then orientation); a clump draws its orientation with each position and is tested member
+    // against member wherever the bounding spheres overlap, so that elongated grains are not kept
+    // apart by the spheres around them (a 25 mm box holds the paper's 18.29 g of clumps).
+    const bool sphere = p.members.size() == 1 && p.members.front().center.isZero(0.0);
     bool placed = false;
     Vec3 x;
+    Quat q;
     for (int attempt = 0; attempt < o.insertion_attempts && !placed; ++attempt) {
       for (int k = 0; k < 3; ++k) x[k] = r + (box[k] - 2.0 * r) * unit(rng);
+      if (!sphere) {
+        q = RandomOrientation(rng);
+        trial_centre.clear();
+        for (const Sphere& m : p.members) trial_centre.push_back(x + q * m.center);
+      }
+      // Whether the candidate overlaps inserted body `other` whose bounding sphere it reaches.
+      const auto overlaps = [&](size_t other) {
+        if (sphere && member_begin[other] == member_begin[other + 1]) return true;
+        for (size_t i = 0; i < (sphere ? 1 : p.members.size()); ++i) {
+          const Vec3& a = sphere ? x : trial_centre[i];
+          const double ra = p.members[i].radius;
+          if (member_begin[other] == member_begin[other + 1]) {
+            const double reach = ra + radius[other];
+            if ((a - centre[other]).squaredNorm() < reach * reach) return true;
+            continue;
+          }
+          for (size_t j = member_begin[other]; j < member_begin[other + 1]; ++j) {
+            const double reach = ra + member_radius[j];
+            if ((a - member_centre[j]).squaredNorm() < reach * reach) return true;
+          }
+        }
+        return false;
+      };
       const int cx = cell_of(x, 0, nx), cy = cell_of(x, 1, ny), cz = cell_of(x, 2, nz);
       bool free = true;
       for (int gx = std::max(0, cx - 1); gx <= std::min(nx - 1, cx + 1) && free; ++gx) {
         for (int gy = std::max(0, cy - 1); gy <= std::min(ny - 1, cy + 1) && free; ++gy) {
           for (int gz = std::max(0, cz - 1); gz <= std::min(nz - 1, cz + 1) && free; ++gz) {
             for (Index other : grid[static_cast<size_t>((gx * ny + gy) * nz + gz)]) {
-              const double reach = r + radius[static_cast<size_t>(other)];
-              if ((x - centre[static_cast<size_t>(other)]).squaredNorm() < reach * reach) {
+              const auto k = static_cast<size_t>(other);
+              const double reach = r + radius[k];
+              if ((x - centre[k]).squaredNorm() < reach * reach && overlaps(k)) {
                 free = false;
                 break;
               }
@@ -352,12 +388,19 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
     const Index id = static_cast<Index>(centre.size());
     centre.push_back(x);
     radius.push_back(r);
+    if (!sphere) {
+      for (size_t i = 0; i < p.members.size(); ++i) {
+        member_centre.push_back(trial_centre[i]);
+        member_radius.push_back(p.members[i].radius);
+      }
+    }
+    member_begin.push_back(member_centre.size());
     grid[static_cast<size_t>((cell_of(x, 0, nx) * ny + cell_of(x, 1, ny)) * nz +
                              cell_of(x, 2, nz))]
         .push_back(id);
-    const Quat q = RandomOrientation(rng);
+    if (sphere) q = RandomOrientation(rng);
     Index b = 0;
-    if (p.members.size() == 1 && p.members.front().center.isZero(0.0)) {
+    if (sphere) {
       b = AddSphereBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(),
                         p.members.front().radius, o.density_kg_m3, 0);
       sample.bodies.orientation[static_cast<size_t>(b)] = q;

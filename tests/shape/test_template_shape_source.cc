@@ -107,5 +107,59 @@ TEST(TemplateShapeSource, ClumpSpecimenConsolidatesWithTemplateVolumes) {
   EXPECT_EQ(sp->members.size(), loose->members.size());
 }
 
+// Elongated clumps are inserted member against member: a box their bounding spheres could not
+// fill by random sequential addition (bounding-sphere fraction far above the ≈ 0.3–0.4 it jams
+// at) takes them, and no member of one clump overlaps a member of another or leaves the box.
+TEST(TemplateShapeSource, ClumpsAreInsertedMemberAgainstMember) {
+  auto source = TemplateShapeSource::Create(
+      {ToTemplateShape(RealTemplate("00019", 12)), ToTemplateShape(RealTemplate("00023", 12))},
+      "lib");
+  ASSERT_TRUE(source.ok());
+  SpecimenOptions o;
+  o.box_x_m = o.box_y_m = 6e-3;
+  o.height_m = 6e-3;
+  o.count = 40;
+  o.insertion_attempts = 5000;
+  o.shape_source = std::make_shared<TemplateShapeSource>(source.value());
+  StatusOr<LooseSample> loose = InsertLooseSample(o);
+  ASSERT_TRUE(loose.ok()) << loose.status().message();
+  const Bodies& b = loose->bodies;
+  const MemberSpheres& m = loose->members;
+  double bounding = 0.0, solid = 0.0;
+  std::vector<Vec3> at(static_cast<size_t>(m.size()));
+  for (Index k = 0; k < m.size(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    const auto body = static_cast<size_t>(m.body[i]);
+    at[i] = b.position[body] + b.orientation[body] * m.offset[i];
+    for (int a = 0; a < 3; ++a) {
+      const double box = a == 2 ? o.height_m : o.box_x_m;
+      EXPECT_GE(at[i][a] - m.radius[i], -1e-15) << "member " << k;
+      EXPECT_LE(at[i][a] + m.radius[i], box + 1e-15) << "member " << k;
+    }
+  }
+  for (Index k = 0; k < b.size(); ++k) {
+    const auto i = static_cast<size_t>(k);
+    solid += b.volume[i];
+    double r = 0.0;
+    for (Index j = b.first_member[i]; j < b.first_member[i + 1]; ++j) {
+      const auto u = static_cast<size_t>(j);
+      r = std::max(r, (at[u] - b.position[i]).norm() + m.radius[u]);
+    }
+    bounding += 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  }
+  const double box = o.box_x_m * o.box_y_m * o.height_m;
+  EXPECT_GT(bounding / box, 0.5) << "the bounding spheres alone could not have been inserted";
+  EXPECT_LT(solid / box, 0.3);
+  int overlaps = 0;
+  for (size_t i = 0; i < at.size(); ++i) {
+    for (size_t j = i + 1; j < at.size(); ++j) {
+      if (m.body[i] == m.body[j]) continue;
+      const double reach = m.radius[i] + m.radius[j];
+      overlaps += (at[i] - at[j]).squaredNorm() < reach * reach;
+    }
+  }
+  EXPECT_EQ(overlaps, 0);
+}
+
 }  // namespace
 }  // namespace graindem
