@@ -1,6 +1,13 @@
 // A direct shear campaign (paper §5.1, Fig. 10): specimens of one loose sample consolidated to
 // several normal stresses, each sheared; peak and residual shear stress per test and the
 // Mohr–Coulomb line through them (friction angle, cohesion intercept, R²) for peak and residual.
+//
+// The walls close once: the approach of a consolidation (walls closing at constant speed until
+// the stress reaches the target) is the same for every target up to that point, so the tests
+// are taken in the order of their stress and each goes on from the end of the approach of the
+// test below it (SpecimenOptions::approach_from). Each specimen is bit for bit the one
+// consolidated from its start; SpecimenRun::approach_steps_shared says how many of its steps
+// were taken over.
 #pragma once
 
 #include <functional>
@@ -21,7 +28,8 @@ struct CampaignOptions {
   MohrCoulombIntercept intercept = MohrCoulombIntercept::kFree;
   // Tests run at once (1 → one after another). Each runs on its own thread with
   // max(1, OpenMP threads / concurrent_tests) engine threads, so two tests at once on two cores
-  // use both without the fork/join of a shared step. The results are the same as one after
+  // use both without the fork/join of a shared step; the first test's approach, which every
+  // other test waits for, runs on all threads. The results are the same as one after
   // another (each test is deterministic for its thread count; docs/engine.md, "Determinism").
   // The specimen's and shear test's own progress callbacks are then called from the test
   // threads; `progress` below is serialised.

@@ -61,8 +61,15 @@ Wall Plane(const char* name, const Vec3& point, const Vec3& normal) {
 // Approach at constant speed, then servo on the top wall until the equilibrium criterion holds.
 class ConsolidationControl final : public StepElement {
  public:
-  ConsolidationControl(const ConsolidationOptions& o, double area)
-      : options_(o), area_(area), servo_(kSpecimenTop, area, ServoWithTarget(o)) {}
+  // `approach_end` (may be empty) is called once, at the step the approach ends, before the
+  // control changes anything: with the world, the control, and the mean wall stress reached.
+  using ApproachEndFn =
+      std::function<void(const World&, const ConsolidationControl&, double stress_pa)>;
+  ConsolidationControl(const ConsolidationOptions& o, double area, ApproachEndFn approach_end)
+      : options_(o),
+        area_(area),
+        servo_(kSpecimenTop, area, ServoWithTarget(o)),
+        approach_end_(std::move(approach_end)) {}
   const char* name() const override { return "consolidation_control"; }
 
   Status Setup(World& world) override {
@@ -78,6 +85,7 @@ class ConsolidationControl final : public StepElement {
     const double bottom = WallNormalStress(world, kSpecimenBottom, area_);
     if (!servo_on_) {
       if (0.5 * (top + bottom) < options_.target_stress_pa) return Status::Ok();
+      if (approach_end_) approach_end_(world, *this, 0.5 * (top + bottom));
       servo_on_ = true;
       approach_time_ = world.time();
       servo_start_step_ = step;
@@ -160,6 +168,7 @@ class ConsolidationControl final : public StepElement {
   ConsolidationOptions options_;
   double area_;
   WallServo servo_;
+  ApproachEndFn approach_end_;
   bool servo_on_ = false, done_ = false, resumed_ = false;
   std::int64_t servo_start_step_ = 0;
   double approach_time_ = 0.0;
@@ -523,12 +532,37 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   World world(std::move(materials), sample.bodies, sample.members, walls, settings);
 
   const double area = lx * ly;
-  auto control = std::make_unique<ConsolidationControl>(c, area);
-  ConsolidationControl* ctrl = control.get();
   const auto max_steps = static_cast<std::int64_t>(std::ceil(c.max_time_s / settings.time_step));
+  // Where this consolidation goes on from: its own checkpoint, else another's approach (it must
+  // not have reached this target yet, and be of the same step), else its start.
+  std::shared_ptr<const ConsolidationStageState> from = o.checkpoints.resume;
+  if (!from && o.approach_from && o.approach_from->stress_pa < c.target_stress_pa &&
+      o.approach_from->time_step_s == settings.time_step &&
+      o.approach_from->state.world.step < max_steps) {
+    from = std::shared_ptr<const ConsolidationStageState>(o.approach_from,
+                                                          &o.approach_from->state);
+  }
+  const std::int64_t shared_steps = from && from != o.checkpoints.resume ? from->world.step : 0;
+  double wall_before = 0.0;  // of the attempts before the state this stage goes on from
+  ConsolidationControl::ApproachEndFn approach_end;
+  if (o.approach_end) {
+    approach_end = [&o, &start, &wall_before, &settings](
+                       const World& w, const ConsolidationControl& control, double stress) {
+      auto snap = std::make_shared<ApproachSnapshot>();
+      snap->state.world = w.ExportState();
+      control.SaveState(&snap->state);
+      snap->state.wall_seconds =
+          wall_before +
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      snap->time_step_s = settings.time_step;
+      snap->stress_pa = stress;
+      o.approach_end(std::move(snap));
+    };
+  }
+  auto control = std::make_unique<ConsolidationControl>(c, area, std::move(approach_end));
+  ConsolidationControl* ctrl = control.get();
   Stage stage("consolidation", max_steps);
-  double wall_before = 0.0;  // of the attempts before a checkpoint this stage goes on from
-  if (const std::shared_ptr<const ConsolidationStageState>& from = o.checkpoints.resume) {
+  if (from) {
     if (Status st = ContinueWorldFrom(world, from->world, max_steps, "consolidation", "sample");
         !st.ok()) {
       return st;
@@ -651,6 +685,7 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   sp.run.approach_time_s = ctrl->approach_time();
   sp.run.servo_time_s = world.time() - ctrl->approach_time();
   sp.run.steps = world.step_count();
+  sp.run.approach_steps_shared = shared_steps;
   sp.run.wall_seconds =
       wall_before +
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

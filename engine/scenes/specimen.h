@@ -82,6 +82,7 @@ struct EquilibriumCriterion {
 };
 
 struct ConsolidationStageState;
+struct ApproachSnapshot;
 
 struct ConsolidationOptions {
   double target_stress_pa = 50e3;  // σ_v, any value > 0 (paper: 25, 50, 75, 100 kPa)
@@ -120,6 +121,17 @@ struct SpecimenOptions {
   // Checkpoints within the consolidation (stage_checkpoint.h); a resumed consolidation must be
   // of the same loose sample and options.
   StageCheckpoints<ConsolidationStageState> checkpoints;
+  // A shared approach (campaigns, engine/scenes/campaign.h). The approach — both walls closing
+  // at wall_speed_m_s — is the same for every target stress until the stress reaches the
+  // target, so a consolidation of the same loose sample and options to a higher target can go
+  // on from where a lower one's approach ended. `approach_end` is handed this consolidation's
+  // approach at its end (the state after the step the stress reached the target); given
+  // `approach_from`, one of another consolidation of the same sample and options, this one goes
+  // on from it when its target is above the stress reached there and its time step is the
+  // same (else it starts from its start; a checkpoint in `checkpoints.resume` comes first).
+  // The result is bit for bit the consolidation from the start: only the cost changes.
+  std::shared_ptr<const ApproachSnapshot> approach_from;
+  std::function<void(std::shared_ptr<const ApproachSnapshot>)> approach_end;
 };
 
 Status ValidateSpecimenOptions(const SpecimenOptions& options);
@@ -159,7 +171,10 @@ struct SpecimenRun {
   double approach_time_s = 0.0;   // constant-speed phase
   double servo_time_s = 0.0;      // until equilibrium
   std::int64_t steps = 0;
-  double wall_seconds = 0.0;
+  double wall_seconds = 0.0;  // of its whole history, a shared approach's included
+  // Of `steps`, those taken over from SpecimenOptions::approach_from (run once for several
+  // specimens); not kept in files.
+  std::int64_t approach_steps_shared = 0;
 };
 
 struct Specimen {
@@ -200,6 +215,13 @@ struct ConsolidationStageState {
   double last_top_stress_pa = 0.0, last_bottom_stress_pa = 0.0;
   EquilibriumMeasures last_measures;
   double wall_seconds = 0.0;  // engine wall time of the stage before this state [s]
+};
+
+// The end of a consolidation's approach (SpecimenOptions::approach_end).
+struct ApproachSnapshot {
+  ConsolidationStageState state;  // servo_on false: the approach goes on from here
+  double time_step_s = 0.0;       // of the consolidation it was taken from
+  double stress_pa = 0.0;         // mean top and bottom wall stress after the state's step
 };
 
 // Draws the particle sizes and inserts them (largest first) at random without overlaps.

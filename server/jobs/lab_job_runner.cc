@@ -458,6 +458,10 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
     if (!sample.ok()) return sample.status();
     CampaignResult result;
     result.bodies = sample->bodies.size();
+    // The approaches of this attempt's consolidations: a test goes on from the one that ended
+    // at the highest stress below its own (RunCampaign's chain; in memory only, so a test that
+    // starts after a restart closes its walls from the start, to the same specimen).
+    std::vector<std::shared_ptr<const ApproachSnapshot>> approaches;
     for (size_t k = 0; k < co.normal_stresses_pa.size(); ++k) {
       relay.set_test(static_cast<int>(k) + 1);
       const double sn = co.normal_stresses_pa[k];
@@ -487,6 +491,13 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
             so.cancel = relay.stop_flag();
             so.progress = relay.Callback();
             so.checkpoints = checkpoints.Consolidation(static_cast<int>(k), &sum);
+            for (const auto& a : approaches) {
+              const bool higher = !so.approach_from || a->stress_pa > so.approach_from->stress_pa;
+              if (a->stress_pa < sn && higher) so.approach_from = a;
+            }
+            so.approach_end = [&approaches](std::shared_ptr<const ApproachSnapshot> a) {
+              approaches.push_back(std::move(a));
+            };
             return ConsolidateSpecimen(sample.value(), so);
           });
       if (!specimen.ok()) return relay.Outcome(specimen.status());

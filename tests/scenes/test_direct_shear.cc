@@ -297,6 +297,19 @@ TEST(Campaign, TwoStressesGiveAMohrCoulombLine) {
     EXPECT_EQ(r2->tests[k].shear.series.size(), r->tests[k].shear.series.size());
   }
   EXPECT_EQ(r2->peak_fit.friction_angle_deg, r->peak_fit.friction_angle_deg);
+
+  // The walls closed once: the 60 kPa specimen went on from the 30 kPa one's approach, and is
+  // the specimen consolidated from its start, bit for bit.
+  EXPECT_EQ(r->tests[0].specimen_run.approach_steps_shared, 0);
+  EXPECT_GT(r->tests[1].specimen_run.approach_steps_shared, 0);
+  EXPECT_EQ(r2->tests[1].specimen_run.approach_steps_shared,
+            r->tests[1].specimen_run.approach_steps_shared);
+  auto sample = InsertLooseSample(c.specimen);
+  ASSERT_TRUE(sample.ok());
+  auto alone = ConsolidateSpecimen(sample.value(), CampaignSpecimenOptions(c, 1));
+  ASSERT_TRUE(alone.ok());
+  EXPECT_EQ(alone->state.void_ratio, r->tests[1].specimen.void_ratio);
+  EXPECT_EQ(alone->run.steps, r->tests[1].specimen_run.steps);
 }
 
 }  // namespace

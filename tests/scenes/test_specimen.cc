@@ -217,6 +217,59 @@ TEST(Consolidation, FrictionlessCompactionReachesTargetAndADenseRandomPacking) {
   EXPECT_LT(dense->state.void_ratio, s.void_ratio);
 }
 
+// A consolidation to a higher target goes on from the end of a lower one's approach (the walls
+// close alike until the stress reaches the target) with the same specimen, bit for bit, as from
+// its start; an approach that already reached the target, or of another step, is not taken.
+TEST(Consolidation, GoesOnFromALowerTargetsApproachBitForBit) {
+  SpecimenOptions low = SmallSpecimen(200, 8e-3, 25e-3, 20e3);
+  auto sample = InsertLooseSample(low);
+  ASSERT_TRUE(sample.ok());
+  std::shared_ptr<const ApproachSnapshot> end;
+  low.approach_end = [&end](std::shared_ptr<const ApproachSnapshot> s) { end = std::move(s); };
+  auto a = ConsolidateSpecimen(sample.value(), low);
+  ASSERT_TRUE(a.ok()) << a.status().message();
+  ASSERT_NE(end, nullptr);
+  EXPECT_FALSE(end->state.servo_on);
+  EXPECT_GE(end->stress_pa, 20e3);
+  EXPECT_EQ(end->time_step_s, a->run.time_step_s);
+  EXPECT_EQ(a->run.approach_steps_shared, 0);
+  EXPECT_GT(end->state.world.step, 0);
+  EXPECT_LT(end->state.world.step, a->run.steps);
+
+  SpecimenOptions high = low;
+  high.approach_end = nullptr;
+  high.consolidation.target_stress_pa = 60e3;
+  auto fresh = ConsolidateSpecimen(sample.value(), high);
+  high.approach_from = end;
+  auto shared = ConsolidateSpecimen(sample.value(), high);
+  ASSERT_TRUE(fresh.ok() && shared.ok());
+  EXPECT_EQ(shared->run.approach_steps_shared, end->state.world.step);
+  EXPECT_EQ(shared->run.steps, fresh->run.steps);
+  EXPECT_EQ(shared->run.approach_time_s, fresh->run.approach_time_s);
+  EXPECT_EQ(shared->state.void_ratio, fresh->state.void_ratio);
+  EXPECT_EQ(shared->state.top_stress_pa, fresh->state.top_stress_pa);
+  ASSERT_EQ(shared->bodies.size(), fresh->bodies.size());
+  for (size_t i = 0; i < fresh->bodies.position.size(); ++i) {
+    ASSERT_EQ(shared->bodies.position[i], fresh->bodies.position[i]) << "body " << i;
+    ASSERT_EQ(shared->bodies.velocity[i], fresh->bodies.velocity[i]) << "body " << i;
+  }
+  EXPECT_LT(fresh->state.void_ratio, a->state.void_ratio);
+
+  // Not taken: a target the approach had reached, or another time step.
+  SpecimenOptions same = low;
+  same.approach_end = nullptr;
+  same.approach_from = end;
+  auto again = ConsolidateSpecimen(sample.value(), same);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->run.approach_steps_shared, 0);
+  EXPECT_EQ(again->state.void_ratio, a->state.void_ratio);
+  SpecimenOptions other_step = high;
+  other_step.rayleigh_fraction = 0.15;
+  auto other = ConsolidateSpecimen(sample.value(), other_step);
+  ASSERT_TRUE(other.ok());
+  EXPECT_EQ(other->run.approach_steps_shared, 0);
+}
+
 TEST(Servo, HoldsAConstantTargetWithinTwoPercentOnceSettled) {
   const double target = 40e3;
   auto sp = MakeSpecimen(SmallSpecimen(250, 9e-3, 25e-3, target));
