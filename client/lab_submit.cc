@@ -16,7 +16,8 @@ void AddLabFlags(CLI::App* s, LabFlags& f) {
   s->add_option("--particles", f.particles, "particle count (default: the paper's 18.29 g)")
       ->check(CLI::Range(1, 100000000));
   s->add_option("--template", f.templates,
-                "particle shape templates/{id} (repeatable; default plain spheres)");
+                "particle shape templates/{id} (repeatable; default plain spheres); builtin: "
+                "every clump template of the server's built-in library (the bundled NIST sand)");
   s->add_option("--box-m", f.box_m, "box x,y and initial height z [m] (default 0.025,0.025,0.06)")
       ->expected(3)->delimiter(',');
   s->add_option("--target-stress", f.target_stress_pa,

@@ -5,6 +5,7 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -16,6 +17,7 @@
 
 #include "engine/io/xdmf.h"
 #include "graindem/v1/jobs.grpc.pb.h"
+#include "graindem/v1/templates.grpc.pb.h"
 #include "server/sha256.h"
 
 namespace graindem::client {
@@ -300,15 +302,63 @@ int ServiceCommands::Run() const {
   return kExitOther;
 }
 
+namespace {
+
+// --template builtin: every clump template of the server's built-in library (ListTemplates:
+// kind clump, library "builtin:<file>"), named one by one in the spec, so the job records the
+// shapes it used. Other names are kept as given.
+grpc::Status ExpandBuiltinTemplates(const ConnectionOptions& connection,
+                                    std::vector<std::string>* names) {
+  if (std::find(names->begin(), names->end(), "builtin") == names->end()) return grpc::Status::OK;
+  std::vector<std::string> builtin;
+  v1::ListTemplatesRequest request;
+  request.set_page_size(1000);
+  for (int page = 0; page < 100000; ++page) {
+    v1::ListTemplatesResponse response;
+    grpc::Status s = CallOnFreshChannels(
+        connection, [&](const std::shared_ptr<grpc::Channel>& channel, grpc::ClientContext& ctx) {
+          return v1::Templates::NewStub(channel)->ListTemplates(&ctx, request, &response);
+        });
+    if (!s.ok()) return s;
+    for (const v1::ShapeTemplate& t : response.templates()) {
+      if (t.kind() == v1::TEMPLATE_KIND_CLUMP && t.library().rfind("builtin:", 0) == 0) {
+        builtin.push_back(t.name());
+      }
+    }
+    if (response.next_page_token().empty()) break;
+    request.set_page_token(response.next_page_token());
+  }
+  if (builtin.empty()) {
+    return grpc::Status(grpc::StatusCode::FAILED_PRECONDITION,
+                        "--template builtin: the server has no built-in clump templates "
+                        "(graindemd --builtin-templates)");
+  }
+  std::vector<std::string> out;
+  for (const std::string& n : *names) {
+    if (n == "builtin") {
+      out.insert(out.end(), builtin.begin(), builtin.end());
+    } else {
+      out.push_back(n);
+    }
+  }
+  *names = std::move(out);
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
 int ServiceCommands::Submit() const {
   v1::SubmitJobRequest request;
   std::string display = display_name_;
   if (lab_.any()) {
     std::string error;
+    LabFlags lab = lab_;
     if (!scene_path_.empty()) {
       error = "give a file or --shear-test / --specimen / --campaign, not both";
+    } else if (grpc::Status s = ExpandBuiltinTemplates(connection_, &lab.templates); !s.ok()) {
+      return Report(s);
     } else {
-      LabSpecFromFlags(lab_, request.mutable_spec(), &error);  // sets `error` when it fails
+      LabSpecFromFlags(lab, request.mutable_spec(), &error);  // sets `error` when it fails
     }
     if (!error.empty()) {
       std::fprintf(stderr, "error: submit: %s\n", error.c_str());

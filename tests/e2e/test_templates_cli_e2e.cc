@@ -213,6 +213,29 @@ TEST_F(TemplatesCliE2E, VirtualSandMakesNumberedTemplates) {
   EXPECT_TRUE(Contains(Templates("list").output, "\n13 templates\n"));
 }
 
+// `submit --template builtin` names every clump template of the built-in library in the job
+// spec (so the job records the shapes it used), beside any other template given.
+TEST_F(TemplatesCliE2E, SubmitWithTheBuiltinLibraryNamesEachOfItsClumps) {
+  const CliResult sub = RunClient(
+      "submit --specimen --template builtin --template sphere --particles 12 --box-m "
+      "0.006,0.006,0.02 --json --server " + server_->address());
+  ASSERT_EQ(sub.exit_code, 0) << sub.output << server_->log();
+  const auto job = FromJson<v1::Job>(sub.output);
+  grpc::ClientContext ctx;
+  v1::GetJobRequest req;
+  req.set_name(job.name());
+  v1::Job got;
+  ASSERT_TRUE(server_->Jobs()->GetJob(&ctx, req, &got).ok()) << job.name();
+  const auto& names = got.spec().specimen().template_names();
+  ASSERT_EQ(names.size(), 11) << got.spec().DebugString();
+  for (int k = 0; k < 10; ++k) {
+    EXPECT_EQ(GetByStub(names[k]).library(), "builtin:nist-sand.h5") << names[k];
+    EXPECT_EQ(GetByStub(names[k]).kind(), v1::TEMPLATE_KIND_CLUMP) << names[k];
+  }
+  EXPECT_EQ(names[0], kBuiltin);
+  EXPECT_EQ(names[10], "templates/sphere");
+}
+
 TEST_F(TemplatesCliE2E, CreateFromPointsFitsTheSurfaceOnTheServer) {
   // An ellipsoid with semi-axes 0.6, 0.5, 0.4 mm, sampled on a latitude-longitude grid.
   const std::string points = (dir_ / "grain.xyz").string();
