@@ -26,6 +26,9 @@ def test_builtin_templates_are_listed_and_got(client):
         client.templates.get("no-such-template")
     with pytest.raises(graindem.FailedPreconditionError):
         client.templates.delete("sphere")
+    clumps = client.templates.builtin_clumps()
+    assert len(clumps) == 10 and "templates/sphere" not in clumps
+    assert all(client.templates.get(n, full=False).library == "builtin:nist-sand.h5" for n in clumps)
 
 
 def test_a_template_is_created_read_and_deleted(client, tmp_path):

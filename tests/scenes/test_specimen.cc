@@ -84,10 +84,19 @@ TEST(Insertion, ClumpsCarryTheShapeVolumeAndInertiaAndUniformOrientations) {
     const Vec3 axis = s->bodies.orientation[i] * Vec3::UnitX();
     mean_axis += axis / 300.0;
     mean_axis_z2 += axis.z() * axis.z() / 300.0;
-    for (Index c = 0; c < b; ++c) {  // bounding spheres do not overlap
+    // No member overlaps a member of another body (clumps are inserted member against member,
+    // docs/direct-shear.md).
+    const auto at = [&](size_t body, size_t m) {
+      return Vec3(s->bodies.position[body] + s->bodies.orientation[body] * s->members.offset[m]);
+    };
+    for (Index c = 0; c < b; ++c) {
       const auto j = static_cast<size_t>(c);
-      const double rc = 1.5 * s->members.radius[static_cast<size_t>(s->bodies.first_member[j])];
-      EXPECT_GE((s->bodies.position[i] - s->bodies.position[j]).norm(), 1.5 * a + rc);
+      for (size_t mi = m0; mi < m0 + 2; ++mi) {
+        const auto mj0 = static_cast<size_t>(s->bodies.first_member[j]);
+        for (size_t mj = mj0; mj < mj0 + 2; ++mj) {
+          EXPECT_GE((at(i, mi) - at(j, mj)).norm(), s->members.radius[mi] + s->members.radius[mj]);
+        }
+      }
     }
   }
   // Uniform orientations: the body axis averages to 0 and ⟨n_z²⟩ = 1/3 (standard errors for

@@ -134,6 +134,12 @@ class Templates(_Rpc):
             if not token:
                 return
 
+    def builtin_clumps(self):
+        """The names of every clump template of the server's built-in library (the bundled NIST
+        sand), for a specimen's ``template_names`` (``graindem submit --template builtin``)."""
+        return [t.name for t in self.list()
+                if t.kind == templates_pb2.TEMPLATE_KIND_CLUMP and t.library.startswith("builtin:")]
+
     def get(self, name, full=True):
         view = templates_pb2.TEMPLATE_VIEW_FULL if full else templates_pb2.TEMPLATE_VIEW_BASIC
         return self._call(self._stub.GetTemplate,
