@@ -24,7 +24,8 @@
 // before 2026-12-17 are by number).
 // Other flags: --mass_g, --height_mm (insertion box, default 2.4 × box), --threads, --concurrent
 // (tests at once, each on threads / concurrent engine threads), --seed,
-// --output (campaign HDF5 file).
+// --output (campaign HDF5 file), --progress_s (a line per test at most every that many seconds
+// of wall time while its stages run; 0, the default: none).
 #include <omp.h>
 #include <sys/resource.h>
 
@@ -33,7 +34,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -49,7 +52,7 @@ using namespace graindem;
 int main(int argc, char** argv) {
   double box_mm = 15.0, height_mm = 0.0, velocity_mm_s = 20.0, fraction = 0.2, mass_g = 18.29;
   double wall_friction = 0.0, friction = 0.4, consolidation_friction = 0.0, peak_window = 0.01;
-  double servo_gain = 0.3, contact_fraction = 0.0, inertial_number = 0.0;
+  double servo_gain = 0.3, contact_fraction = 0.0, inertial_number = 0.0, progress_s = 0.0;
   std::string moving_half = "lower", force = "moving", area = "nominal", basis = "mass";
   std::vector<double> stresses_kpa = {25, 50, 75, 100};
   int count = 770, threads = 0, concurrent = 1;
@@ -81,6 +84,7 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(f, "--concurrent")) concurrent = std::atoi(v);
     else if (!std::strcmp(f, "--seed")) seed = std::strtoul(v, nullptr, 10);
     else if (!std::strcmp(f, "--output")) output = v;
+    else if (!std::strcmp(f, "--progress_s")) progress_s = std::atof(v);
     else if (!std::strcmp(f, "--templates")) templates = v;
     else {
       std::fprintf(stderr, "unknown flag %s\n", f);
@@ -164,6 +168,28 @@ int main(int argc, char** argv) {
     std::printf("  %s\n", line.c_str());
     std::fflush(stdout);
   };
+  if (progress_s > 0.0) {
+    // One line per test (keyed by its stress) at most every progress_s of wall time.
+    auto last = std::make_shared<std::map<double, std::chrono::steady_clock::time_point>>();
+    auto mutex = std::make_shared<std::mutex>();
+    const LabProgressFn stage_line = [last, mutex, progress_s](const World&, const LabProgress& p) {
+      const auto now = std::chrono::steady_clock::now();
+      std::lock_guard<std::mutex> lock(*mutex);
+      auto it = last->find(p.target_stress_pa);
+      if (it != last->end() &&
+          std::chrono::duration<double>(now - it->second).count() < progress_s) {
+        return;
+      }
+      (*last)[p.target_stress_pa] = now;
+      std::printf("    %.0f kPa %s%s%s: step %lld of ~%lld, t = %.5f s, sigma_n %.2f kPa, e %.4f\n",
+                  p.target_stress_pa / 1e3, p.stage, *p.phase ? " " : "", p.phase,
+                  static_cast<long long>(p.step), static_cast<long long>(p.stage_steps_estimate),
+                  p.time_s, p.normal_stress_pa / 1e3, p.void_ratio);
+      std::fflush(stdout);
+    };
+    c.specimen.progress = stage_line;
+    c.shear.progress = stage_line;
+  }
   std::printf("direct shear campaign (%s): box %.1f mm x %.1f mm, %s, 1-2 mm by %s, "
               "v = %s, "
               "dt = %.2f t_R, friction %.2f, wall friction %.2f, consolidation friction %.2f, "
