@@ -141,6 +141,13 @@ class ProgressRelay {
     }
     last_step_ = p.step;
     last_was_consolidation_ = Consolidation(p);
+    // The length of an approach run from its start (the first "servo" seen of a consolidation
+    // that began at step 0): a later campaign test takes it over (approach_from) rather than
+    // running it.
+    if (last_was_consolidation_ && approach_steps_ == 0 && stage_first_step_ == 0 &&
+        std::string_view(p.phase) == "servo") {
+      approach_steps_ = p.step;
+    }
     if (last_was_consolidation_) {
       consolidation_dt_ = p.time_step_s;
       mean_diameter_m_ = p.mean_diameter_m;
@@ -164,6 +171,9 @@ class ProgressRelay {
     if ((inline_specimen || job_.kind == v1::JOB_KIND_CAMPAIGN) && last_was_consolidation_) {
       shear_left += PlannedShearSteps(k);
     }
+    // Of consolidation_left, the steps later campaign tests take over from an approach before
+    // them (they start at about approach_steps_): counted as the job's steps, not run.
+    std::int64_t taken_over = 0;
     if (job_.kind == v1::JOB_KIND_CAMPAIGN) {
       const std::int64_t consolidation =
           measured_consolidation_steps_ > 0
@@ -171,6 +181,7 @@ class ProgressRelay {
               : (last_was_consolidation_ ? p.stage_steps_estimate : 0);
       for (int j = k + 1; j < test_count_; ++j) {
         consolidation_left += consolidation;
+        taken_over += std::min(approach_steps_, consolidation);
         shear_left += PlannedShearSteps(j);
       }
     }
@@ -201,7 +212,8 @@ class ProgressRelay {
     const bool known =
         (consolidation_left == 0 || c_rate > 0.0) && (shear_left == 0 || s_rate > 0.0);
     if (known && consolidation_left + shear_left > 0) {
-      j.eta_s = (consolidation_left > 0 ? static_cast<double>(consolidation_left) / c_rate : 0.0) +
+      const std::int64_t run = consolidation_left - taken_over;
+      j.eta_s = (run > 0 ? static_cast<double>(run) / c_rate : 0.0) +
                 (shear_left > 0 ? static_cast<double>(shear_left) / s_rate : 0.0);
     }
     if (stage_wall > 0.0) {
@@ -220,6 +232,7 @@ class ProgressRelay {
   std::string stage_key_;
   std::int64_t done_steps_ = 0, last_step_ = 0, stage_first_step_ = 0;
   std::int64_t measured_consolidation_steps_ = 0;
+  std::int64_t approach_steps_ = 0;
   bool last_was_consolidation_ = false;
   double consolidation_dt_ = 0.0, mean_diameter_m_ = 0.0, height_m_ = 0.0;
   Rate consolidation_rate_, shear_rate_;
