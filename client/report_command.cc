@@ -22,6 +22,10 @@ ReportCommand::ReportCommand(CLI::App& app) {
           "HDF5 file (campaign, shear result, run, template library), or jobs/ID on the server")
       ->required();
   cmd_->add_option("-o,--output", output_dir_, "report folder (default: report)");
+  cmd_->add_option("--compare", compare_,
+                   "a second campaign file to set beside the first (e.g. clumps beside spheres): "
+                   "both Mohr-Coulomb lines, the angles' difference next to the paper's shape "
+                   "effect, and both fabrics at peak and at the end");
   AddConnectionOptions(cmd_, connection_);
 }
 
@@ -45,7 +49,7 @@ int ReportCommand::Run() const {
     h5 = (fs::path(output_dir_) / (id + ".h5")).string();
     if (int rc = FetchResult(connection_, input_, h5, 0); rc != 0) return rc;
   }
-  auto index = report::WriteReport(h5, output_dir_);
+  auto index = report::WriteReport(h5, output_dir_, compare_);
   if (!index.ok()) {
     spdlog::error("{}", index.status().message());
     switch (index.status().code()) {

@@ -25,6 +25,7 @@ class ReportCommand {
   CLI::App* cmd_ = nullptr;
   std::string input_;
   std::string output_dir_ = "report";
+  std::string compare_;  // --compare: a second campaign file
   ConnectionOptions connection_;
 };
 

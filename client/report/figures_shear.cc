@@ -300,4 +300,143 @@ void AddCampaignFigures(const CampaignFile& file, const fs::path& dir, Report& r
   }
 }
 
+namespace {
+
+// The snapshot labelled "peak", and the one furthest into the shear (the end: residual).
+const MicroSnapshot* PeakSnapshot(const ShearResult& r) {
+  for (const MicroSnapshot& m : r.snapshots) {
+    if (m.label == "peak") return &m;
+  }
+  return nullptr;
+}
+const MicroSnapshot* EndSnapshot(const ShearResult& r) {
+  const MicroSnapshot* end = nullptr;
+  for (const MicroSnapshot& m : r.snapshots) {
+    if (m.label != "peak" && (end == nullptr || m.shear_ratio > end->shear_ratio)) end = &m;
+  }
+  return end;
+}
+
+}  // namespace
+
+Status AddCampaignComparison(const CampaignFile& a, const std::string& label_a,
+                             const CampaignFile& b, const std::string& label_b,
+                             const fs::path& dir, Report& rep) {
+  if (a.tests.size() != b.tests.size()) {
+    return InvalidArgument("report --compare: the campaigns have " +
+                           std::to_string(a.tests.size()) + " and " +
+                           std::to_string(b.tests.size()) + " tests");
+  }
+  for (size_t k = 0; k < a.tests.size(); ++k) {
+    if (a.tests[k].normal_stress_pa != b.tests[k].normal_stress_pa) {
+      return InvalidArgument("report --compare: test " + std::to_string(k) + " is at " +
+                             Short(a.tests[k].normal_stress_pa / 1000, 6) + " kPa in " + label_a +
+                             " and " + Short(b.tests[k].normal_stress_pa / 1000, 6) + " kPa in " +
+                             label_b + "; compare campaigns at the same normal stresses");
+    }
+  }
+  DataFile d(dir, "compare_mohr_coulomb.dat",
+             "normal_stress_pa[Pa] peak_a[Pa] residual_a[Pa] peak_b[Pa] residual_b[Pa]  (a: " +
+                 label_a + ", b: " + label_b + ")");
+  double smax = 1.0;
+  for (size_t k = 0; k < a.tests.size(); ++k) {
+    const ShearResult& ra = a.tests[k].shear.result;
+    const ShearResult& rb = b.tests[k].shear.result;
+    d.Row({a.tests[k].normal_stress_pa, ra.peak_shear_stress_pa, ra.residual_shear_stress_pa,
+           rb.peak_shear_stress_pa, rb.residual_shear_stress_pa});
+    smax = std::max(smax, a.tests[k].normal_stress_pa);
+  }
+  d.Close();
+  rep.data_files.push_back(d.name());
+  const double deg = M_PI / 180.0;
+  auto line = [&](const MohrCoulombFit& f) {
+    std::string s = "(";
+    s += ExactNumberText(f.cohesion_pa / 1000);
+    s += " + x*";
+    s += ExactNumberText(std::tan(f.friction_angle_deg * deg));
+    return s + ")";
+  };
+  const std::string src = Quote(d.name());
+  auto fit_title = [](const std::string& what, const MohrCoulombFit& f) {
+    return Quote(what + ": φ = " + Short(f.friction_angle_deg, 4) + "°, c = " +
+                 Short(f.cohesion_pa / 1000, 4) + " kPa");
+  };
+  rep.figures.push_back(
+      {"compare_mohr_coulomb",
+       "Peak (solid) and residual (dashed) Mohr–Coulomb lines of " + Html(label_a) +
+           " (blue) and " + Html(label_b) + " (red), with the tests' points (paper Fig. 10).",
+       "set xlabel 'normal stress σ_n [kPa]'\nset ylabel 'shear stress τ [kPa]'\nset xrange [0:" +
+           ExactNumberText(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
+           Plot({src + " using ($1/1000):($2/1000) with points pt 7 ps 1.3 lc rgb '#1f77b4' notitle",
+                 line(a.peak_fit) + " with lines lw 2 lc rgb '#1f77b4' title " +
+                     fit_title(label_a + " peak", a.peak_fit),
+                 src + " using ($1/1000):($3/1000) with points pt 6 ps 1.3 lc rgb '#1f77b4' notitle",
+                 line(a.residual_fit) + " with lines lw 2 dt 2 lc rgb '#1f77b4' title " +
+                     fit_title(label_a + " residual", a.residual_fit),
+                 src + " using ($1/1000):($4/1000) with points pt 5 ps 1.3 lc rgb '#d62728' notitle",
+                 line(b.peak_fit) + " with lines lw 2 lc rgb '#d62728' title " +
+                     fit_title(label_b + " peak", b.peak_fit),
+                 src + " using ($1/1000):($5/1000) with points pt 4 ps 1.3 lc rgb '#d62728' notitle",
+                 line(b.residual_fit) + " with lines lw 2 dt 2 lc rgb '#d62728' title " +
+                     fit_title(label_b + " residual", b.residual_fit)})});
+
+  Table tests{"Tests of " + label_a + " (a) beside " + label_b + " (b)",
+              {"σ_n [kPa]", "e_0 a", "e_0 b", "τ_peak a [kPa]", "τ_peak b [kPa]",
+               "τ_residual a [kPa]", "τ_residual b [kPa]", "max dilation a [%]",
+               "max dilation b [%]"},
+              {}};
+  for (size_t k = 0; k < a.tests.size(); ++k) {
+    const ShearResult& ra = a.tests[k].shear.result;
+    const ShearResult& rb = b.tests[k].shear.result;
+    tests.rows.push_back({Short(a.tests[k].normal_stress_pa / 1000, 5),
+                          Short(a.tests[k].specimen_void_ratio, 4),
+                          Short(b.tests[k].specimen_void_ratio, 4),
+                          Short(ra.peak_shear_stress_pa / 1000, 5),
+                          Short(rb.peak_shear_stress_pa / 1000, 5),
+                          Short(ra.residual_shear_stress_pa / 1000, 5),
+                          Short(rb.residual_shear_stress_pa / 1000, 5),
+                          Short(100 * ra.max_dilation, 4), Short(100 * rb.max_dilation, 4)});
+  }
+  rep.tables.push_back(tests);
+  auto fit_row = [](const char* what, const MohrCoulombFit& fa, const MohrCoulombFit& fb,
+                    const char* paper) {
+    return std::vector<std::string>{
+        what, Short(fa.friction_angle_deg, 4), Short(fb.friction_angle_deg, 4),
+        Short(fb.friction_angle_deg - fa.friction_angle_deg, 3), paper,
+        Short(fa.cohesion_pa / 1000, 4), Short(fb.cohesion_pa / 1000, 4)};
+  };
+  rep.tables.push_back(
+      {"Friction angles: b − a (the paper's shape effect: clumps − spheres)",
+       {"line", "φ a [deg]", "φ b [deg]", "b − a [deg]", "paper: spheres → clumps [deg]",
+        "c a [kPa]", "c b [kPa]"},
+       {fit_row("peak", a.peak_fit, b.peak_fit, "40 → 52 (+12)"),
+        fit_row("residual", a.residual_fit, b.residual_fit, "37 → 43 (+6)")}});
+  Table micro{"Strong-contact fabric and friction mobilisation at peak and at the end of "
+              "shearing (paper Figs. 11–15)",
+              {"σ_n [kPa]", "snapshot", "campaign", "shear ratio [%]", "strong contacts",
+               "anisotropy a [–]", "a in the shear plane [–]", "principal angle [deg]",
+               "mean I_m [–]", "sliding fraction [–]"},
+              {}};
+  for (size_t k = 0; k < a.tests.size(); ++k) {
+    const ShearResult* r[2] = {&a.tests[k].shear.result, &b.tests[k].shear.result};
+    const std::string* label[2] = {&label_a, &label_b};
+    for (const char* which : {"peak", "end"}) {
+      for (int f = 0; f < 2; ++f) {
+        const MicroSnapshot* m =
+            std::string(which) == "peak" ? PeakSnapshot(*r[f]) : EndSnapshot(*r[f]);
+        if (m == nullptr) continue;
+        micro.rows.push_back({Short(a.tests[k].normal_stress_pa / 1000, 5), which, *label[f],
+                              Short(100 * m->shear_ratio, 4), std::to_string(m->strong_contacts),
+                              Short(m->strong_fabric.anisotropy, 4),
+                              Short(m->strong_fabric.anisotropy_shear_plane, 4),
+                              Short(m->strong_fabric.principal_angle_shear_plane_deg, 4),
+                              Short(m->mobilisation.mean, 4),
+                              Short(m->mobilisation.sliding_fraction, 4)});
+      }
+    }
+  }
+  rep.tables.push_back(micro);
+  return Status::Ok();
+}
+
 }  // namespace graindem::client::report

@@ -18,10 +18,13 @@ namespace graindem::client::report {
 
 namespace fs = std::filesystem;
 
-StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir) {
+StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir,
+                                  const std::string& compare_path) {
   std::error_code ec;
   if (!fs::is_regular_file(h5_path, ec))
     return NotFound("report: file '" + h5_path + "' does not exist");
+  if (!compare_path.empty() && !fs::is_regular_file(compare_path, ec))
+    return NotFound("report: --compare file '" + compare_path + "' does not exist");
   if (!GnuplotAvailable()) {
     return Status(StatusCode::kFailedPrecondition,
                   "report: gnuplot is not installed (Debian: apt-get install gnuplot-nox)");
@@ -55,7 +58,23 @@ StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string&
     const auto file = ReadCampaignFile(h5_path);
     if (!file.ok()) return refuse(file.status());
     rep.title = "Direct shear campaign: " + file_name;
+    if (!compare_path.empty()) {
+      const std::string other_name = fs::path(compare_path).filename().string();
+      const auto other = ReadCampaignFile(compare_path);
+      if (!other.ok()) return refuse(other.status());
+      rep.title += " beside " + other_name;
+      if (Status s = AddCampaignComparison(file.value(), file_name, other.value(), other_name,
+                                           work, rep);
+          !s.ok()) {
+        fs::remove_all(work, ec);
+        return s;
+      }
+    }
     AddCampaignFigures(file.value(), work, rep);
+  } else if (!compare_path.empty()) {
+    fs::remove_all(work, ec);
+    return InvalidArgument("report: --compare takes two campaign files; '" + h5_path +
+                           "' is of format '" + format + "'");
   } else if (format == kShearResultFormat) {
     const auto file = ReadShearResultFile(h5_path);
     if (!file.ok()) return refuse(file.status());

@@ -16,6 +16,10 @@ namespace graindem::client::report {
 // temporary folder and moved into `out_dir` only when gnuplot succeeded for all of them.
 // NotFound: no file; FailedPrecondition: no gnuplot; InvalidArgument: not a graindem result
 // file, unreadable, or a bad output folder; Internal: gnuplot or writing failed.
-StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir);
+// With `compare_path` (a second campaign, when `h5_path` is one): the two side by side as well
+// (AddCampaignComparison); InvalidArgument when either is not a campaign or their normal
+// stresses differ.
+StatusOr<std::string> WriteReport(const std::string& h5_path, const std::string& out_dir,
+                                  const std::string& compare_path = "");
 
 }  // namespace graindem::client::report

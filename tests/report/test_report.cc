@@ -388,6 +388,66 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
   Cleanup(dir);
 }
 
+// `report a.h5 --compare b.h5`: both campaigns' points in one data file, b − a of the fitted
+// angles next to the paper's shape effect, both fabrics at peak and at the end; campaigns at
+// other normal stresses, or a file that is not a campaign, are refused and write nothing.
+TEST(Report, TwoCampaignsSideBySideGiveTheAnglesDifference) {
+  const fs::path dir = FreshDir("compare");
+  CampaignOptions c;
+  c.specimen = testing::SmallSpecimen(150, 8e-3, 25e-3, 50e3);
+  c.shear = TinyShear();
+  c.shear.snapshot_ratios = {0.0, 0.06};
+  c.normal_stresses_pa = {30e3, 60e3};
+  CampaignOptions rough = c;
+  rough.shear.friction = 0.8;
+  CampaignOptions other = c;
+  other.normal_stresses_pa = {30e3, 90e3};
+  const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string(),
+                    o = (dir / "o.h5").string();
+  for (const auto& [opts, path] : {std::pair{&c, a}, std::pair{&rough, b}, std::pair{&other, o}}) {
+    auto res = RunCampaign(*opts);
+    ASSERT_TRUE(res.ok()) << res.status().message();
+    ASSERT_TRUE(WriteCampaignFile(path, res.value()).ok());
+  }
+  if (!ToolsForReport())
+    GTEST_SKIP() << "gnuplot and chromium are needed for the report part (Debian: apt-get install "
+                    "gnuplot-nox chromium)";
+  const fs::path rep = dir / "report";
+  const auto cmd = RunCommand(kCli + " report " + a + " --compare " + b + " -o " + rep.string());
+  ASSERT_EQ(cmd.exit_code, 0) << cmd.output;
+  const auto fa = ReadCampaignFile(a), fb = ReadCampaignFile(b);
+  ASSERT_TRUE(fa.ok() && fb.ok());
+  const auto cols = ReadColumns(rep / "compare_mohr_coulomb.dat");
+  ASSERT_EQ(cols.size(), 2u);
+  for (size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(cols[k][0], fa->tests[k].normal_stress_pa);
+    EXPECT_EQ(cols[k][1], fa->tests[k].shear.result.peak_shear_stress_pa);
+    EXPECT_EQ(cols[k][2], fa->tests[k].shear.result.residual_shear_stress_pa);
+    EXPECT_EQ(cols[k][3], fb->tests[k].shear.result.peak_shear_stress_pa);
+    EXPECT_EQ(cols[k][4], fb->tests[k].shear.result.residual_shear_stress_pa);
+  }
+  std::ifstream in(rep / "index.html");
+  std::stringstream html;
+  html << in.rdbuf();
+  const std::string page = html.str();
+  const double diff = fb->peak_fit.friction_angle_deg - fa->peak_fit.friction_angle_deg;
+  EXPECT_GT(diff, 0.0) << "μ = 0.8 against 0.4: the rougher grains are stronger";
+  char cell[64];
+  std::snprintf(cell, sizeof cell, "<td>%.3g</td>", diff);
+  EXPECT_NE(page.find(cell), std::string::npos) << cell;
+  EXPECT_NE(page.find("40 → 52 (+12)"), std::string::npos);
+  EXPECT_NE(page.find("Strong-contact fabric and friction mobilisation at peak and at the end"),
+            std::string::npos);
+  ExpectRendersInChromium(rep, ExpectFiguresPresent(rep));
+
+  const fs::path bad = dir / "bad";
+  auto r = RunCommand(kCli + " report " + a + " --compare " + o + " -o " + bad.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("same normal stresses"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(bad / "index.html"));
+  Cleanup(dir);
+}
+
 TEST(Report, TemplateGalleryShowsEveryTemplateWithItsSpheres) {
   if (!ToolsForReport())
     GTEST_SKIP() << "gnuplot and chromium are needed for the report tests (Debian: apt-get install "
