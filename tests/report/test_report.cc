@@ -331,13 +331,19 @@ TEST(Xdmf, SpecimenAndShearResultSidecarsValidateAndShearReportRenders) {
   Cleanup(dir);
 }
 
-TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
-  const fs::path dir = FreshDir("campaign");
+// A campaign of 150 spheres at `stresses`, snapshots at 0 and 6 % (seconds in Release).
+CampaignOptions SmallCampaign(std::vector<double> stresses) {
   CampaignOptions c;
   c.specimen = testing::SmallSpecimen(150, 8e-3, 25e-3, 50e3);
   c.shear = TinyShear();
   c.shear.snapshot_ratios = {0.0, 0.06};
-  c.normal_stresses_pa = {30e3, 60e3, 90e3};
+  c.normal_stresses_pa = std::move(stresses);
+  return c;
+}
+
+TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
+  const fs::path dir = FreshDir("campaign");
+  const CampaignOptions c = SmallCampaign({30e3, 60e3, 90e3});
   auto res = RunCampaign(c);
   ASSERT_TRUE(res.ok()) << res.status().message();
   const std::string h5 = (dir / "campaign.h5").string();
@@ -393,15 +399,10 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
 // other normal stresses, or a file that is not a campaign, are refused and write nothing.
 TEST(Report, TwoCampaignsSideBySideGiveTheAnglesDifference) {
   const fs::path dir = FreshDir("compare");
-  CampaignOptions c;
-  c.specimen = testing::SmallSpecimen(150, 8e-3, 25e-3, 50e3);
-  c.shear = TinyShear();
-  c.shear.snapshot_ratios = {0.0, 0.06};
-  c.normal_stresses_pa = {30e3, 60e3};
+  const CampaignOptions c = SmallCampaign({30e3, 60e3});
   CampaignOptions rough = c;
   rough.shear.friction = 0.8;
-  CampaignOptions other = c;
-  other.normal_stresses_pa = {30e3, 90e3};
+  const CampaignOptions other = SmallCampaign({30e3, 90e3});
   const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string(),
                     o = (dir / "o.h5").string();
   for (const auto& [opts, path] : {std::pair{&c, a}, std::pair{&rough, b}, std::pair{&other, o}}) {
