@@ -400,8 +400,11 @@ TEST(Report, CampaignReportHoldsTheFileValuesAndTheLeastSquaresLine) {
 TEST(Report, TwoCampaignsSideBySideGiveTheAnglesDifference) {
   const fs::path dir = FreshDir("compare");
   const CampaignOptions c = SmallCampaign({30e3, 60e3});
-  CampaignOptions rough = c;
-  rough.shear.friction = 0.8;
+  const CampaignOptions rough = [&c] {
+    CampaignOptions r = c;
+    r.shear.friction = 0.8;
+    return r;
+  }();
   const CampaignOptions other = SmallCampaign({30e3, 90e3});
   const std::string a = (dir / "a.h5").string(), b = (dir / "b.h5").string(),
                     o = (dir / "o.h5").string();
