@@ -742,6 +742,10 @@ StatusOr<v1::ResultInfo> JobManager::RunLab(Entry& entry, const jobs::EngineJob&
     spdlog::info("{}: {} finished campaign test(s) taken from their checkpoints",
                  entry.job.name(), r->resumed_tests);
   }
+  if (r->approach_steps_shared > 0) {
+    spdlog::info("{}: the walls closed once: later tests took over {} steps of approach",
+                 entry.job.name(), r->approach_steps_shared);
+  }
   if (r->resumed_after_specimen) {
     spdlog::info("{}: resumed after its specimen stage (from its checkpoint)", entry.job.name());
   }

@@ -514,6 +514,7 @@ StatusOr<LabJobSummary> RunLabJob(const LabJob& job, const LabJobOptions& o) {
             return ConsolidateSpecimen(sample.value(), so);
           });
       if (!specimen.ok()) return relay.Outcome(specimen.status());
+      sum.approach_steps_shared += specimen->run.approach_steps_shared;
       if (specimen_kept) {
         sum.resumed_after_specimen = true;
         relay.AddDoneSteps(specimen->run.steps, specimen->run.steps);

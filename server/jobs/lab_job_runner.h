@@ -85,6 +85,9 @@ struct LabJobSummary {
   std::string time_step_rule;  // the last stage's TimeStepChoice::Describe()
   bool resumed_after_specimen = false;  // a consolidated specimen was taken from its checkpoint
   int resumed_tests = 0;                // campaign: finished tests taken from their checkpoints
+  // Campaign: the steps later tests took over from the approach of a test before them this
+  // attempt (the walls closed once; engine/scenes/campaign.h), not run again.
+  std::int64_t approach_steps_shared = 0;
   // The stage continued from a checkpoint within it ("consolidation", "shear"; empty: none),
   // the campaign test it belongs to (0-based) and the step it went on after.
   std::string resumed_stage;

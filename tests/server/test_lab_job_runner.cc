@@ -158,6 +158,13 @@ TEST_F(LabResume, ACampaignInterruptedWithinAndBetweenItsTestsGivesTheUninterrup
                                   "}, \"normal_stresses_pa\": [25000, 50000], "
                                   "\"shear\": {\"max_shear_ratio\": 0.01}}}");
   ExpectResumedRunsEqualUninterrupted("campaign", job, 8, true, 1);
+  // Uninterrupted, the 50 kPa test goes on from the 25 kPa test's approach (the reference above
+  // did too, and the attempts whose 50 kPa test started after a restart closed the walls from
+  // the start: the files are equal all the same).
+  StatusOr<LabJobSummary> once = RunLabJob(job, Options("campaign-once"));
+  ASSERT_TRUE(once.ok()) << once.status().message();
+  EXPECT_GT(once->approach_steps_shared, 0);
+  EXPECT_LT(once->approach_steps_shared, once->steps / 2);
 }
 
 TEST_F(LabResume, AStageCheckpointOfAnotherJobOrUnreadableIsDiscardedAndTheStageRunsFromItsStart) {
