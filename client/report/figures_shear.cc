@@ -357,6 +357,13 @@ Status AddCampaignComparison(const CampaignFile& a, const std::string& label_a,
     return s + ")";
   };
   const std::string src = Quote(d.name());
+  // Column `col` of the data file against σn, as points of gnuplot type `pt`.
+  auto points = [&src](int col, int pt, const char* rgb) {
+    std::string s = src;
+    s += " using ($1/1000):($" + std::to_string(col) + "/1000) with points pt ";
+    s += std::to_string(pt) + " ps 1.3 lc rgb '" + rgb + "' notitle";
+    return s;
+  };
   auto fit_title = [](const std::string& what, const MohrCoulombFit& f) {
     return Quote(what + ": φ = " + Short(f.friction_angle_deg, 4) + "°, c = " +
                  Short(f.cohesion_pa / 1000, 4) + " kPa");
@@ -367,16 +374,16 @@ Status AddCampaignComparison(const CampaignFile& a, const std::string& label_a,
            " (blue) and " + Html(label_b) + " (red), with the tests' points (paper Fig. 10).",
        "set xlabel 'normal stress σ_n [kPa]'\nset ylabel 'shear stress τ [kPa]'\nset xrange [0:" +
            ExactNumberText(1.1 * smax / 1000) + "]\nset yrange [0:*]\nset key left top\n" +
-           Plot({src + " using ($1/1000):($2/1000) with points pt 7 ps 1.3 lc rgb '#1f77b4' notitle",
+           Plot({points(2, 7, "#1f77b4"),
                  line(a.peak_fit) + " with lines lw 2 lc rgb '#1f77b4' title " +
                      fit_title(label_a + " peak", a.peak_fit),
-                 src + " using ($1/1000):($3/1000) with points pt 6 ps 1.3 lc rgb '#1f77b4' notitle",
+                 points(3, 6, "#1f77b4"),
                  line(a.residual_fit) + " with lines lw 2 dt 2 lc rgb '#1f77b4' title " +
                      fit_title(label_a + " residual", a.residual_fit),
-                 src + " using ($1/1000):($4/1000) with points pt 5 ps 1.3 lc rgb '#d62728' notitle",
+                 points(4, 5, "#d62728"),
                  line(b.peak_fit) + " with lines lw 2 lc rgb '#d62728' title " +
                      fit_title(label_b + " peak", b.peak_fit),
-                 src + " using ($1/1000):($5/1000) with points pt 4 ps 1.3 lc rgb '#d62728' notitle",
+                 points(5, 4, "#d62728"),
                  line(b.residual_fit) + " with lines lw 2 dt 2 lc rgb '#d62728' title " +
                      fit_title(label_b + " residual", b.residual_fit)})});
 
