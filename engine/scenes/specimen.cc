@@ -12,6 +12,7 @@
 #include "engine/analysis/stress.h"
 #include "engine/analysis/void_ratio.h"
 #include "engine/core/number_text.h"
+#include "engine/physics/plane_wall.h"
 #include "engine/physics/time_step.h"
 #include "engine/scenes/stage.h"
 
@@ -48,15 +49,6 @@ Quat RandomOrientation(std::mt19937_64& rng) {
   return q.normalized();
 }
 
-Wall Plane(const char* name, const Vec3& point, const Vec3& normal) {
-  Wall w;
-  w.name = name;
-  w.kind = WallKind::kPlane;
-  w.point = point;
-  w.normal = normal;
-  w.material = 0;
-  return w;
-}
 
 // Approach at constant speed, then servo on the top wall until the equilibrium criterion holds.
 class ConsolidationControl final : public StepElement {
@@ -491,12 +483,12 @@ StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const Specimen
   if (sample.bodies.size() == 0) return InvalidArgument("specimen: the loose sample is empty");
   const auto start = std::chrono::steady_clock::now();
   const double lx = o.box_x_m, ly = o.box_y_m, h = o.height_m;
-  std::vector<Wall> walls = {Plane("bottom", Vec3::Zero(), Vec3::UnitZ()),
-                             Plane("top", Vec3(0, 0, h), -Vec3::UnitZ()),
-                             Plane("x_min", Vec3::Zero(), Vec3::UnitX()),
-                             Plane("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
-                             Plane("y_min", Vec3::Zero(), Vec3::UnitY()),
-                             Plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  std::vector<Wall> walls = {PlaneWall("bottom", Vec3::Zero(), Vec3::UnitZ()),
+                             PlaneWall("top", Vec3(0, 0, h), -Vec3::UnitZ()),
+                             PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
+                             PlaneWall("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
+                             PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
+                             PlaneWall("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
   // Paper §4: "the initial friction coefficient of the particles was set to zero" (default of
   // consolidation.friction).
   Material frictionless = o.material;

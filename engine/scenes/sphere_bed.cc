@@ -4,6 +4,8 @@
 #include <cmath>
 #include <random>
 
+#include "engine/physics/plane_wall.h"
+
 namespace graindem {
 
 SceneDescription MakeSphereBed(const SphereBedOptions& o) {
@@ -32,19 +34,11 @@ SceneDescription MakeSphereBed(const SphereBedOptions& o) {
     s.density = o.density;
     scene.spheres.push_back(s);
   }
-  auto plane = [](const char* name, Vec3 point, Vec3 normal) {
-    Wall w;
-    w.name = name;
-    w.kind = WallKind::kPlane;
-    w.point = point;
-    w.normal = normal;
-    return w;
-  };
-  scene.walls = {plane("bottom", Vec3::Zero(), Vec3::UnitZ()),
-                 plane("x_min", Vec3::Zero(), Vec3::UnitX()),
-                 plane("x_max", Vec3(o.box_x, 0, 0), -Vec3::UnitX()),
-                 plane("y_min", Vec3::Zero(), Vec3::UnitY()),
-                 plane("y_max", Vec3(0, o.box_y, 0), -Vec3::UnitY())};
+  scene.walls = {PlaneWall("bottom", Vec3::Zero(), Vec3::UnitZ()),
+                 PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
+                 PlaneWall("x_max", Vec3(o.box_x, 0, 0), -Vec3::UnitX()),
+                 PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
+                 PlaneWall("y_max", Vec3(0, o.box_y, 0), -Vec3::UnitY())};
   scene.output.timeseries_interval = o.duration / 300.0;
   scene.output.trajectory_interval = o.duration / 10.0;
   return scene;

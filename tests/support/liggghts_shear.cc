@@ -13,6 +13,7 @@
 
 #include "engine/analysis/inertial_number.h"
 #include "engine/analysis/void_ratio.h"
+#include "engine/physics/plane_wall.h"
 
 namespace graindem::liggghts {
 namespace {
@@ -678,20 +679,12 @@ StatusOr<ConsolidationRun> ConsolidateSample(const LooseSample& sample,
   sp.shape_names = sample.shape_names;
   sp.body_shape = sample.body_shape;
   sp.body_volume_m3 = sample.body_volume_m3;
-  auto plane = [](const char* name, const Vec3& point, const Vec3& normal) {
-    Wall wall;
-    wall.name = name;
-    wall.kind = WallKind::kPlane;
-    wall.point = point;
-    wall.normal = normal;
-    return wall;
-  };
-  sp.walls = {plane("bottom", Vec3(0, 0, z_bottom), Vec3::UnitZ()),
-              plane("top", Vec3(0, 0, z_top), -Vec3::UnitZ()),
-              plane("x_min", Vec3::Zero(), Vec3::UnitX()),
-              plane("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
-              plane("y_min", Vec3::Zero(), Vec3::UnitY()),
-              plane("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  sp.walls = {PlaneWall("bottom", Vec3(0, 0, z_bottom), Vec3::UnitZ()),
+              PlaneWall("top", Vec3(0, 0, z_top), -Vec3::UnitZ()),
+              PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
+              PlaneWall("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
+              PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
+              PlaneWall("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
   sp.state.height_m = z_top - z_bottom;
   sp.state.top_stress_pa = top_avg;
   sp.state.bottom_stress_pa = bottom_avg;
