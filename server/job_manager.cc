@@ -69,9 +69,11 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
   for (v1::Job& job : stored) {
     const std::string id = job.name().substr(5);
     if (!job.request_id().empty()) by_request_id_[job.request_id()] = id;
-    if (job.state() == v1::RUNNING && job.attempts() >= options_.max_attempts) {
-      // Every attempt ended with the server gone (a crash, not a drain: a drained job is
-      // RUNNING with stage "interrupted"): running it again would take the server down again.
+    if (job.state() == v1::RUNNING && job.attempts_since_drain() >= options_.max_attempts) {
+      // Every attempt since the last drain ended with the server gone (a crash, not a drain: a
+      // drained job is RUNNING with stage "interrupted" and attempts_since_drain 0): running it
+      // again would take the server down again. Drains in between do not count: a job resumed
+      // across many planned restarts is not a job that crashes the server.
       if (job.progress().stage() != "interrupted") {
         job.set_state(v1::FAILED);
         job.set_end_time_unix_ms(NowUnixMs());
@@ -79,13 +81,13 @@ JobManager::JobManager(store::JobStore store, JobManagerOptions options,
         *job.mutable_error() = ToErrorStatus(
             {grpc::StatusCode::INTERNAL,
              "quarantined: the server stopped unexpectedly during each of its " +
-                 std::to_string(job.attempts()) + " attempts (--max-attempts " +
+                 std::to_string(job.attempts_since_drain()) + " attempts (--max-attempts " +
                  std::to_string(options_.max_attempts) + "); it is not run again"});
         if (Status s = store_.Save(job); !s.ok()) {
           spdlog::error("{}: cannot record the quarantine: {}", job.name(), s.message());
         }
         spdlog::error("{}: quarantined after {} attempts that each ended with the server down",
-                      job.name(), job.attempts());
+                      job.name(), job.attempts_since_drain());
         ++quarantined_jobs_;
         if (log != nullptr) log->push_back(job.name() + ": quarantined (FAILED)");
       }
@@ -558,6 +560,7 @@ void JobManager::WorkerLoop() {
       job.set_state(v1::RUNNING);
       if (job.start_time_unix_ms() == 0) job.set_start_time_unix_ms(NowUnixMs());
       job.set_attempts(job.attempts() + 1);
+      job.set_attempts_since_drain(job.attempts_since_drain() + 1);
       job.mutable_progress()->set_stage("starting");
     }
     RunJob(*entry);
@@ -598,6 +601,7 @@ void JobManager::RunJob(Entry& entry) {
     {
       std::lock_guard lock(mu_);
       entry.job.mutable_progress()->set_stage("interrupted");
+      entry.job.set_attempts_since_drain(0);
     }
     if (Status s = SaveEntry(entry); !s.ok()) spdlog::warn("{}: {}", entry.job.name(), s.message());
     spdlog::info("{}: interrupted by shutdown at checkpoint step {}", entry.job.name(),

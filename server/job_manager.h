@@ -37,8 +37,8 @@ struct JobManagerOptions {
   double checkpoint_interval_s = 30.0;  // wall clock [s]
   double progress_interval_s = 0.05;    // wall clock between live updates [s]
   int max_strong_contacts = 5000;       // per force-chain snapshot
-  // A job found RUNNING at start-up after this many attempts crashed the server each time: it
-  // is marked FAILED (quarantined) instead of being run again.
+  // A job found RUNNING at start-up after this many attempts in a row crashed the server (drains
+  // in between reset the count): it is marked FAILED (quarantined) instead of being run again.
   int max_attempts = 3;
   // Wall-clock time between probes of the store's writability (a 4 KiB durable write in the
   // data dir) [s]; a failed save probes at once. While a probe fails the server is not ready.

@@ -59,8 +59,8 @@ int main(int argc, char** argv) {
   app.add_option("--max-steps", jobs.limits.max_steps, "longest job accepted [time steps]")
       ->check(CLI::PositiveNumber);
   app.add_option("--max-attempts", jobs.max_attempts,
-                 "runs of a job that each ended with the server down, after which it is "
-                 "quarantined as FAILED")
+                 "runs of a job in a row that each ended with the server down (a drain resets "
+                 "the count), after which it is quarantined as FAILED")
       ->check(CLI::Range(1, 1000));
   app.add_option("--store-probe-interval", jobs.store_probe_interval_s,
                  "wall-clock time between checks that the job store can be written (a 4 KiB "

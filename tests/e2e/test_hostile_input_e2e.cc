@@ -61,6 +61,23 @@ class HostileInputE2E : public ::testing::Test {
     } while (Clock::now() < deadline);
     return job;
   }
+  // Waits until attempt `attempt` of the job runs and is on disk (before that, the server had not
+  // started it, and a kill would not count as the attempt's end).
+  void WaitUntilAttemptIsStored(const std::string& name, const fs::path& record, int attempt) {
+    const v1::Job job = WaitUntil(name, v1::RUNNING, 20.0);
+    ASSERT_EQ(job.state(), v1::RUNNING) << server_->log();
+    ASSERT_EQ(job.attempts(), attempt);
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    v1::Job stored;
+    do {
+      std::ifstream in(record, std::ios::binary);
+      stored.ParseFromIstream(&in);
+      if (stored.attempts() == attempt && stored.state() == v1::RUNNING) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    } while (Clock::now() < deadline);
+    ASSERT_EQ(stored.attempts(), attempt);
+  }
+
   // The server still takes and finishes an ordinary job.
   void ExpectStillServing() {
     v1::Job job;
@@ -175,19 +192,7 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   const std::string name = job.name();
   const fs::path record = dir_ / "data" / "jobs" / name.substr(5) / "job.pb";
   for (int attempt = 1; attempt <= 2; ++attempt) {
-    job = WaitUntil(name, v1::RUNNING, 20.0);
-    ASSERT_EQ(job.state(), v1::RUNNING) << server_->log();
-    ASSERT_EQ(job.attempts(), attempt);
-    // Killed only once the attempt is on disk (before that, the server had not started it).
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    v1::Job stored;
-    do {
-      std::ifstream in(record, std::ios::binary);
-      stored.ParseFromIstream(&in);
-      if (stored.attempts() == attempt && stored.state() == v1::RUNNING) break;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    } while (Clock::now() < deadline);
-    ASSERT_EQ(stored.attempts(), attempt);
+    ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
     server_->Kill();
     StartServer(args);
   }
@@ -203,6 +208,27 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   EXPECT_EQ(WaitUntil(name, v1::FAILED, 1.0).state(), v1::FAILED);
 }
 
+
+TEST_F(HostileInputE2E, DrainsBetweenCrashesDoNotCountTowardsTheQuarantine) {
+  // A long job resumed across planned restarts (SIGTERM drains) and then one crash: with
+  // --max-attempts 2 it is run again, since only one attempt since the last drain crashed.
+  const std::vector<std::string> args = {"--max-attempts", "2", "--checkpoint-interval", "60"};
+  StartServer(args);
+  v1::Job job;
+  ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
+  const std::string name = job.name();
+  const fs::path record = dir_ / "data" / "jobs" / name.substr(5) / "job.pb";
+  for (int attempt = 1; attempt <= 2; ++attempt) {
+    ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
+    ASSERT_EQ(server_->Terminate(), 0) << server_->log();
+    StartServer(args);
+  }
+  ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, 3));
+  server_->Kill();
+  StartServer(args);
+  ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, 4));
+  EXPECT_EQ(server_->log().find("quarantined"), std::string::npos) << server_->log();
+}
 
 TEST_F(HostileInputE2E, AnUnreadableJobRecordIsSetAsideAndItsIdNeverResumesItsCheckpoint) {
   StartServer();
