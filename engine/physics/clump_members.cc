@@ -63,7 +63,9 @@ double ClumpMembers::Update(const Bodies& bodies, const MemberSpheres& members,
   const bool subset = has_active_;
   partial_ = subset;
   double worst = 0.0;
-#pragma omp parallel for schedule(static) reduction(max : worst) if (n > kParallelThreshold)
+  // Bodies in chunks as threads come free: with the active subset a body places anything from
+  // none to all of its members. The largest move (a max) is the same in any order.
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : worst) if (n > kParallelThreshold)
   for (Index b = 0; b < n; ++b) {
     if (subset) {
       Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1], active_.data());

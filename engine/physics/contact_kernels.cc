@@ -43,6 +43,15 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
 
 namespace {
 
+// Threads take the blocks of the first pass, and chunks of bodies of the indexed second pass,
+// one at a time as they come free (schedule(dynamic)): contacts are spread unevenly through a
+// world (a specimen settling under gravity is dense at the bottom and sparse at the top, and
+// clump worlds visit only their active members), and a static split in halves left one of two
+// threads waiting for the other for ~25 % of a clump campaign's samples. Which thread takes a
+// block changes no bit: every output of a block (its spheres' force and torque, its pairs'
+// buffers and history, its row of wall sums) is its own.
+constexpr Index kGatherBodyChunk = 64;
+
 // The velocity and angular velocity of sphere i: its own (kMembers false), or for a clump
 // member its body's V + ω × arm with the operations of ClumpMembers::Place's former per-member
 // velocity, so the numbers are bitwise those of a velocity stored per member.
@@ -113,7 +122,7 @@ void GatherSecondSides(const ContactKernelArgs& a) {
     const Vec3* x = a.position;
     const bool weight = a.gravity.squaredNorm() > 0.0;
     std::uint8_t* touched = a.touched;
-#pragma omp for schedule(static)
+#pragma omp for schedule(dynamic, kGatherBodyChunk)
     for (Index b = 0; b < a.bodies; ++b) {
       const Index q_begin = body_start[b], q_end = body_start[b + 1];
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -203,7 +212,7 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   {
     // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
-#pragma omp for schedule(static) reduction(| : deep)
+#pragma omp for schedule(dynamic, 1) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
       const Index q_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
       const Index q_end = kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
@@ -411,7 +420,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   {
     // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
-#pragma omp for schedule(static) reduction(| : deep)
+#pragma omp for schedule(dynamic, 1) reduction(| : deep)
     for (Index blk = 0; blk < n_blocks; ++blk) {
       const Index blk_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
       const Index blk_end =
