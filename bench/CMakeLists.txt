@@ -30,6 +30,9 @@ target_compile_definitions(bench_shape_sampling PRIVATE GRAINDEM_SOURCE_DIR="${P
 # at a documented reduced cost (docs/validation.md).
 add_executable(bench_direct_shear_campaign direct_shear_campaign.cc)
 target_link_libraries(bench_direct_shear_campaign PRIVATE graindem_engine graindem_warnings)
+# The numbering of a specimen's bodies: as inserted against along a space-filling curve.
+add_executable(bench_body_order body_order_bench.cc)
+target_link_libraries(bench_body_order PRIVATE graindem_engine graindem_warnings)
 
 if(TARGET graindem_shape)
   add_executable(bench_clump_bed clump_bed_bench.cc)

@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <cstring>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "engine/physics/contact_batch.h"
@@ -141,9 +142,14 @@ int main() {
     World world = ClumpBed(Bed(400));
     Report("clumps", world, 3000);
   }
-  {
+  // The specimen numbered as inserted (the scene as since 566f723) and along the curve (the
+  // default since 2026-12-17).
+  const std::pair<BodyOrder, const char*> orders[] = {
+      {BodyOrder::kInsertion, "specimen+shear"}, {BodyOrder::kSpaceFillingCurve, "specimen+shear, curve"}};
+  for (const auto& [order, name] : orders) {
     SpecimenOptions o;
     o.count = 150;
+    o.body_order = order;
     o.sizes.basis = SizeBasis::kByNumber;  // the scene as since 566f723 (the default is by mass now)
     o.box_x_m = o.box_y_m = 8e-3;
     o.height_m = 16e-3;
@@ -177,7 +183,7 @@ int main() {
     }
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::printf("%-24s %6lld steps  digest %016llx  %.1f s in all\n", "specimen+shear",
+    std::printf("%-24s %6lld steps  digest %016llx  %.1f s in all\n", name,
                 static_cast<long long>(sp->run.steps + r->steps),
                 static_cast<unsigned long long>(d.h), seconds);
   }

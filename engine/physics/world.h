@@ -92,8 +92,12 @@ class World {
   }
 
   WorldState ExportState() const;
-  // Restores a state exported from a world built from the same scene (same bodies and walls).
+  // Restores a state exported from a world built from the same scene (same bodies and walls);
+  // a state of other bodies (WorldState::bodies_digest) is refused.
   Status ImportState(const WorldState& state);
+  // FNV-1a of the bit patterns of every body's mass and principal moments, its member range,
+  // and every member's radius and offset, in order.
+  std::uint64_t BodiesDigest() const;
 
   // Translational and rotational kinetic energy [J].
   double TranslationalKineticEnergy() const;

@@ -1,5 +1,6 @@
 // World's checkpoint export/import and its contact records (world_state.h).
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <string>
 
@@ -7,8 +8,33 @@
 
 namespace graindem {
 
+std::uint64_t World::BodiesDigest() const {
+  std::uint64_t h = 14695981039346656037ull;
+  const auto mix = [&h](const void* data, size_t bytes) {
+    const auto* p = static_cast<const unsigned char*>(data);
+    for (size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
+  };
+  const auto mix_vec = [&mix](const Vec3& v) {
+    for (int k = 0; k < 3; ++k) {
+      const double x = v[k];
+      mix(&x, sizeof x);
+    }
+  };
+  for (Index b = 0; b < bodies_.size(); ++b) {
+    mix(&bodies_.mass[b], sizeof(double));
+    mix_vec(bodies_.inertia[b]);
+    mix(&bodies_.first_member[b + 1], sizeof(Index));
+  }
+  for (Index m = 0; m < members_.size(); ++m) {
+    mix(&members_.radius[m], sizeof(double));
+    mix_vec(members_.offset[m]);
+  }
+  return h;
+}
+
 WorldState World::ExportState() const {
   WorldState s;
+  s.bodies_digest = BodiesDigest();
   s.time = time_;
   s.step = step_;
   s.position = bodies_.position;
@@ -39,6 +65,11 @@ Status World::ImportState(const WorldState& s) {
       s.orientation.size() != n || s.force.size() != n || s.torque.size() != n) {
     return InvalidArgument("state: body count " + std::to_string(s.position.size()) +
                            " does not match the world's " + std::to_string(n));
+  }
+  if (s.bodies_digest != BodiesDigest()) {
+    return InvalidArgument(
+        "state: of other bodies (their masses, members or radii differ in make-up or order "
+        "from this world's): it was exported for another sample");
   }
   if (s.angular_momentum.size() != angular_momentum_.size()) {
     return InvalidArgument("state: angular momentum count does not match the world's bodies");

@@ -27,6 +27,11 @@ struct ContactRecord {
 // bodies and walls, the forces of the last step, and the tangential history of every contact.
 // The neighbour list is not part of it: results do not depend on when the list was built.
 struct WorldState {
+  // What the state is of: a digest of the bodies' make-up in their order (masses, inertia,
+  // members, their radii and offsets; World::BodiesDigest). A world takes back only a state of
+  // its own bodies, so a checkpoint written for another sample (say, by a build that numbers the
+  // bodies of a specimen otherwise) is refused instead of continuing on the wrong grains.
+  std::uint64_t bodies_digest = 0;
   double time = 0.0;
   std::int64_t step = 0;
   std::vector<Vec3> position, velocity, angular_velocity, force, torque;

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <limits>
 #include <cmath>
 #include <numbers>
@@ -276,6 +277,32 @@ Status ValidateSpecimenOptions(const SpecimenOptions& o) {
   return PositiveField(c.max_time_s, "consolidation.max_time_s", "s");
 }
 
+namespace {
+
+// Every third bit of the low 21 bits of v (bit k → bit 3k).
+std::uint64_t SpreadBits3(std::uint64_t v) {
+  v &= 0x1fffffULL;
+  v = (v | v << 32) & 0x1f00000000ffffULL;
+  v = (v | v << 16) & 0x1f0000ff0000ffULL;
+  v = (v | v << 8) & 0x100f00f00f00f00fULL;
+  v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+  v = (v | v << 2) & 0x1249249249249249ULL;
+  return v;
+}
+
+// The point's place along a Morton (Z-order) curve through cubic cells of edge `cell` from the
+// origin (coordinates ≥ 0; up to 2^21 cells per axis).
+std::uint64_t MortonKey(const Vec3& x, double cell) {
+  std::uint64_t key = 0;
+  for (int k = 0; k < 3; ++k) {
+    const double c = std::clamp(x[k] / cell, 0.0, 2097151.0);
+    key |= SpreadBits3(static_cast<std::uint64_t>(c)) << k;
+  }
+  return key;
+}
+
+}  // namespace
+
 StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
   if (Status s = ValidateSpecimenOptions(o); !s.ok()) return s;
   const std::shared_ptr<const ShapeSource> source =
@@ -325,6 +352,15 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
 
   LooseSample sample;
   sample.shape_names.clear();
+  // Where each particle went, in the order inserted.
+  struct Placement {
+    size_t shape;  // into `shapes`
+    Vec3 x;
+    Quat q;
+    Index name;  // into sample.shape_names
+  };
+  std::vector<Placement> placements;
+  placements.reserve(order.size());
   for (size_t idx : order) {
     const ParticleShape& p = shapes[idx];
     const double r = p.bounding_radius_m;
@@ -335,7 +371,7 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
     const bool sphere = p.members.size() == 1 && p.members.front().center.isZero(0.0);
     bool placed = false;
     Vec3 x;
-    Quat q;
+    Quat q = Quat::Identity();
     for (int attempt = 0; attempt < o.insertion_attempts && !placed; ++attempt) {
       for (int k = 0; k < 3; ++k) x[k] = r + (box[k] - 2.0 * r) * unit(rng);
       if (!sphere) {
@@ -400,11 +436,32 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
                              cell_of(x, 2, nz))]
         .push_back(id);
     if (sphere) q = RandomOrientation(rng);
-    Index b = 0;
+    auto it = std::find(sample.shape_names.begin(), sample.shape_names.end(), p.name);
+    if (it == sample.shape_names.end()) {
+      sample.shape_names.push_back(p.name);
+      it = sample.shape_names.end() - 1;
+    }
+    placements.push_back({idx, x, q, static_cast<Index>(it - sample.shape_names.begin())});
+  }
+
+  // 3. The bodies in the order of options.body_order (the draws above do not depend on it).
+  std::vector<size_t> body_order(placements.size());
+  std::iota(body_order.begin(), body_order.end(), size_t{0});
+  if (o.body_order == BodyOrder::kSpaceFillingCurve) {
+    const double curve_cell = std::max({box.x(), box.y(), box.z()}) / 1024.0;
+    std::vector<std::uint64_t> key(placements.size());
+    for (size_t k = 0; k < placements.size(); ++k) key[k] = MortonKey(placements[k].x, curve_cell);
+    std::stable_sort(body_order.begin(), body_order.end(),
+                     [&key](size_t a, size_t b) { return key[a] < key[b]; });
+  }
+  for (size_t k : body_order) {
+    const Placement& pl = placements[k];
+    const ParticleShape& p = shapes[pl.shape];
+    const bool sphere = p.members.size() == 1 && p.members.front().center.isZero(0.0);
     if (sphere) {
-      b = AddSphereBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(),
-                        p.members.front().radius, o.density_kg_m3, 0);
-      sample.bodies.orientation[static_cast<size_t>(b)] = q;
+      const Index b = AddSphereBody(sample.bodies, sample.members, pl.x, Vec3::Zero(),
+                                    Vec3::Zero(), p.members.front().radius, o.density_kg_m3, 0);
+      sample.bodies.orientation[static_cast<size_t>(b)] = pl.q;
     } else {
       std::vector<Vec3> offsets;
       std::vector<double> radii;
@@ -412,16 +469,11 @@ StatusOr<LooseSample> InsertLooseSample(const SpecimenOptions& o) {
         offsets.push_back(m.center);
         radii.push_back(m.radius);
       }
-      b = AddClumpBody(sample.bodies, sample.members, x, Vec3::Zero(), Vec3::Zero(), q,
-                       p.volume_m3 * o.density_kg_m3, p.volume_m3,
-                       p.principal_moments_per_density * o.density_kg_m3, offsets, radii, 0);
+      AddClumpBody(sample.bodies, sample.members, pl.x, Vec3::Zero(), Vec3::Zero(), pl.q,
+                   p.volume_m3 * o.density_kg_m3, p.volume_m3,
+                   p.principal_moments_per_density * o.density_kg_m3, offsets, radii, 0);
     }
-    auto it = std::find(sample.shape_names.begin(), sample.shape_names.end(), p.name);
-    if (it == sample.shape_names.end()) {
-      sample.shape_names.push_back(p.name);
-      it = sample.shape_names.end() - 1;
-    }
-    sample.body_shape.push_back(static_cast<Index>(it - sample.shape_names.begin()));
+    sample.body_shape.push_back(pl.name);
     sample.body_volume_m3.push_back(p.volume_m3);
   }
   return sample;

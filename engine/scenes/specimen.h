@@ -95,6 +95,16 @@ struct ConsolidationOptions {
   double max_time_s = 2.0;         // simulated time limit for approach + servo
 };
 
+// How the bodies of an inserted sample are numbered. Insertion draws the particles largest first
+// at random places, so in the order inserted neighbours are far apart in memory and every
+// contact's second body is a cache miss; along a space-filling curve through the box, bodies
+// near in space are near in memory. The sample is the same either way (the same particles at the
+// same places; only their numbers differ), and so is its physics up to the order of summation.
+enum class BodyOrder {
+  kSpaceFillingCurve,  // by the Morton (Z-order) key of the centre (the default)
+  kInsertion,          // as inserted: largest first, then in the order of the draws
+};
+
 struct SpecimenOptions {
   double box_x_m = 25e-3;
   double box_y_m = 25e-3;
@@ -107,6 +117,7 @@ struct SpecimenOptions {
   std::shared_ptr<const ShapeSource> shape_source;  // null → plain spheres
   std::uint64_t seed = 1;
   int insertion_attempts = 2000;  // random tries per particle before giving up
+  BodyOrder body_order = BodyOrder::kSpaceFillingCurve;
   Vec3 gravity = Vec3(0.0, 0.0, -9.81);  // [m/s²]
   double rayleigh_fraction = 0.1;  // Δt = fraction × smallest Rayleigh time (paper: 1/10)
   // kContact, and kAuto (the default) for clumps: Δt = contact_fraction × t_crit of the stiffest

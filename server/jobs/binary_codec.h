@@ -148,7 +148,7 @@ bool List(Io& io, V& v, F each) {
 // The World's state (bit-exact continuation), angular momentum included (clump worlds).
 template <class Io, class S>
 bool WorldStateFields(Io& io, S& s) {
-  return io.Value(s.time) && io.Value(s.step) && io.Array(s.position) && io.Array(s.velocity) &&
+  return io.Value(s.bodies_digest) && io.Value(s.time) && io.Value(s.step) && io.Array(s.position) && io.Array(s.velocity) &&
          io.Array(s.angular_velocity) && io.Array(s.force) && io.Array(s.torque) &&
          io.Array(s.orientation) && io.Array(s.angular_momentum) && io.Array(s.wall_point) &&
          io.Array(s.wall_velocity) && io.Array(s.pair_i) && io.Array(s.pair_j) &&

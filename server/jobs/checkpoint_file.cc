@@ -13,8 +13,8 @@ namespace graindem::jobs {
 namespace {
 
 // 02: with job id and spec digest; 03: with the angular momentum of clump worlds (02 could not
-// resume a world of clumps).
-constexpr char kMagic[8] = {'G', 'D', 'C', 'K', 'P', 'T', '0', '3'};
+// resume a world of clumps); 04: with the digest of the bodies the state is of.
+constexpr char kMagic[8] = {'G', 'D', 'C', 'K', 'P', 'T', '0', '4'};
 constexpr char kTrailer[8] = {'G', 'D', 'C', 'K', 'E', 'N', 'D', '!'};
 
 // The field list, once, for both directions.

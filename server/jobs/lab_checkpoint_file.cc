@@ -9,7 +9,8 @@ namespace graindem::jobs {
 
 namespace {
 
-constexpr char kStageMagic[8] = {'G', 'D', 'L', 'A', 'B', 'S', '0', '1'};
+// Stage 02: the world's state carries the digest of its bodies (WorldState::bodies_digest).
+constexpr char kStageMagic[8] = {'G', 'D', 'L', 'A', 'B', 'S', '0', '2'};
 constexpr char kTestMagic[8] = {'G', 'D', 'L', 'A', 'B', 'T', '0', '1'};
 constexpr char kTrailer[8] = {'G', 'D', 'L', 'A', 'B', 'E', 'N', 'D'};
 

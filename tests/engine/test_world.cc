@@ -454,6 +454,20 @@ TEST(Checkpoint, RestoredWorldContinuesBitForBit) {
   WorldState wrong = saved;
   wrong.position.pop_back();
   EXPECT_EQ(restored->ImportState(wrong).code(), StatusCode::kInvalidArgument);
+
+  // A state of other bodies (here: the same count, two of them swapped) is refused by name.
+  Bodies swapped_bodies = restored->bodies();
+  MemberSpheres swapped_members = restored->members();
+  ASSERT_GE(swapped_bodies.size(), 2);
+  ASSERT_NE(swapped_members.radius[0], swapped_members.radius[1]);
+  std::swap(swapped_members.radius[0], swapped_members.radius[1]);
+  std::swap(swapped_bodies.mass[0], swapped_bodies.mass[1]);
+  std::swap(swapped_bodies.inertia[0], swapped_bodies.inertia[1]);
+  World other(restored->materials(), swapped_bodies, swapped_members, restored->walls(),
+              restored->settings());
+  const Status refused = other.ImportState(saved);
+  EXPECT_EQ(refused.code(), StatusCode::kInvalidArgument);
+  EXPECT_NE(refused.message().find("other bodies"), std::string::npos) << refused.message();
 }
 
 }  // namespace
