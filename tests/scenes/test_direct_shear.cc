@@ -107,7 +107,10 @@ TEST(DirectShear, FrictionalSampleShowsAPeakAndDilation) {
   // Micro outputs at 0, 5, 10, 15, 20% and at the peak.
   ASSERT_EQ(r->snapshots.size(), 6u);
   EXPECT_EQ(r->snapshots.back().label, "peak");
-  EXPECT_NEAR(r->snapshots.back().shear_ratio, r->peak_shear_ratio, 1e-9);
+  // The peak snapshot is taken at the sample of the highest τ (the raw peak: the run cannot know
+  // the smoothed peak until its window has passed), here within one window of the smoothed one.
+  EXPECT_DOUBLE_EQ(r->snapshots.back().shear_stress_pa, r->peak_shear_stress_raw_pa);
+  EXPECT_NEAR(r->snapshots.back().shear_ratio, r->peak_shear_ratio, d.peak_window_ratio + 1e-9);
   const MicroSnapshot& before = r->snapshots.front();
   const MicroSnapshot& peak = r->snapshots.back();
   EXPECT_NEAR(static_cast<double>(before.strong_contacts) / static_cast<double>(before.contacts), 0.2, 0.02);

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <filesystem>
 #include <numbers>
+#include <vector>
 
 #include "engine/io/specimen_file.h"
 #include "engine/scenes/servo.h"
@@ -43,6 +44,44 @@ TEST(Insertion, NoOverlapsAndEveryParticleInsideTheBox) {
   auto again = InsertLooseSample(o);
   ASSERT_TRUE(again.ok());
   EXPECT_EQ(again->bodies.position, s->bodies.position);
+}
+
+TEST(Insertion, BodiesAlongTheCurveAreTheSameParticlesNumberedByPlace) {
+  SpecimenOptions o = SmallSpecimen(400, 10e-3, 30e-3, 50e3);
+  o.body_order = BodyOrder::kInsertion;
+  auto inserted = InsertLooseSample(o);
+  o.body_order = BodyOrder::kSpaceFillingCurve;
+  auto curve = InsertLooseSample(o);
+  ASSERT_TRUE(inserted.ok() && curve.ok());
+  ASSERT_EQ(curve->bodies.size(), inserted->bodies.size());
+  // The same particles at the same places with the same orientations: each body along the curve
+  // is one inserted body, used once.
+  std::vector<bool> used(static_cast<size_t>(inserted->bodies.size()), false);
+  for (Index b = 0; b < curve->bodies.size(); ++b) {
+    Index match = -1;
+    for (Index a = 0; a < inserted->bodies.size(); ++a) {
+      if (inserted->bodies.position[a] == curve->bodies.position[b]) match = a;
+    }
+    ASSERT_GE(match, 0) << "body " << b;
+    EXPECT_FALSE(used[static_cast<size_t>(match)]);
+    used[static_cast<size_t>(match)] = true;
+    EXPECT_EQ(curve->bodies.mass[b], inserted->bodies.mass[match]);
+    EXPECT_EQ(curve->members.radius[b], inserted->members.radius[match]);
+    EXPECT_EQ(curve->bodies.orientation[b].coeffs(), inserted->bodies.orientation[match].coeffs());
+    EXPECT_EQ(curve->body_volume_m3[b], inserted->body_volume_m3[match]);
+  }
+  // Numbered by place: consecutive bodies are neighbours in space. As inserted (random places)
+  // the mean distance between bodies b and b + 1 is about a third of the box; along the curve it
+  // is a few diameters.
+  const auto mean_step = [](const Bodies& bodies) {
+    double sum = 0.0;
+    for (Index b = 1; b < bodies.size(); ++b) {
+      sum += (bodies.position[b] - bodies.position[b - 1]).norm();
+    }
+    return sum / static_cast<double>(bodies.size() - 1);
+  };
+  EXPECT_GT(mean_step(inserted->bodies), 5e-3);
+  EXPECT_LT(mean_step(curve->bodies), 0.4 * mean_step(inserted->bodies));
 }
 
 // Two overlapping spheres of radius a at ±a/2 along the body x axis, with a given volume and
