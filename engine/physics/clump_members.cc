@@ -63,22 +63,30 @@ double ClumpMembers::Update(const Bodies& bodies, const MemberSpheres& members,
   const bool subset = has_active_;
   partial_ = subset;
   double worst = 0.0;
-  // Bodies in chunks as threads come free: with the active subset a body places anything from
-  // none to all of its members. The largest move (a max) is the same in any order.
-#pragma omp parallel for schedule(dynamic, 64) reduction(max : worst) if (n > kParallelThreshold)
-  for (Index b = 0; b < n; ++b) {
-    if (subset) {
-      Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1], active_.data());
-    } else {
-      Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr);
-    }
-    if (has_reference) {
-      // Largest move of a point at unit distance from the centre: |R − R0| = 2 sin(θ/2), θ the
-      // angle of q0⁻¹ q.
-      const Quat dq = reference_orientation_[b].conjugate() * bodies.orientation[b];
-      const double chord = 2.0 * dq.vec().norm() / dq.norm();
-      const double d = (bodies.position[b] - reference_position_[b]).norm() + chord * reach_[b];
-      worst = std::max(worst, d * d);
+  // One run of bodies per thread, weighted by the members each places (with the active subset,
+  // anything from none to all of a body's; ThreadShare keeps each thread on the same bodies, so
+  // the kernel that reads the members next finds them where it left them). The largest move (a
+  // max) is the same in any order.
+#pragma omp parallel reduction(max : worst) if (n > kParallelThreshold)
+  {
+    const Index* start = subset ? body_active_start_.data() : bodies.first_member.data();
+    const auto [b_first, b_last] =
+        ThreadShare(n, [start](Index b) -> std::int64_t { return 1 + start[b + 1] - start[b]; });
+    for (Index b = b_first; b < b_last; ++b) {
+      if (subset) {
+        Place(bodies, members, b, body_active_start_[b], body_active_start_[b + 1],
+              active_.data());
+      } else {
+        Place(bodies, members, b, bodies.first_member[b], bodies.first_member[b + 1], nullptr);
+      }
+      if (has_reference) {
+        // Largest move of a point at unit distance from the centre: |R − R0| = 2 sin(θ/2), θ
+        // the angle of q0⁻¹ q.
+        const Quat dq = reference_orientation_[b].conjugate() * bodies.orientation[b];
+        const double chord = 2.0 * dq.vec().norm() / dq.norm();
+        const double d = (bodies.position[b] - reference_position_[b]).norm() + chord * reach_[b];
+        worst = std::max(worst, d * d);
+      }
     }
   }
   return has_reference ? worst : std::numeric_limits<double>::infinity();

@@ -43,14 +43,31 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
 
 namespace {
 
-// Threads take the blocks of the first pass, and chunks of bodies of the indexed second pass,
-// one at a time as they come free (schedule(dynamic)): contacts are spread unevenly through a
-// world (a specimen settling under gravity is dense at the bottom and sparse at the top, and
-// clump worlds visit only their active members), and a static split in halves left one of two
-// threads waiting for the other for ~25 % of a clump campaign's samples. Which thread takes a
+// The first pass's blocks and the indexed second pass's bodies are cut into one contiguous run
+// per thread of about equal work (ThreadShare, parallel.h). Contacts are spread unevenly through a world (a specimen settling under
+// gravity is dense at the bottom and loose at the top, and clump worlds visit only their active
+// members): a static split of the blocks in halves left one of two threads waiting for the
+// other for ~25 % of a clump campaign's samples. Blocks taken as threads came free balanced it
+// but moved each block's data between the cores' caches from step to step (−30 % on two
+// threads for the settled sphere bed); runs cut by work keep both. Which thread computes a
 // block changes no bit: every output of a block (its spheres' force and torque, its pairs'
 // buffers and history, its row of wall sums) is its own.
-constexpr Index kGatherBodyChunk = 64;
+// This thread's blocks of the first pass (ThreadShare): weighted by the spheres visited plus
+// their listed pairs.
+template <bool kIndexed>
+std::pair<Index, Index> ThreadBlocks(const ContactKernelArgs& a, const Index* row_start, Index n,
+                                     Index n_blocks) {
+  return ThreadShare(n_blocks, [&](Index blk) -> std::int64_t {
+    if constexpr (kIndexed) {
+      const Index q0 = a.block_active_start[blk], q1 = a.block_active_start[blk + 1];
+      if (q0 == q1) return 0;
+      return (q1 - q0) + (row_start[a.active[q1 - 1] + 1] - row_start[a.active[q0]]);
+    } else {
+      const Index i0 = blk * kContactBlock, i1 = std::min(n, i0 + kContactBlock);
+      return (i1 - i0) + (row_start[i1] - row_start[i0]);
+    }
+  });
+}
 
 // The velocity and angular velocity of sphere i: its own (kMembers false), or for a clump
 // member its body's V + ω × arm with the operations of ClumpMembers::Place's former per-member
@@ -122,8 +139,13 @@ void GatherSecondSides(const ContactKernelArgs& a) {
     const Vec3* x = a.position;
     const bool weight = a.gravity.squaredNorm() > 0.0;
     std::uint8_t* touched = a.touched;
-#pragma omp for schedule(dynamic, kGatherBodyChunk)
-    for (Index b = 0; b < a.bodies; ++b) {
+    // This thread's bodies, weighted by their active members and these members' columns.
+    const auto [b_first, b_last] = ThreadShare(a.bodies, [&](Index b) -> std::int64_t {
+      const Index q0 = body_start[b], q1 = body_start[b + 1];
+      if (q0 == q1) return 1;
+      return 1 + (q1 - q0) + (col_start[active[q1 - 1] + 1] - col_start[active[q0]]);
+    });
+    for (Index b = b_first; b < b_last; ++b) {
       const Index q_begin = body_start[b], q_end = body_start[b + 1];
       Vec3 f = Vec3::Zero(), t = Vec3::Zero();
       if (q_begin < q_end) {
@@ -206,14 +228,15 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   const Index* active = a.active;
   const Index* active_start = a.block_active_start;
-  int deep = 0;
+  int any_deep = 0;
 
 #pragma omp parallel if (n_pairs + n > kParallelThreshold)
   {
     // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
-#pragma omp for schedule(dynamic, 1) reduction(| : deep)
-    for (Index blk = 0; blk < n_blocks; ++blk) {
+    const auto [blk_first, blk_last] = ThreadBlocks<kIndexed>(a, row_start, n, n_blocks);
+    int deep = 0;
+    for (Index blk = blk_first; blk < blk_last; ++blk) {
       const Index q_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
       const Index q_end = kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
       for (Index q = q_begin; q < q_end; ++q) {
@@ -298,11 +321,17 @@ bool ComputeContactForces(const ContactKernelArgs& a) {
       }
     }
 
+    if (deep != 0) {
+#pragma omp atomic write
+      any_deep = 1;
+    }
+#pragma omp barrier
+
     // 2. The j side of every pair; gravity; clump members summed on their bodies.
     GatherSecondSides<kGravity, kIndexed>(a);
   }
   wc.FinishWallForces(n_blocks);
-  return deep != 0;
+  return any_deep != 0;
 }
 
 // Spheres per batch of the batched pass: ~2–5 touching pairs each × 40 fields × 8 bytes, so a
@@ -357,7 +386,7 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   Vec3* block_wall_force = wc.ClearBlockForces(n_blocks);
   const Index* active = a.active;
   const Index* active_start = a.block_active_start;
-  int deep = 0;
+  int any_deep = 0;
   // One material for every sphere: the six coefficients are not gathered per contact.
   const double* uniform =
       a.one_material >= 0 ? &materials.pair(a.one_material, a.one_material).y_eff : nullptr;
@@ -420,8 +449,9 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
   {
     // 1. Per sphere i, in fixed blocks: its row of pairs (i < j) and its walls. The i side of
     //    each pair is summed at once; the j side goes to the buffer (force on i, torque on j).
-#pragma omp for schedule(dynamic, 1) reduction(| : deep)
-    for (Index blk = 0; blk < n_blocks; ++blk) {
+    const auto [blk_first, blk_last] = ThreadBlocks<kIndexed>(a, row_start, n, n_blocks);
+    int deep = 0;
+    for (Index blk = blk_first; blk < blk_last; ++blk) {
       const Index blk_begin = kIndexed ? active_start[blk] : blk * kContactBlock;
       const Index blk_end =
           kIndexed ? active_start[blk + 1] : std::min(n, (blk + 1) * kContactBlock);
@@ -587,11 +617,17 @@ bool ComputeContactForcesBatched(const ContactKernelArgs& a) {
       }
     }
 
+    if (deep != 0) {
+#pragma omp atomic write
+      any_deep = 1;
+    }
+#pragma omp barrier
+
     // 2. The j side of every pair; gravity; clump members summed on their bodies.
     GatherSecondSides<kGravity, kIndexed>(a);
   }
   wc.FinishWallForces(n_blocks);
-  return deep != 0;
+  return any_deep != 0;
 }
 
 // Bits of a table index: friction, rolling, limit_force, gravity, batched law.
