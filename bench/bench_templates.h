@@ -1,13 +1,19 @@
 // Clump templates for the clump benchmarks (bench_clump_cost_ratio, bench_multisphere): a
-// template library file as it is, or the NIST SH files (*.dat) of a folder filled on the spot.
+// template library file as it is, or the NIST SH files (*.dat) of a folder filled on the spot;
+// and a library file's shape source for the benches that insert specimens
+// (bench_direct_shear_campaign, bench_body_order).
 #pragma once
 
 #include <algorithm>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/io/template_library.h"
+#include "engine/scenes/template_shape_source.h"
 #include "engine/shape/nist_sh_file.h"
 #include "engine/shape/shape_template.h"
 
@@ -43,6 +49,30 @@ inline StatusOr<std::vector<ShapeTemplate>> LoadBenchTemplates(const std::string
     out.push_back(std::move(*t));
   }
   return out;
+}
+
+struct BenchTemplates {
+  std::vector<ShapeTemplate> library;
+  std::shared_ptr<const TemplateShapeSource> source;
+};
+
+// Reads the library file at `path` and makes its shape source; prints the error and exits on
+// failure.
+inline BenchTemplates LoadTemplatesOrExit(const std::string& path) {
+  auto lib = ReadTemplateLibrary(path);
+  if (!lib.ok()) {
+    std::fprintf(stderr, "error: %s\n", lib.status().message().c_str());
+    std::exit(1);
+  }
+  std::vector<TemplateShape> shapes;
+  for (const ShapeTemplate& t : lib.value()) shapes.push_back(ToTemplateShape(t));
+  auto source = TemplateShapeSource::Create(shapes, path);
+  if (!source.ok()) {
+    std::fprintf(stderr, "error: %s\n", source.status().message().c_str());
+    std::exit(1);
+  }
+  return {std::move(lib.value()),
+          std::make_shared<const TemplateShapeSource>(std::move(source.value()))};
 }
 
 }  // namespace graindem::bench

@@ -27,25 +27,18 @@
 #include <string>
 #include <vector>
 
-#include "engine/io/template_library.h"
-#include "engine/physics/plane_wall.h"
+#include "bench/bench_templates.h"
 #include "engine/physics/time_step.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/specimen.h"
-#include "engine/scenes/template_shape_source.h"
 
 namespace {
 
 using namespace graindem;
 
 std::unique_ptr<World> ApproachWorld(const LooseSample& sample, const SpecimenOptions& o) {
-  const double lx = o.box_x_m, ly = o.box_y_m, h = o.height_m;
-  std::vector<Wall> walls = {PlaneWall("bottom", Vec3::Zero(), Vec3::UnitZ()),
-                             PlaneWall("top", Vec3(0, 0, h), -Vec3::UnitZ()),
-                             PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
-                             PlaneWall("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
-                             PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
-                             PlaneWall("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  const double h = o.height_m;
+  std::vector<Wall> walls = SpecimenBoxWalls(o.box_x_m, o.box_y_m, h);
   const double speed = o.consolidation.wall_speed_m_s;
   walls[0].velocity = speed * walls[0].normal;
   walls[1].velocity = speed * walls[1].normal;
@@ -103,21 +96,7 @@ int main(int argc, char** argv) {
   if (threads > 0) omp_set_num_threads(threads);
   SpecimenOptions o;
   o.total_mass_kg = mass_g * 1e-3;
-  if (!templates.empty()) {
-    auto lib = ReadTemplateLibrary(templates);
-    if (!lib.ok()) {
-      std::fprintf(stderr, "error: %s\n", lib.status().message().c_str());
-      return 1;
-    }
-    std::vector<TemplateShape> shapes;
-    for (const ShapeTemplate& t : lib.value()) shapes.push_back(ToTemplateShape(t));
-    auto source = TemplateShapeSource::Create(shapes, templates);
-    if (!source.ok()) {
-      std::fprintf(stderr, "error: %s\n", source.status().message().c_str());
-      return 1;
-    }
-    o.shape_source = std::make_shared<TemplateShapeSource>(std::move(source.value()));
-  }
+  if (!templates.empty()) o.shape_source = bench::LoadTemplatesOrExit(templates).source;
   const BodyOrder orders[2] = {BodyOrder::kInsertion, BodyOrder::kSpaceFillingCurve};
   const char* names[2] = {"as inserted", "space-filling curve"};
   std::unique_ptr<World> worlds[2];

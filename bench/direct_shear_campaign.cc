@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "bench/bench_flags.h"
+#include "bench/bench_templates.h"
 #include "engine/analysis/mohr_coulomb.h"
 #include "engine/io/shear_result.h"
 #include "engine/io/template_library.h"
@@ -113,30 +114,19 @@ int main(int argc, char** argv) {
   c.shear.rayleigh_fraction = fraction;
   s.contact_fraction = c.shear.contact_fraction = contact_fraction;
   if (!templates.empty()) {
-    auto lib = ReadTemplateLibrary(templates);
-    if (!lib.ok()) {
-      std::fprintf(stderr, "error: %s\n", lib.status().message().c_str());
-      return 1;
-    }
-    std::vector<TemplateShape> shapes;
+    const bench::BenchTemplates lib = bench::LoadTemplatesOrExit(templates);
     size_t members = 0;
     clump_volume_share = 0.0;
-    for (const ShapeTemplate& t : lib.value()) {
-      shapes.push_back(ToTemplateShape(t));
+    for (const ShapeTemplate& t : lib.library) {
       members += t.spheres.size();
-      clump_volume_share += (1.0 + t.accuracy.volume_deviation) /
-                            static_cast<double>(lib.value().size());
+      clump_volume_share +=
+          (1.0 + t.accuracy.volume_deviation) / static_cast<double>(lib.library.size());
     }
-    auto source = TemplateShapeSource::Create(shapes, templates);
-    if (!source.ok()) {
-      std::fprintf(stderr, "error: %s\n", source.status().message().c_str());
-      return 1;
-    }
-    s.shape_source = std::make_shared<TemplateShapeSource>(std::move(source.value()));
+    s.shape_source = lib.source;
     std::printf("clumps: %zu templates from %s, %.1f member spheres per clump on average, clump "
                 "volume %.3f of the particle's on average\n",
-                shapes.size(), templates.c_str(),
-                static_cast<double>(members) / static_cast<double>(shapes.size()),
+                lib.library.size(), templates.c_str(),
+                static_cast<double>(members) / static_cast<double>(lib.library.size()),
                 clump_volume_share);
   }
   c.shear.wall_friction = wall_friction;

@@ -530,17 +530,21 @@ SpecimenState MeasureSpecimenState(const World& world, double box_x, double box_
   return s;
 }
 
+std::vector<Wall> SpecimenBoxWalls(double lx, double ly, double h) {
+  return {PlaneWall("bottom", Vec3::Zero(), Vec3::UnitZ()),
+          PlaneWall("top", Vec3(0, 0, h), -Vec3::UnitZ()),
+          PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
+          PlaneWall("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
+          PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
+          PlaneWall("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+}
+
 StatusOr<Specimen> ConsolidateSpecimen(const LooseSample& sample, const SpecimenOptions& o) {
   if (Status s = ValidateSpecimenOptions(o); !s.ok()) return s;
   if (sample.bodies.size() == 0) return InvalidArgument("specimen: the loose sample is empty");
   const auto start = std::chrono::steady_clock::now();
   const double lx = o.box_x_m, ly = o.box_y_m, h = o.height_m;
-  std::vector<Wall> walls = {PlaneWall("bottom", Vec3::Zero(), Vec3::UnitZ()),
-                             PlaneWall("top", Vec3(0, 0, h), -Vec3::UnitZ()),
-                             PlaneWall("x_min", Vec3::Zero(), Vec3::UnitX()),
-                             PlaneWall("x_max", Vec3(lx, 0, 0), -Vec3::UnitX()),
-                             PlaneWall("y_min", Vec3::Zero(), Vec3::UnitY()),
-                             PlaneWall("y_max", Vec3(0, ly, 0), -Vec3::UnitY())};
+  std::vector<Wall> walls = SpecimenBoxWalls(lx, ly, h);
   // Paper §4: "the initial friction coefficient of the particles was set to zero" (default of
   // consolidation.friction).
   Material frictionless = o.material;

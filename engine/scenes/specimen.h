@@ -160,6 +160,10 @@ struct LooseSample {
 inline constexpr Index kSpecimenBottom = 0, kSpecimenTop = 1, kSpecimenXMin = 2,
                        kSpecimenXMax = 3, kSpecimenYMin = 4, kSpecimenYMax = 5;
 
+// The consolidation box: bottom and top planes (z = 0 and h) and the four side planes of an
+// lx × ly box, in the order of the kSpecimen* indices, at rest.
+std::vector<Wall> SpecimenBoxWalls(double lx, double ly, double h);
+
 struct SpecimenState {
   double height_m = 0.0;            // top − bottom wall
   double top_stress_pa = 0.0;       // interval average at the last check

@@ -61,6 +61,17 @@ class HostileInputE2E : public ::testing::Test {
     } while (Clock::now() < deadline);
     return job;
   }
+  // Starts a server with `args` and submits a scene that runs far longer than a test: its name
+  // and the path of its record on disk.
+  void StartWithALongJob(const std::vector<std::string>& args, std::string* name,
+                         fs::path* record) {
+    StartServer(args);
+    v1::Job job;
+    ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
+    *name = job.name();
+    *record = dir_ / "data" / "jobs" / name->substr(5) / "job.pb";
+  }
+
   // Waits until attempt `attempt` of the job runs and is on disk (before that, the server had not
   // started it, and a kill would not count as the attempt's end).
   void WaitUntilAttemptIsStored(const std::string& name, const fs::path& record, int attempt) {
@@ -186,17 +197,15 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   // Two attempts, each ended by SIGKILL while the job runs (a crash as the server sees it);
   // at the next start the job is FAILED with the reason instead of being run a third time.
   const std::vector<std::string> args = {"--max-attempts", "2", "--checkpoint-interval", "60"};
-  StartServer(args);
-  v1::Job job;
-  ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
-  const std::string name = job.name();
-  const fs::path record = dir_ / "data" / "jobs" / name.substr(5) / "job.pb";
+  std::string name;
+  fs::path record;
+  ASSERT_NO_FATAL_FAILURE(StartWithALongJob(args, &name, &record));
   for (int attempt = 1; attempt <= 2; ++attempt) {
     ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
     server_->Kill();
     StartServer(args);
   }
-  job = WaitUntil(name, v1::FAILED, 5.0);
+  const v1::Job job = WaitUntil(name, v1::FAILED, 5.0);
   EXPECT_EQ(job.state(), v1::FAILED) << server_->log();
   EXPECT_EQ(job.attempts(), 2);
   EXPECT_NE(job.error().message().find("quarantined"), std::string::npos) << job.error().message();
@@ -213,11 +222,9 @@ TEST_F(HostileInputE2E, DrainsBetweenCrashesDoNotCountTowardsTheQuarantine) {
   // A long job resumed across planned restarts (SIGTERM drains) and then one crash: with
   // --max-attempts 2 it is run again, since only one attempt since the last drain crashed.
   const std::vector<std::string> args = {"--max-attempts", "2", "--checkpoint-interval", "60"};
-  StartServer(args);
-  v1::Job job;
-  ASSERT_TRUE(Submit(DropScene(200, 5.0), &job).ok());
-  const std::string name = job.name();
-  const fs::path record = dir_ / "data" / "jobs" / name.substr(5) / "job.pb";
+  std::string name;
+  fs::path record;
+  ASSERT_NO_FATAL_FAILURE(StartWithALongJob(args, &name, &record));
   for (int attempt = 1; attempt <= 2; ++attempt) {
     ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
     ASSERT_EQ(server_->Terminate(), 0) << server_->log();
