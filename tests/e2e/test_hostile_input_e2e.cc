@@ -217,7 +217,6 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   EXPECT_EQ(WaitUntil(name, v1::FAILED, 1.0).state(), v1::FAILED);
 }
 
-
 TEST_F(HostileInputE2E, DrainsBetweenCrashesDoNotCountTowardsTheQuarantine) {
   // A long job resumed across planned restarts (SIGTERM drains) and then one crash: with
   // --max-attempts 2 it is run again, since only one attempt since the last drain crashed.
