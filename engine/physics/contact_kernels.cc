@@ -44,14 +44,15 @@ static_assert(offsetof(PairCoefficients, g_eff) == 1 * sizeof(double) &&
 namespace {
 
 // The first pass's blocks and the indexed second pass's bodies are cut into one contiguous run
-// per thread of about equal work (ThreadShare, parallel.h). Contacts are spread unevenly through a world (a specimen settling under
-// gravity is dense at the bottom and loose at the top, and clump worlds visit only their active
-// members): a static split of the blocks in halves left one of two threads waiting for the
-// other for ~25 % of a clump campaign's samples. Blocks taken as threads came free balanced it
-// but moved each block's data between the cores' caches from step to step (−30 % on two
-// threads for the settled sphere bed); runs cut by work keep both. Which thread computes a
-// block changes no bit: every output of a block (its spheres' force and torque, its pairs'
-// buffers and history, its row of wall sums) is its own.
+// per thread of about equal work (ThreadShare, parallel.h). Contacts are spread unevenly through
+// a world (a specimen settling under gravity is dense at the bottom and loose at the top, and
+// clump worlds visit only their active members): a static split of the blocks in halves left one
+// of two threads waiting for the other for ~25 % of a clump campaign's samples. Blocks taken as
+// threads came free balanced it but moved each block's data between the cores' caches from step
+// to step (−30 % on two threads for the settled sphere bed); runs cut by work keep both. Which
+// thread computes a block changes no bit: every output of a block (its spheres' force and
+// torque, its pairs' buffers and history, its row of wall sums) is its own.
+
 // This thread's blocks of the first pass (ThreadShare): weighted by the spheres visited plus
 // their listed pairs.
 template <bool kIndexed>
