@@ -10,6 +10,7 @@
 // at most 1.3× a plain sphere).
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -35,10 +36,14 @@ struct Timing {
 };
 
 Timing Time(SceneDescription scene, long long prep_steps, long long steps) {
-  // Settle quickly (0.25 t_R, accuracy irrelevant), then time at the default step.
+  // Settle quickly (0.25 t_R, accuracy irrelevant; for clumps at most the contact rule's stable
+  // 0.3 t_crit, which the scene refuses above), then time at the default step.
   auto dt = ChooseTimeStep(scene);
   SceneDescription prep = scene;
   prep.time_step = 0.25 * dt->rayleigh_time;
+  if (dt->rule == TimeStepRule::kContact) {
+    prep.time_step = std::min(prep.time_step, 0.3 * dt->contact.critical_step);
+  }
   auto world = BuildWorld(prep);
   if (!world.ok()) {
     std::fprintf(stderr, "%s\n", world.status().message().c_str());
