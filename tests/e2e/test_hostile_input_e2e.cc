@@ -89,6 +89,23 @@ class HostileInputE2E : public ::testing::Test {
     ASSERT_EQ(stored.attempts(), attempt);
   }
 
+  // Ends attempts `first` … `last` of the job, each once it runs and is on disk, with a drain
+  // (SIGTERM: the server checkpoints and stops) or a kill (SIGKILL: a crash as the server sees
+  // it), and starts the server again after each.
+  enum class End { kDrain, kKill };
+  void EndAttempts(const std::vector<std::string>& args, const std::string& name,
+                   const fs::path& record, int first, int last, End end) {
+    for (int attempt = first; attempt <= last; ++attempt) {
+      ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
+      if (end == End::kDrain) {
+        ASSERT_EQ(server_->Terminate(), 0) << server_->log();
+      } else {
+        server_->Kill();
+      }
+      StartServer(args);
+    }
+  }
+
   // The server still takes and finishes an ordinary job.
   void ExpectStillServing() {
     v1::Job job;
@@ -200,11 +217,7 @@ TEST_F(HostileInputE2E, AJobThatTakesTheServerDownAtEveryAttemptIsQuarantined) {
   std::string name;
   fs::path record;
   ASSERT_NO_FATAL_FAILURE(StartWithALongJob(args, &name, &record));
-  for (int attempt = 1; attempt <= 2; ++attempt) {
-    ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
-    server_->Kill();
-    StartServer(args);
-  }
+  ASSERT_NO_FATAL_FAILURE(EndAttempts(args, name, record, 1, 2, End::kKill));
   const v1::Job job = WaitUntil(name, v1::FAILED, 5.0);
   EXPECT_EQ(job.state(), v1::FAILED) << server_->log();
   EXPECT_EQ(job.attempts(), 2);
@@ -224,14 +237,8 @@ TEST_F(HostileInputE2E, DrainsBetweenCrashesDoNotCountTowardsTheQuarantine) {
   std::string name;
   fs::path record;
   ASSERT_NO_FATAL_FAILURE(StartWithALongJob(args, &name, &record));
-  for (int attempt = 1; attempt <= 2; ++attempt) {
-    ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, attempt));
-    ASSERT_EQ(server_->Terminate(), 0) << server_->log();
-    StartServer(args);
-  }
-  ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, 3));
-  server_->Kill();
-  StartServer(args);
+  ASSERT_NO_FATAL_FAILURE(EndAttempts(args, name, record, 1, 2, End::kDrain));
+  ASSERT_NO_FATAL_FAILURE(EndAttempts(args, name, record, 3, 3, End::kKill));
   ASSERT_NO_FATAL_FAILURE(WaitUntilAttemptIsStored(name, record, 4));
   EXPECT_EQ(server_->log().find("quarantined"), std::string::npos) << server_->log();
 }
