@@ -12,11 +12,11 @@
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
-#include <cstring>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "engine/core/fnv1a.h"
 #include "engine/physics/contact_batch.h"
 #include "engine/physics/world.h"
 #include "engine/scenes/direct_shear.h"
@@ -28,15 +28,9 @@ namespace {
 using namespace graindem;
 
 struct Digest {
-  std::uint64_t h = 1469598103934665603ull;
-  void Add(double v) {
-    std::uint64_t bits;
-    std::memcpy(&bits, &v, sizeof bits);
-    for (int k = 0; k < 8; ++k) {
-      h ^= (bits >> (8 * k)) & 0xffu;
-      h *= 1099511628211ull;
-    }
-  }
+  // The basis these digests have used since they were first recorded (one digit short of FNV's).
+  Fnv1a fnv{1469598103934665603ull};
+  void Add(double v) { fnv.Add(v); }
   void Add(const Vec3& v) {
     Add(v.x());
     Add(v.y());
@@ -59,7 +53,7 @@ std::uint64_t WorldDigest(const World& w) {
     d.Add(c.normal_force);
     d.Add(c.tangential_force);
   }
-  return d.h;
+  return d.fnv.value();
 }
 
 void Report(const char* name, World& world, int steps) {
@@ -185,7 +179,7 @@ int main() {
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::printf("%-24s %6lld steps  digest %016llx  %.1f s in all\n", name,
                 static_cast<long long>(sp->run.steps + r->steps),
-                static_cast<unsigned long long>(d.h), seconds);
+                static_cast<unsigned long long>(d.fnv.value()), seconds);
   }
   return 0;
 }

@@ -4,32 +4,26 @@
 #include <limits>
 #include <string>
 
+#include "engine/core/fnv1a.h"
 #include "engine/physics/world.h"
 
 namespace graindem {
 
 std::uint64_t World::BodiesDigest() const {
-  std::uint64_t h = 14695981039346656037ull;
-  const auto mix = [&h](const void* data, size_t bytes) {
-    const auto* p = static_cast<const unsigned char*>(data);
-    for (size_t k = 0; k < bytes; ++k) h = (h ^ p[k]) * 1099511628211ull;
-  };
-  const auto mix_vec = [&mix](const Vec3& v) {
-    for (int k = 0; k < 3; ++k) {
-      const double x = v[k];
-      mix(&x, sizeof x);
-    }
+  Fnv1a h;
+  const auto add = [&h](const Vec3& v) {
+    for (int k = 0; k < 3; ++k) h.Add(v[k]);
   };
   for (Index b = 0; b < bodies_.size(); ++b) {
-    mix(&bodies_.mass[b], sizeof(double));
-    mix_vec(bodies_.inertia[b]);
-    mix(&bodies_.first_member[b + 1], sizeof(Index));
+    h.Add(bodies_.mass[b]);
+    add(bodies_.inertia[b]);
+    h.Add(bodies_.first_member[b + 1]);
   }
   for (Index m = 0; m < members_.size(); ++m) {
-    mix(&members_.radius[m], sizeof(double));
-    mix_vec(members_.offset[m]);
+    h.Add(members_.radius[m]);
+    add(members_.offset[m]);
   }
-  return h;
+  return h.value();
 }
 
 WorldState World::ExportState() const {
